@@ -1,0 +1,217 @@
+"""Axisymmetric Foppl-von Karman state of the lifted disk x0 < x < X.
+
+Dimensionless equations (physics.md section 2; the paper's Eqs. 9 and 7 in
+the units x = r / l_g, W = w / h, Psi = psi l_g / B):
+
+    x (W'' + W'/x)' - Psi W' + g x^2 / 2 = F / (2 pi)          (integrated Eq. 9)
+    x Psi'' + Psi' - Psi / x + 6 (1 - nu^2) W'^2 = 0           (Eq. 7)
+
+with g = 1 (the self weight; 0 for a weightless membrane) and F = F_lift /
+(rho g h l_g^2) the total force on the indenter.  Boundary conditions:
+
+    x = x0 :  W = delta,  W' = 0,  Psi' = Psi / x0   (flat disk on the indenter,
+              isotropic in-plane stress there)
+    x = X  :  W = W' = W'' = 0 (flat, tangent, moment free: Eq. 14) and the
+              in-plane condition of :mod:`basestates.contact`.
+
+Discretisation: [x0, X] is mapped affinely onto s in [-1, 1] and W, Psi are
+represented by their values on n Chebyshev points of the second kind.  The
+unknowns are u = (W, Psi, F, X): 2n + 2 of them.  Following Driscoll & Hale
+(2016), the third-order W equation is collocated on the n - 3 first-kind points
+(after the resampling projection) and the second-order Psi equation on n - 2,
+which with the 5 + 2 boundary rows gives a square system: no row deletion.
+Newton uses the exact Jacobian: analytic for W, Psi and F, and for the free
+radius X the complex-step derivative of the residual (exact to rounding).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from . import chebyshev as cheb
+from . import contact
+from .sheet import Problem
+
+__all__ = ["NewtonError", "residual", "jacobian", "newton", "plate_guess", "MIN_N"]
+
+MIN_N = 12
+
+
+class NewtonError(RuntimeError):
+    """The base-state Newton iteration did not converge."""
+
+
+@dataclass(frozen=True, eq=False)
+class _Grid:
+    n: int
+    s: np.ndarray
+    D1: np.ndarray
+    D2: np.ndarray
+    s3: np.ndarray
+    P3: np.ndarray
+    P3D1: np.ndarray
+    P3D2: np.ndarray
+    P3D3: np.ndarray
+    s2: np.ndarray
+    P2: np.ndarray
+    P2D1: np.ndarray
+    P2D2: np.ndarray
+
+
+@lru_cache(maxsize=None)
+def _grid(n: int) -> _Grid:
+    if n < MIN_N:
+        raise ValueError(f"N = {n}: the base state needs at least {MIN_N} Chebyshev points")
+    D1, D2, D3 = cheb.diff(n, 1), cheb.diff(n, 2), cheb.diff(n, 3)
+    P3, P2 = cheb.resample(n, n - 3), cheb.resample(n, n - 2)
+    return _Grid(n, cheb.nodes(n), D1, D2, cheb.first_kind(n - 3), P3, P3 @ D1, P3 @ D2,
+                 P3 @ D3, cheb.first_kind(n - 2), P2, P2 @ D1, P2 @ D2)
+
+
+def _split(u, n):
+    return u[:n], u[n:2 * n], u[2 * n], u[2 * n + 1]
+
+
+def residual(u, problem: Problem, delta: float, n: int, X_fixed=None):
+    """Residual of the collocation system (length 2n + 2, or 2n + 1 with a fixed X).
+
+    With ``X_fixed`` the radius is given (no free boundary) and the moment-free
+    row W''(X) = 0 is dropped: 2n + 1 unknowns (W, Psi, F).
+    """
+    G = _grid(n)
+    if X_fixed is None:
+        W, Psi, F, X = _split(u, n)
+    else:
+        W, Psi, F = u[:n], u[n:2 * n], u[2 * n]
+        X = X_fixed
+    x0 = problem.x0
+    c = 2.0 / (X - x0)
+    x3 = x0 + (X - x0) * (G.s3 + 1.0) / 2.0
+    x2 = x0 + (X - x0) * (G.s2 + 1.0) / 2.0
+    dW3 = c * (G.P3D1 @ W)
+    rW = (x3 * c ** 3 * (G.P3D3 @ W) + c ** 2 * (G.P3D2 @ W) - dW3 / x3
+          - (G.P3 @ Psi) * dW3 + problem.gravity * x3 ** 2 / 2.0 - F / (2.0 * math.pi))
+    bW = [W[0] - delta, G.D1[0] @ W, W[-1], G.D1[-1] @ W]
+    if X_fixed is None:
+        bW.append(G.D2[-1] @ W)
+    dW2 = c * (G.P2D1 @ W)
+    rP = (x2 * c ** 2 * (G.P2D2 @ Psi) + c * (G.P2D1 @ Psi) - (G.P2 @ Psi) / x2
+          + 0.5 * problem.kappa * dW2 ** 2)
+    alpha, beta = contact.robin(problem, X)
+    bP = [c * (G.D1[0] @ Psi) - Psi[0] / x0,
+          c * (G.D1[-1] @ Psi) - alpha * Psi[-1] - beta]
+    return np.concatenate([rW, np.array(bW), rP, np.array(bP)])
+
+
+def jacobian(u, problem: Problem, delta: float, n: int, X_fixed=None):
+    """Exact Jacobian of :func:`residual` with respect to u."""
+    G = _grid(n)
+    free = X_fixed is None
+    if free:
+        W, Psi, F, X = _split(u, n)
+    else:
+        W, Psi, F = u[:n], u[n:2 * n], u[2 * n]
+        X = X_fixed
+    x0 = problem.x0
+    c = 2.0 / (X - x0)
+    x3 = x0 + (X - x0) * (G.s3 + 1.0) / 2.0
+    x2 = x0 + (X - x0) * (G.s2 + 1.0) / 2.0
+    nb = 5 if free else 4
+    m = len(u)
+    J = np.zeros((m, m))
+    r0, r1 = 0, n - 3
+    dW3 = c * (G.P3D1 @ W)
+    J[r0:r1, :n] = (x3[:, None] * c ** 3 * G.P3D3 + c ** 2 * G.P3D2
+                    - (c / x3)[:, None] * G.P3D1 - c * (G.P3 @ Psi)[:, None] * G.P3D1)
+    J[r0:r1, n:2 * n] = -dW3[:, None] * G.P3
+    J[r0:r1, 2 * n] = -1.0 / (2.0 * math.pi)
+    b = r1
+    J[b, 0] = 1.0
+    J[b + 1, :n] = G.D1[0]
+    J[b + 2, n - 1] = 1.0
+    J[b + 3, :n] = G.D1[-1]
+    if free:
+        J[b + 4, :n] = G.D2[-1]
+    p0 = b + nb
+    p1 = p0 + n - 2
+    dW2 = c * (G.P2D1 @ W)
+    J[p0:p1, :n] = problem.kappa * (dW2 * c)[:, None] * G.P2D1
+    J[p0:p1, n:2 * n] = (x2[:, None] * c ** 2 * G.P2D2 + c * G.P2D1
+                         - (1.0 / x2)[:, None] * G.P2)
+    alpha, _ = contact.robin(problem, X)
+    J[p1, n:2 * n] = c * G.D1[0]
+    J[p1, n] -= 1.0 / x0
+    J[p1 + 1, n:2 * n] = c * G.D1[-1]
+    J[p1 + 1, 2 * n - 1] -= alpha
+    if free:
+        h = 1e-30
+        uc = u.astype(complex)
+        uc[-1] += 1j * h
+        J[:, -1] = residual(uc, problem, delta, n).imag / h
+    return J
+
+
+def newton(u0, problem: Problem, delta: float, n: int, *, X_fixed=None,
+           tol: float = 1e-11, maxiter: int = 40):
+    """Damped Newton iteration on the collocation system.
+
+    Returns ``(u, iterations, residual_norm)``; raises :class:`NewtonError`
+    with what was tried when it does not converge.
+    """
+    u = np.array(u0, dtype=float)
+    R = residual(u, problem, delta, n, X_fixed)
+    norm = np.linalg.norm(R, np.inf)
+    last = np.inf
+    for it in range(1, maxiter + 1):
+        scale = max(1.0, np.abs(u).max())
+        J = jacobian(u, problem, delta, n, X_fixed)
+        # residual level that rounding alone produces: the best attainable
+        floor = 1e2 * np.finfo(float).eps * np.linalg.norm(J, np.inf) * scale
+        try:
+            du = np.linalg.solve(J, -R)
+        except np.linalg.LinAlgError as exc:
+            raise NewtonError(f"singular Jacobian at delta = {delta:g}, N = {n} "
+                              f"(iteration {it}): {exc}") from exc
+        step = 1.0
+        while True:
+            trial = u + step * du
+            if X_fixed is None and not (trial[-1] > problem.x0):
+                nt = np.inf
+            else:
+                try:
+                    Rt = residual(trial, problem, delta, n, X_fixed)
+                    nt = np.linalg.norm(Rt, np.inf)
+                except ValueError:        # X beyond the sheet edge: shorten the step
+                    nt = np.inf
+            if nt < max(norm, floor) or step < 1e-3:
+                break
+            step *= 0.5
+        if not (np.isfinite(nt) and np.all(np.isfinite(trial))):
+            break
+        u, R, norm = trial, Rt, nt
+        size = np.linalg.norm(du, np.inf) / scale
+        if step == 1.0 and size <= tol:
+            return u, it, float(norm / scale)
+        if step == 1.0 and size < 1e-8 and size > 0.3 * last:
+            return u, it, float(norm / scale)   # stagnated at the rounding floor
+        last = size
+    raise NewtonError(
+        f"Newton did not converge for delta = d/h = {delta:g}, N = {n}, {problem} after "
+        f"{maxiter} iterations (residual {norm:.2e}). Tried a damped Newton step from the "
+        "given guess. Remedies: continue in d from a converged neighbour "
+        "(basestates.continuation), take smaller continuation steps, or raise N.")
+
+
+def plate_guess(problem: Problem, delta: float, n: int, X_fixed=None):
+    """Initial guess from the linear plate (Eqs. 15-17): X = x0 + 2^(3/2) delta^(1/4)."""
+    X = problem.x0 + 2.0 ** 1.5 * delta ** 0.25 if X_fixed is None else X_fixed
+    x = cheb.to_interval(cheb.nodes(n), problem.x0, X)
+    xi = (x - problem.x0) / (X - problem.x0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        W = delta * (1.0 - xi ** 4 + 4.0 * xi ** 2 * np.where(xi > 0, np.log(xi), 0.0))
+    Psi = np.zeros(n)
+    F = 4.0 * math.pi * math.sqrt(delta) + math.pi * problem.x0 ** 2
+    return np.concatenate([W, Psi, [F, X] if X_fixed is None else [F]])

@@ -13,7 +13,7 @@ from .sheet import Problem, Sheet
 __all__ = ["BaseState", "TAIL_TOL"]
 
 #: Chebyshev coefficient tail above which a state is flagged unresolved.
-TAIL_TOL = 1e-8
+TAIL_TOL = 1e-7
 
 
 @dataclass(frozen=True, eq=False)

@@ -1,0 +1,173 @@
+"""Generalised eigensolvers behind one interface.
+
+``solve(A, B, backend, k, target)`` returns the eigenvalues of A y = lambda B y
+nearest ``target`` (all of them for the dense backend), sorted by real part,
+with their eigenvectors.
+
+Backends
+--------
+dense  : scipy.linalg.eig (LAPACK ggev, the QZ algorithm); the default.
+sparse : ARPACK (scipy.sparse.linalg.eigs) in shift-invert mode on the
+         operator (A - sigma B)^-1 B, factorised once by SuperLU.
+slepc  : SLEPc EPS, problem type GNHEP, spectral transformation sinvert
+         with target sigma, which = TARGET_REAL, KSP preonly + PC LU.
+         Options can be passed through the PETSc options database, e.g.
+         ``-eps_nev 8 -st_pc_factor_mat_solver_type petsc``.
+
+With a singular B (the unreduced pencil of :attr:`Pencil.full`), infinite
+eigenvalues are mapped to 0 by the shift-invert transformation
+theta = 1 / (lambda - sigma) and never reach the wanted end of the spectrum.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+__all__ = ["BACKENDS", "Spectrum", "solve", "SlepcMissing", "slepc_available", "drift"]
+
+BACKENDS = ("dense", "sparse", "slepc")
+
+SLEPC_HINT = ("install PETSc and SLEPc for Python: `pip install petsc petsc4py slepc "
+              "slepc4py` (a source build of about 20 minutes on 2 cores; needs a C "
+              "compiler and Debian's libopenblas-dev liblapack-dev), or `pip install "
+              "'sheet-stability[slepc]'`; or use backend='dense'")
+
+
+class SlepcMissing(ImportError):
+    """backend='slepc' was asked for but slepc4py / petsc4py cannot be imported."""
+
+
+@dataclass(frozen=True, eq=False)
+class Spectrum:
+    """Eigenvalues (sorted by real part) and the matching eigenvectors (columns)."""
+
+    values: np.ndarray
+    vectors: np.ndarray
+    backend: str
+
+
+def slepc_available() -> bool:
+    try:
+        _import_slepc()
+        return True
+    except SlepcMissing:
+        return False
+
+
+def _import_slepc():
+    try:
+        import petsc4py  # noqa: F401
+        from petsc4py import PETSc
+        import slepc4py  # noqa: F401
+        from slepc4py import SLEPc
+    except ImportError as exc:
+        raise SlepcMissing(f"backend 'slepc' needs slepc4py and petsc4py ({exc}); "
+                           + SLEPC_HINT) from exc
+    return PETSc, SLEPc
+
+
+def _sorted(vals, vecs, backend):
+    order = np.lexsort((vals.imag, vals.real))
+    return Spectrum(vals[order], vecs[:, order], backend)
+
+
+def _dense(A, B):
+    vals, vecs = sla.eig(A, B, check_finite=True)
+    finite = np.isfinite(vals)
+    return _sorted(vals[finite], vecs[:, finite], "dense")
+
+
+def _sparse(A, B, k, target):
+    n = A.shape[0]
+    k = min(k, n - 2)
+    lu = spla.splu(sp.csc_matrix(A - target * B))
+    Bs = sp.csr_matrix(B)
+    op = spla.LinearOperator((n, n), matvec=lambda v: lu.solve(Bs @ v), dtype=float)
+    theta, vecs = spla.eigs(op, k=k, which="LM", tol=1e-13, maxiter=20 * n)
+    keep = np.abs(theta) > 1e-300
+    return _sorted(target + 1.0 / theta[keep], vecs[:, keep], "sparse")
+
+
+def _slepc(A, B, k, target, options=None):
+    PETSc, SLEPc = _import_slepc()
+    comm = PETSc.COMM_SELF
+    if options:
+        opts = PETSc.Options()
+        for key, val in options.items():
+            opts[key] = val
+
+    def mat(X):
+        X = sp.csr_matrix(X)
+        return PETSc.Mat().createAIJ(size=X.shape, csr=(X.indptr, X.indices, X.data), comm=comm)
+
+    mA, mB = mat(A), mat(B)
+    eps = SLEPc.EPS().create(comm=comm)
+    try:
+        eps.setOperators(mA, mB)
+        eps.setProblemType(SLEPc.EPS.ProblemType.GNHEP)
+        eps.setDimensions(nev=min(k, A.shape[0] - 1))
+        eps.setTarget(target)
+        eps.setWhichEigenpairs(SLEPc.EPS.Which.TARGET_REAL)
+        eps.setTolerances(tol=1e-13, max_it=1000)
+        st = eps.getST()
+        st.setType(SLEPc.ST.Type.SINVERT)
+        ksp = st.getKSP()
+        ksp.setType(PETSc.KSP.Type.PREONLY)
+        ksp.getPC().setType(PETSc.PC.Type.LU)
+        eps.setFromOptions()
+        eps.solve()
+        nconv = eps.getConverged()
+        vals = np.empty(nconv, dtype=complex)
+        vecs = np.empty((A.shape[0], nconv), dtype=complex)
+        vr, vi = mA.createVecs()
+        for i in range(nconv):
+            vals[i] = eps.getEigenpair(i, vr, vi)
+            vecs[:, i] = vr.getArray() + 1j * vi.getArray()
+    finally:
+        eps.destroy()
+        mA.destroy()
+        mB.destroy()
+    return _sorted(vals, vecs, "slepc")
+
+
+def solve(A, B, backend: str = "dense", k: int = 6, target: float = 0.0,
+          options: dict | None = None) -> Spectrum:
+    """Eigenpairs of A y = lambda B y (see module docstring)."""
+    if backend == "dense":
+        return _dense(A, B)
+    if backend == "sparse":
+        return _sparse(A, B, k, target)
+    if backend == "slepc":
+        return _slepc(A, B, k, target, options)
+    raise ValueError(f"backend = {backend!r}: choose one of {BACKENDS}")
+
+
+def drift(low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """Nearest-neighbour drift ratio delta_j of eigentools (Boyd's criterion).
+
+    For each eigenvalue of the low-resolution set, the distance to the nearest
+    eigenvalue of the high-resolution set divided by its separation from its
+    own neighbours in the low set.  Small delta (say < 1e-6) marks a converged,
+    physical eigenvalue; spurious ones drift with N and have delta ~ 1.
+    """
+    low = np.asarray(low)
+    high = np.asarray(high)
+    if low.size == 0 or high.size == 0:
+        return np.ones(low.size)
+    dist = np.abs(low[:, None] - high[None, :]).min(axis=1)
+    lo = np.sort_complex(low)
+    order = np.argsort(np.argsort(low.real + 1j * low.imag))
+    gaps = np.abs(np.diff(lo))
+    sep = np.empty(lo.size)
+    if lo.size == 1:
+        sep[:] = max(abs(lo[0]), 1.0)
+    else:
+        sep[0] = gaps[0]
+        sep[-1] = gaps[-1]
+        sep[1:-1] = 0.5 * (gaps[:-1] + gaps[1:])
+    sep = np.maximum(sep, 1e-300)
+    return dist / sep[order]

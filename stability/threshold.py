@@ -1,0 +1,211 @@
+"""The wrinkling threshold: d_w(m) for each mode, m* and d_w.
+
+For each m, lambda_min(delta, m) is positive while the axisymmetric state is
+stable.  The threshold d_w(m) / h is its first root in delta, found by
+bracketing on a geometric grid of continued base states and then Brent's
+method (scipy.optimize.brentq) with each base state solved by Newton from the
+nearest grid neighbour.  m* = argmin_m d_w(m) and d_w = d_w(m*)
+(physics.md section 4).
+
+At the threshold the result is checked twice: the eigenvalue at 3N/2 must
+confirm the one at N (eigentools' drift ratio), and d_w(m*) recomputed at 3N/2
+(and base N at 3/2 its value) gives the relative resolution change.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import brentq
+
+import basestates as bs
+from basestates import BaseState, Problem
+from . import eigen
+from .operator import assemble
+from .spectrum import DRIFT_TOL, Eigenpair, smallest
+
+__all__ = ["ModeThreshold", "ThresholdResult", "lambda_min", "threshold", "DEFAULT_MODES",
+           "mode_curve"]
+
+DEFAULT_MODES = tuple(range(2, 15))
+
+
+@dataclass(frozen=True)
+class ModeThreshold:
+    """d_w(m) / h of one mode; ``None`` when it does not go unstable below delta_max."""
+
+    m: int
+    d_w_over_h: float | None
+
+
+@dataclass(frozen=True, eq=False)
+class ThresholdResult:
+    """The wrinkling threshold of one problem.
+
+    Attributes
+    ----------
+    m : int                 the first unstable mode m*
+    d_w_over_h : float      d_w / h = d_w(m*) / h
+    modes : tuple of ModeThreshold, the per-mode curve d_w(m)
+    eigenpair : Eigenpair   lambda, f(x) (and phi) of m* at threshold
+    base_state : BaseState  the base state at threshold
+    model, backend, N, N_base
+    drift : float           drift ratio of lambda_min(m*) between N and 3N/2
+    resolution_change : float  |d_w(3N/2) - d_w(N)| / d_w(N), NaN-free (0 if unchecked)
+    m_continuous : float    minimiser of d_w(m) over real m (parabola through
+                            the three modes around m*)
+    """
+
+    problem: Problem
+    m: int
+    d_w_over_h: float
+    modes: tuple
+    eigenpair: Eigenpair = field(repr=False)
+    base_state: BaseState = field(repr=False)
+    model: str = "paper"
+    backend: str = "dense"
+    N: int = 48
+    N_base: int = 96
+    drift: float = 0.0
+    resolution_change: float = 0.0
+    m_continuous: float = 0.0
+
+    @property
+    def converged(self) -> bool:
+        return bool(self.drift < DRIFT_TOL and self.resolution_change < 1e-4
+                    and self.base_state.converged)
+
+    def to_dict(self) -> dict:
+        p = self.problem
+        return dict(model=self.model, backend=self.backend, N=self.N, N_base=self.N_base,
+                    m=self.m, d_w_over_h=self.d_w_over_h, m_continuous=self.m_continuous,
+                    R_over_lg=self.base_state.X, F_tilde=self.base_state.F,
+                    modes=[dict(m=t.m, d_w_over_h=t.d_w_over_h) for t in self.modes],
+                    drift=self.drift, resolution_change=self.resolution_change,
+                    converged=self.converged,
+                    nu=p.nu, x0=p.x0, A=None if math.isinf(p.A) else p.A, tau=p.tau)
+
+
+def lambda_min(base: BaseState, m: int, model="paper", N=48, backend="dense", **kw) -> float:
+    """The smallest resolved eigenvalue of mode m about ``base``."""
+    return smallest(base, m, model=model, N=N, backend=backend, **kw).value
+
+
+def _grid(delta_lo, delta_hi, ratio):
+    n = max(2, int(math.ceil(math.log(delta_hi / delta_lo) / math.log(ratio))) + 1)
+    return np.geomspace(delta_lo, delta_hi, n)
+
+
+def mode_curve(problem: Problem, modes=DEFAULT_MODES, deltas=None, model="paper", N=48,
+               N_base=96, backend="dense"):
+    """lambda_min(delta, m) on a grid: (deltas, states, array [len(deltas), len(modes)])."""
+    if deltas is None:
+        deltas = _grid(2.0, 40.0, 1.15)
+    states = bs.continuation(problem, deltas, n=N_base)
+    lam = np.array([[lambda_min(s, m, model, N, backend) for m in modes] for s in states])
+    return np.asarray(deltas), states, lam
+
+
+def _root(problem, m, lo_state, d_lo, d_hi, model, N, N_base, backend, xtol):
+    cache = {}
+
+    def g(delta):
+        st = bs.from_guess(problem, delta, lo_state, n=N_base)
+        cache[delta] = st
+        return lambda_min(st, m, model, N, backend)
+
+    root = brentq(g, d_lo, d_hi, xtol=xtol * d_lo, rtol=4 * np.finfo(float).eps, maxiter=100)
+    return root, cache
+
+
+def _parabola_min(modes, values):
+    """Vertex of the parabola through three (m, d_w) points around the minimum."""
+    (m0, m1, m2), (y0, y1, y2) = modes, values
+    den = (m0 - m1) * (m0 - m2) * (m1 - m2)
+    a = (m2 * (y1 - y0) + m1 * (y0 - y2) + m0 * (y2 - y1)) / den
+    b = (m2 ** 2 * (y0 - y1) + m1 ** 2 * (y2 - y0) + m0 ** 2 * (y1 - y2)) / den
+    return float(-b / (2 * a)) if a > 0 else float(m1)
+
+
+def threshold(problem: Problem, modes=DEFAULT_MODES, model: str = "paper", N: int = 48,
+              N_base: int = 96, backend: str = "dense", delta_lo: float = 2.0,
+              delta_max: float = 60.0, ratio: float = 1.15, xtol: float = 1e-10,
+              span: float = 2.0,
+              check: bool = True, progress=None) -> ThresholdResult:
+    """Wrinkling threshold of ``problem`` (see module docstring).
+
+    Parameters
+    ----------
+    modes : iterable of int, the azimuthal wavenumbers to test
+    model : 'paper' (Eq. 29) or 'coupled' (full linearisation)
+    N, N_base : Chebyshev points of the perturbation and of the base state
+    backend : 'dense', 'sparse' or 'slepc'
+    delta_lo, delta_max : the bracket grid in d / h
+    span : modes still stable at span x (first threshold) or at delta_max get
+        d_w_over_h = None (the low modes m = 2, 3 may never go unstable)
+    check : recompute the threshold at 3N/2 and 3 N_base/2 (resolution check)
+    """
+    modes = tuple(int(m) for m in modes)
+    if not modes:
+        raise ValueError("modes is empty")
+    for m in modes:
+        if m < 0:
+            raise ValueError(f"m = {m}: the azimuthal wavenumber must be >= 0")
+    deltas = _grid(delta_lo, delta_max, ratio)
+    first = bs.continuation(problem, [deltas[0]], n=N_base)[0]
+    pending = set(modes)
+    prev_state, prev_lam = first, {m: lambda_min(first, m, model, N, backend) for m in modes}
+    unstable_at_start = [m for m in modes if prev_lam[m] <= 0]
+    if unstable_at_start:
+        raise ValueError(f"modes {unstable_at_start} are already unstable at d/h = "
+                         f"{deltas[0]:g}: lower delta_lo")
+    brackets = {}
+    for d in deltas[1:]:
+        if not pending or (brackets and d > span * min(b for _, _, b in brackets.values())):
+            break
+        st = bs.from_guess(problem, d, prev_state, n=N_base) if d / prev_state.delta < 1.31 \
+            else bs.continuation(problem, [d], n=N_base, start=prev_state)[-1]
+        lam = {m: lambda_min(st, m, model, N, backend) for m in pending}
+        for m in list(pending):
+            if lam[m] <= 0:
+                brackets[m] = (prev_state, prev_state.delta, d)
+                pending.discard(m)
+        prev_state = st
+        if progress:
+            progress(d)
+    roots = {}
+    for m, (lo_state, a, b) in sorted(brackets.items()):
+        roots[m] = _root(problem, m, lo_state, a, b, model, N, N_base, backend, xtol)
+    if not roots:
+        raise RuntimeError(f"no mode of {modes} goes unstable below d/h = {delta_max:g}: "
+                           "raise delta_max")
+    table = tuple(ModeThreshold(m, roots[m][0] if m in roots else None) for m in modes)
+    m_star = min(roots, key=lambda m: roots[m][0])
+    d_w, cache = roots[m_star]
+    base = cache.get(d_w) or bs.from_guess(problem, d_w, brackets[m_star][0], n=N_base)
+    pair = smallest(base, m_star, model=model, N=N, backend=backend)
+    drift = res_change = 0.0
+    if check:
+        N2, Nb2 = (3 * N) // 2, (3 * N_base) // 2
+        base2 = bs.from_guess(problem, d_w, base, n=Nb2)
+        from .eigen import drift as _drift
+        P1 = assemble(base, m_star, model=model, N=N)
+        P2 = assemble(base2, m_star, model=model, N=N2)
+        v1 = eigen.solve(P1.A, P1.B).values
+        v2 = eigen.solve(P2.A, P2.B).values
+        j = int(np.argmin(np.abs(v1 - pair.value)))
+        drift = float(_drift(v1, v2)[j])
+        a, b = brackets[m_star][1], brackets[m_star][2]
+        lo2 = bs.from_guess(problem, a, brackets[m_star][0], n=Nb2)
+        d_w2, _ = _root(problem, m_star, lo2, a, b, model, N2, Nb2, backend, xtol)
+        res_change = abs(d_w2 - d_w) / d_w
+    mc = float(m_star)
+    i = modes.index(m_star)
+    if 0 < i < len(modes) - 1 and all(modes[k] in roots for k in (i - 1, i, i + 1)):
+        trio = modes[i - 1:i + 2]
+        mc = _parabola_min(trio, [roots[k][0] for k in trio])
+    return ThresholdResult(problem=problem, m=m_star, d_w_over_h=float(d_w), modes=table,
+                           eigenpair=pair, base_state=base, model=model, backend=backend,
+                           N=N, N_base=N_base, drift=drift, resolution_change=res_change,
+                           m_continuous=mc)

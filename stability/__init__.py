@@ -8,11 +8,11 @@ from .profile import Profile
 from .operator import MODELS, Pencil, assemble
 from .eigen import BACKENDS, SlepcMissing, slepc_available
 from .spectrum import Eigenpair, smallest
-from .threshold import ModeThreshold, ThresholdResult, lambda_min, threshold
+from .threshold import DEFAULT_MODEL, DEFAULT_MODES, ModeThreshold, ThresholdResult, lambda_min, threshold
 from .load import load_multiplier
 
-DEFAULT_MODEL = "coupled"
+
 
 __all__ = ["Profile", "MODELS", "BACKENDS", "DEFAULT_MODEL", "Pencil", "assemble",
            "SlepcMissing", "slepc_available", "Eigenpair", "smallest", "ModeThreshold",
-           "ThresholdResult", "lambda_min", "threshold", "load_multiplier"]
+           "ThresholdResult", "lambda_min", "threshold", "load_multiplier", "DEFAULT_MODES"]

@@ -28,11 +28,14 @@ def load_multiplier(profile, m: int, model: str = "paper", backend: str = "dense
     N : Chebyshev points (a disk uses 2N on [-X, X])
     """
     P = assemble(profile, m, model=model, N=N, load_multiplier=True)
-    spec = eigen.solve(P.B, P.A, backend=backend, k=8, target=0.0) if backend == "dense" \
-        else eigen.solve(P.B, P.A, backend=backend, k=8, target=1e3 * np.abs(P.B).max())
-    mu = spec.values
-    mu = mu[(np.abs(mu.imag) <= 1e-8 * np.abs(mu)) & (mu.real > 0)].real
-    if mu.size == 0:
+    if backend == "dense":
+        mu = eigen.solve(P.B, P.A, backend="dense").values
+        mu = mu[(np.abs(mu.imag) <= 1e-8 * np.abs(mu)) & (mu.real > 0)].real
+        lam = 1.0 / mu if mu.size else mu
+    else:   # shift-invert about 0 on (A, B): infinite Lambda map to theta = 0
+        lam = eigen.solve(P.A, P.B, backend=backend, k=10, target=0.0).values
+        lam = lam[(np.abs(lam.imag) <= 1e-8 * np.abs(lam)) & (lam.real > 0)].real
+    if lam.size == 0:
         raise ValueError(f"mode m = {m}: no positive load multiplier (the stress field is "
                          "nowhere compressive enough to buckle this mode)")
-    return float(1.0 / mu.max())
+    return float(lam.min())

@@ -29,6 +29,7 @@ __all__ = ["ModeThreshold", "ThresholdResult", "lambda_min", "threshold", "DEFAU
            "mode_curve"]
 
 DEFAULT_MODES = tuple(range(2, 15))
+DEFAULT_MODEL = "coupled"
 
 
 @dataclass(frozen=True)
@@ -63,7 +64,7 @@ class ThresholdResult:
     modes: tuple
     eigenpair: Eigenpair = field(repr=False)
     base_state: BaseState = field(repr=False)
-    model: str = "paper"
+    model: str = DEFAULT_MODEL
     backend: str = "dense"
     N: int = 48
     N_base: int = 96
@@ -87,7 +88,7 @@ class ThresholdResult:
                     nu=p.nu, x0=p.x0, A=None if math.isinf(p.A) else p.A, tau=p.tau)
 
 
-def lambda_min(base: BaseState, m: int, model="paper", N=48, backend="dense", **kw) -> float:
+def lambda_min(base: BaseState, m: int, model=DEFAULT_MODEL, N=48, backend="dense", **kw) -> float:
     """The smallest resolved eigenvalue of mode m about ``base``."""
     return smallest(base, m, model=model, N=N, backend=backend, **kw).value
 
@@ -97,7 +98,7 @@ def _grid(delta_lo, delta_hi, ratio):
     return np.geomspace(delta_lo, delta_hi, n)
 
 
-def mode_curve(problem: Problem, modes=DEFAULT_MODES, deltas=None, model="paper", N=48,
+def mode_curve(problem: Problem, modes=DEFAULT_MODES, deltas=None, model=DEFAULT_MODEL, N=48,
                N_base=96, backend="dense"):
     """lambda_min(delta, m) on a grid: (deltas, states, array [len(deltas), len(modes)])."""
     if deltas is None:
@@ -128,10 +129,31 @@ def _parabola_min(modes, values):
     return float(-b / (2 * a)) if a > 0 else float(m1)
 
 
-def threshold(problem: Problem, modes=DEFAULT_MODES, model: str = "paper", N: int = 48,
+def _start(problem, modes, model, N, N_base, backend, delta_lo, delta_max, ratio, hint):
+    """The first grid state (every mode stable there) and the grid above it."""
+    if hint is not None:
+        d0 = 0.9 * min(hint.d_w_over_h, delta_max)
+        try:
+            st = bs.from_guess(problem, d0, hint.base_state, n=N_base)
+            for _ in range(8):
+                if all(lambda_min(st, m, model, N, backend) > 0 for m in modes):
+                    return st, _grid(d0, delta_max, ratio)
+                d0 *= 0.8
+                st = bs.from_guess(problem, d0, st, n=N_base)
+        except bs.NewtonError:
+            pass                        # too far from the neighbour: start afresh
+    st = bs.continuation(problem, [delta_lo], n=N_base)[0]
+    unstable = [m for m in modes if lambda_min(st, m, model, N, backend) <= 0]
+    if unstable:
+        raise ValueError(f"modes {unstable} are already unstable at d/h = {delta_lo:g}: "
+                         "lower delta_lo")
+    return st, _grid(delta_lo, delta_max, ratio)
+
+
+def threshold(problem: Problem, modes=DEFAULT_MODES, model: str = DEFAULT_MODEL, N: int = 48,
               N_base: int = 96, backend: str = "dense", delta_lo: float = 2.0,
               delta_max: float = 60.0, ratio: float = 1.15, xtol: float = 1e-10,
-              span: float = 2.0,
+              span: float = 2.0, hint: "ThresholdResult | None" = None,
               check: bool = True, progress=None) -> ThresholdResult:
     """Wrinkling threshold of ``problem`` (see module docstring).
 
@@ -145,6 +167,11 @@ def threshold(problem: Problem, modes=DEFAULT_MODES, model: str = "paper", N: in
     span : modes still stable at span x (first threshold) or at delta_max get
         d_w_over_h = None (the low modes m = 2, 3 may never go unstable)
     check : recompute the threshold at 3N/2 and 3 N_base/2 (resolution check)
+    hint : the threshold of a neighbouring problem (continuation along a
+        scanned parameter): the search starts just below its d_w from its base
+        state instead of from the small-lift plate, after checking that every
+        mode is still stable there.
+    progress : callable(delta), called after each grid point
     """
     modes = tuple(int(m) for m in modes)
     if not modes:
@@ -152,14 +179,10 @@ def threshold(problem: Problem, modes=DEFAULT_MODES, model: str = "paper", N: in
     for m in modes:
         if m < 0:
             raise ValueError(f"m = {m}: the azimuthal wavenumber must be >= 0")
-    deltas = _grid(delta_lo, delta_max, ratio)
-    first = bs.continuation(problem, [deltas[0]], n=N_base)[0]
+    first, deltas = _start(problem, modes, model, N, N_base, backend, delta_lo, delta_max,
+                           ratio, hint)
     pending = set(modes)
-    prev_state, prev_lam = first, {m: lambda_min(first, m, model, N, backend) for m in modes}
-    unstable_at_start = [m for m in modes if prev_lam[m] <= 0]
-    if unstable_at_start:
-        raise ValueError(f"modes {unstable_at_start} are already unstable at d/h = "
-                         f"{deltas[0]:g}: lower delta_lo")
+    prev_state = first
     brackets = {}
     for d in deltas[1:]:
         if not pending or (brackets and d > span * min(b for _, _, b in brackets.values())):

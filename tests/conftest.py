@@ -1,0 +1,19 @@
+import os
+import sys
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+if ROOT not in sys.path:
+    sys.path.insert(0, ROOT)
+
+
+@pytest.fixture
+def slepc():
+    """Skip without SLEPc, unless SHEET_REQUIRE_SLEPC=1 (CI), where it fails."""
+    from stability.eigen import SLEPC_HINT, slepc_available
+    if not slepc_available():
+        if os.environ.get("SHEET_REQUIRE_SLEPC") == "1":
+            pytest.fail("SHEET_REQUIRE_SLEPC=1 but slepc4py is not importable: " + SLEPC_HINT)
+        pytest.skip("slepc4py not installed: " + SLEPC_HINT)
+    return True

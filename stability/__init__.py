@@ -5,10 +5,10 @@ pencil, :mod:`stability.eigen` solves it (dense QZ, ARPACK or SLEPc),
 :mod:`stability.threshold` finds d_w(m), m* and d_w.
 """
 from .profile import Profile
-from .operator import MODELS, Pencil, assemble
+from .operator import DEFAULT_MODEL, MODELS, Pencil, assemble
 from .eigen import BACKENDS, SlepcMissing, slepc_available
 from .spectrum import Eigenpair, smallest
-from .threshold import DEFAULT_MODEL, DEFAULT_MODES, ModeThreshold, ThresholdResult, lambda_min, threshold
+from .threshold import DEFAULT_MODES, ModeThreshold, ThresholdResult, lambda_min, threshold
 from .load import load_multiplier
 
 

@@ -61,9 +61,11 @@ import scipy.linalg as sla
 from basestates import chebyshev as cheb
 from .profile import fields_of
 
-__all__ = ["MODELS", "Pencil", "assemble", "MIN_N"]
+__all__ = ["MODELS", "DEFAULT_MODEL", "Pencil", "assemble", "MIN_N"]
 
 MODELS = ("paper", "coupled")
+#: the model shown to be right (docs/derivation.md) and used by default
+DEFAULT_MODEL = "coupled"
 MIN_N = 10
 
 
@@ -177,7 +179,7 @@ def _f_rows(m, D, c, x_in):
     return np.array([D[0][-1], c * D[1][-1], D[0][0], c * D[1][0]])
 
 
-def assemble(base, m: int, model: str = "paper", N: int = 48, A: float | None = None,
+def assemble(base, m: int, model: str = DEFAULT_MODEL, N: int = 48, A: float | None = None,
              load_multiplier: bool = False) -> Pencil:
     """Assemble the m-mode pencil about ``base`` (a BaseState or a Profile).
 

@@ -7,7 +7,7 @@ import numpy as np
 
 from basestates import chebyshev as cheb
 from . import eigen
-from .operator import assemble
+from .operator import DEFAULT_MODEL, assemble
 
 __all__ = ["Eigenpair", "smallest", "TAIL_TOL", "DRIFT_TOL"]
 
@@ -33,7 +33,7 @@ class Eigenpair:
     backend: str
 
 
-def smallest(base, m: int, model: str = "paper", N: int = 48, backend: str = "dense",
+def smallest(base, m: int, model: str = DEFAULT_MODEL, N: int = 48, backend: str = "dense",
              k: int = 8, target: float = 0.0, options=None) -> Eigenpair:
     """lambda_min of the m-mode operator about ``base`` with its eigenfunction.
 

@@ -22,14 +22,14 @@ from scipy.optimize import brentq
 import basestates as bs
 from basestates import BaseState, Problem
 from . import eigen
-from .operator import assemble
+from .operator import DEFAULT_MODEL, assemble
 from .spectrum import DRIFT_TOL, Eigenpair, smallest
 
 __all__ = ["ModeThreshold", "ThresholdResult", "lambda_min", "threshold", "DEFAULT_MODES",
            "mode_curve"]
 
 DEFAULT_MODES = tuple(range(2, 15))
-DEFAULT_MODEL = "coupled"
+
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,444 @@
+"""Benchmark: eigen-solves and the wrinkling threshold (stability).
+
+    .venv/bin/python benchmarks/bench_threshold.py [--quick] [--threads N] [--skip-bvp]
+
+(a) one eigen-solve at N = 64, dense, coupled model, m = 7 (assembly vs QZ);
+(b) one d_w(m) root for m = 7 (Brent on lambda_min) and threshold(modes=[7]);
+(c) the frictionless threshold over m = 3..14, check=False and check=True;
+(d) SLEPc against dense (and ARPACK) as N grows, on the reduced pencil (A, B)
+    and on the unreduced sparse pencil (K, M);
+(e) the threshold the classical way: solve_bvp base states + dense QZ on the
+    same operator, at matched accuracy, as a ratio measured in the same run.
+Writes benchmarks/results/bench_threshold.json.  No timing is asserted.
+"""
+from __future__ import annotations
+
+import _common as C  # first: pins BLAS threads before numpy is imported
+
+import math
+import sys
+import time
+
+import numpy as np
+import scipy.linalg as sla
+from scipy.optimize import brentq
+
+import basestates as bs
+import stability
+from stability import eigen
+from stability.operator import assemble
+from stability.spectrum import smallest
+import _bvp
+
+T = sys.modules["stability.threshold"]   # `stability.threshold` is the function
+
+NAME = "bench_threshold"
+PROBLEM = bs.Problem(nu=0.47, x0=0.3)
+MODES = tuple(range(3, 15))
+MODEL = "coupled"
+N_OP, N_BASE = 48, 96            # threshold() defaults
+SCALING_N = (32, 64, 128, 256, 384)
+TOLS = (1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7)
+TARGETS = dict(eig_ms=10.0, root_ms=100.0, threshold_s=0.5, bvp_ratio=100.0)
+
+
+def split_eig(P):
+    """Time the pieces of spectrum.smallest: assembly is timed by the caller."""
+    return eigen.solve(P.A, P.B, backend="dense")
+
+
+def profile_parts(prof_rows_all):
+    """Cumulative time of the package's main stages from a full cProfile row list."""
+    keys = {"base-state Newton": "basestates/lifted.py", "assemble": "stability/operator.py",
+            "eigen.solve": "stability/eigen.py"}
+    names = {"base-state Newton": "(newton)", "assemble": "(assemble)",
+             "eigen.solve": "(solve)"}
+    out = {}
+    for label, f in keys.items():
+        rows = [r for r in prof_rows_all if f in r["function"] and r["function"].endswith(names[label])]
+        out[label] = sum(r["cumtime"] for r in rows)
+    return out
+
+
+def full_profile(fn):
+    import cProfile
+    import pstats
+    pr = cProfile.Profile()
+    pr.enable()
+    fn()
+    pr.disable()
+    st = pstats.Stats(pr)
+    rows = []
+    for func, (cc, nc, tt, ct, _) in st.stats.items():
+        fname, line, name = func
+        short = fname.replace(str(C.ROOT) + "/", "")
+        short = C.re.sub(r".*site-packages/", "", short)
+        rows.append(dict(function=f"{short}:{line}({name})", ncalls=nc, tottime=tt, cumtime=ct))
+    return st.total_tt, rows
+
+
+def top(total, rows, n=10, key="tottime"):
+    return dict(total=total, sort=key, top=sorted(rows, key=lambda r: -r[key])[:n])
+
+
+# ---------------------------------------------------------------- (a)
+def part_a(state, rep):
+    m, N = 7, 64
+    t_all = C.timeit(lambda: smallest(state, m, model=MODEL, N=N), repeat=rep, warmup=2)
+    t_asm = C.timeit(lambda: assemble(state, m, model=MODEL, N=N), repeat=rep, warmup=1)
+    P = assemble(state, m, model=MODEL, N=N)
+    t_qz = C.timeit(lambda: eigen.solve(P.A, P.B, backend="dense"), repeat=rep, warmup=1)
+    t_qz_vals = C.timeit(lambda: sla.eig(P.A, P.B, right=False), repeat=rep, warmup=1)
+    t_std = C.timeit(lambda: sla.eigvals(np.linalg.solve(P.B, P.A)), repeat=rep, warmup=1)
+    pair = smallest(state, m, model=MODEL, N=N)
+    total, rows = full_profile(lambda: [smallest(state, m, model=MODEL, N=N) for _ in range(20)])
+    return dict(m=m, N=N, model=MODEL, delta=state.delta, N_base=state.N,
+                lambda_min=pair.value, rejected=pair.rejected, size=P.A.shape[0],
+                time_smallest=t_all, time_assemble=t_asm, time_qz_with_vectors=t_qz,
+                time_qz_values_only=t_qz_vals, time_standard_eig_B_inv_A=t_std,
+                time_rest=t_all["median"] - t_asm["median"] - t_qz["median"],
+                profile_x20=top(total, rows), target_ms=TARGETS["eig_ms"],
+                verdict=C.verdict(1e3 * t_all["median"], TARGETS["eig_ms"]))
+
+
+# ---------------------------------------------------------------- (b)
+def bracket_for(m):
+    """The grid bracket of threshold() for mode m alone: (lo_state, a, b)."""
+    grid = T._grid(2.0, 60.0, 1.15)
+    prev = bs.continuation(PROBLEM, [grid[0]], n=N_BASE)[0]
+    for d in grid[1:]:
+        st = bs.from_guess(PROBLEM, d, prev, n=N_BASE)
+        if T.lambda_min(st, m, MODEL, N_OP) <= 0:
+            return prev, prev.delta, d
+        prev = st
+    raise RuntimeError(f"m = {m} stable up to {grid[-1]}")
+
+
+def part_b(rep):
+    m = 7
+    lo, a, b = bracket_for(m)
+    args = (PROBLEM, m, lo, a, b, MODEL, N_OP, N_BASE, "dense", 1e-10)
+    root, cache = T._root(*args)
+    t_root = C.timeit(lambda: T._root(*args), repeat=rep, warmup=1)
+    total, rows = full_profile(lambda: T._root(*args))
+    t_thr = C.timeit(lambda: T.threshold(PROBLEM, modes=[m], check=False),
+                     repeat=max(3, rep // 2), warmup=1)
+    total2, rows2 = full_profile(lambda: T.threshold(PROBLEM, modes=[m], check=False))
+    # one lambda_min evaluation inside the root: base-state Newton + eigen-solve
+    st = bs.from_guess(PROBLEM, root, lo, n=N_BASE)
+    t_newton = C.timeit(lambda: bs.from_guess(PROBLEM, root, lo, n=N_BASE), repeat=rep)
+    t_lam = C.timeit(lambda: T.lambda_min(st, m, MODEL, N_OP), repeat=rep)
+    return dict(m=m, bracket=[a, b], d_w=root, evaluations=len(cache), N=N_OP, N_base=N_BASE,
+                newton_iterations_at_root=st.iterations,
+                time_root=t_root, time_one_newton_N96=t_newton, time_one_lambda_N48=t_lam,
+                profile_root=top(total, rows), parts_root=profile_parts(rows),
+                time_threshold_modes7=t_thr, profile_threshold_modes7=top(total2, rows2),
+                parts_threshold_modes7=profile_parts(rows2),
+                target_ms=TARGETS["root_ms"],
+                verdict_root=C.verdict(1e3 * t_root["median"], TARGETS["root_ms"]),
+                verdict_threshold_modes7=C.verdict(1e3 * t_thr["median"], TARGETS["root_ms"]))
+
+
+# ---------------------------------------------------------------- (c)
+def part_c(rep):
+    r0 = T.threshold(PROBLEM, modes=MODES, check=False)
+    t0 = C.timeit(lambda: T.threshold(PROBLEM, modes=MODES, check=False), repeat=rep, warmup=0)
+    r1 = T.threshold(PROBLEM, modes=MODES, check=True)
+    t1 = C.timeit(lambda: T.threshold(PROBLEM, modes=MODES, check=True), repeat=rep, warmup=0)
+    total, rows = full_profile(lambda: T.threshold(PROBLEM, modes=MODES, check=False))
+    ncalls = {k: sum(r["ncalls"] for r in rows if r["function"].endswith(k))
+              for k in ("(newton)", "(assemble)", "(_dense)")}
+    return dict(modes=list(MODES), result=r1.to_dict(), m=r0.m, d_w=r0.d_w_over_h,
+                modes_d_w={t.m: t.d_w_over_h for t in r0.modes},
+                time_check_false=t0, time_check_true=t1,
+                profile=top(total, rows), profile_cumulative=top(total, rows, key="cumtime"),
+                parts=profile_parts(rows), calls=ncalls, target_s=TARGETS["threshold_s"],
+                verdict_check_false=C.verdict(t0["median"], TARGETS["threshold_s"]),
+                verdict_check_true=C.verdict(t1["median"], TARGETS["threshold_s"])), r0
+
+
+# ---------------------------------------------------------------- (d)
+def part_d(state, quick):
+    have_slepc = eigen.slepc_available()
+    rows = []
+    # converged reference for the accuracy columns: dense QZ on the reduced pencil at N = 64
+    lam_ref = smallest(state, 7, model=MODEL, N=64).value
+    Ns = SCALING_N[:3] if quick else SCALING_N
+    for N in Ns:
+        reps = 7 if N <= 64 else (3 if N <= 128 else 1)
+        if quick:
+            reps = min(reps, 2)
+        row = dict(N=N, repeat=reps)
+        row["time_assemble"] = C.timeit(lambda: assemble(state, 7, model=MODEL, N=N),
+                                        repeat=reps, warmup=0)["median"]
+        P = assemble(state, 7, model=MODEL, N=N)
+        K, M = P.full
+        row["size_reduced"], row["size_full"] = P.A.shape[0], K.shape[0]
+        row["nnz_full_fraction"] = float(np.count_nonzero(K)) / K.size
+        ref = smallest(state, 7, model=MODEL, N=N)
+        row["lambda_min_dense"] = ref.value
+        row["time_smallest_dense"] = C.timeit(lambda: smallest(state, 7, model=MODEL, N=N),
+                                              repeat=reps, warmup=0)["median"]
+        cases = [("reduced", "dense", P.A, P.B), ("reduced", "sparse", P.A, P.B),
+                 ("reduced", "slepc", P.A, P.B), ("full", "dense", K, M),
+                 ("full", "sparse", K, M), ("full", "slepc", K, M)]
+        for pencil, backend, A, B in cases:
+            key = f"{pencil}_{backend}"
+            if backend == "slepc" and not have_slepc:
+                row[key] = "skipped: SLEPc not installed"
+                continue
+            try:
+                spec = eigen.solve(A, B, backend=backend, k=8, target=0.0)
+                t = C.timeit(lambda: eigen.solve(A, B, backend=backend, k=8, target=0.0),
+                             repeat=reps, warmup=0)["median"]
+                vals = spec.values
+                near = vals[np.argmin(np.abs(vals - ref.value))] if vals.size else np.nan
+                row[key] = dict(time=t, nvals=int(vals.size),
+                                rel_diff_lambda=float(abs(near - lam_ref) / abs(lam_ref)),
+                                rel_diff_same_N_dense=float(abs(near - ref.value) / abs(ref.value)))
+            except Exception as exc:  # noqa: BLE001
+                row[key] = f"error: {type(exc).__name__}: {str(exc)[:120]}"
+        rows.append(row)
+        print(f"  (d) N = {N} done", flush=True)
+    return dict(m=7, model=MODEL, delta=state.delta, k=8, target=0.0, slepc=have_slepc,
+                lambda_ref_N64=lam_ref, rows=rows,
+                note=None if have_slepc else "skipped: SLEPc not installed (slepc4py/petsc4py "
+                "not importable); dense and ARPACK columns measured")
+
+
+# ---------------------------------------------------------------- (e)
+def bvp_lambda(st, m, N=N_OP, nprof=N_BASE):
+    return smallest(_bvp.to_profile(st, nprof), m, model=MODEL, N=N).value
+
+
+def bvp_threshold(problem, modes, tol, N=N_OP, delta_lo=2.0, delta_max=60.0, ratio=1.15,
+                  xtol=1e-10, span=2.0):
+    """threshold() re-done with solve_bvp base states (same grid, same Brent)."""
+    first = _bvp.continuation(problem, [delta_lo], tol)[0]
+    if any(bvp_lambda(first, m, N) <= 0 for m in modes):
+        raise ValueError("unstable at delta_lo")
+    grid = T._grid(delta_lo, delta_max, ratio)
+    pending, prev, brackets = set(modes), first, {}
+    solves = 1
+    for d in grid[1:]:
+        if not pending or (brackets and d > span * min(b for _, _, b in brackets.values())):
+            break
+        st = _bvp.solve(problem, d, prev, tol)
+        solves += 1
+        for m in list(pending):
+            if bvp_lambda(st, m, N) <= 0:
+                brackets[m] = (prev, prev.delta, d)
+                pending.discard(m)
+        prev = st
+    roots = {}
+    for m, (lo, a, b) in sorted(brackets.items()):
+        def g(delta, lo=lo, m=m):
+            nonlocal solves
+            solves += 1
+            return bvp_lambda(_bvp.solve(problem, delta, lo, tol), m, N)
+        roots[m] = brentq(g, a, b, xtol=xtol * a, rtol=4 * np.finfo(float).eps, maxiter=100)
+    m_star = min(roots, key=roots.get)
+    return dict(m=m_star, d_w=roots[m_star], modes_d_w=roots, solves=solves)
+
+
+def part_e(spec_result, t_spec_check_false, quick):
+    # reference: the spectral threshold at high resolution
+    t0 = time.perf_counter()
+    Nr, Nbr = (64, 128) if quick else (96, 160)
+    ref = T.threshold(PROBLEM, modes=MODES, N=Nr, N_base=Nbr, check=False)
+    t_ref = time.perf_counter() - t0
+    ref_d = {t.m: t.d_w_over_h for t in ref.modes}
+    spec_d = {t.m: t.d_w_over_h for t in spec_result.modes}
+    spec_err = {m: abs(spec_d[m] - ref_d[m]) / ref_d[m] for m in ref_d if ref_d[m] and spec_d[m]}
+    budget = max(spec_err.values())
+
+    # sanity: the Profile path reproduces the BaseState path (at d/h = 16, lambda ~ 0.09)
+    m = spec_result.m
+    dw = spec_result.d_w_over_h
+    st_dw = bs.from_guess(PROBLEM, dw, spec_result.base_state, n=N_BASE)
+    from stability import Profile
+    st16 = bs.from_guess(PROBLEM, 16.0, spec_result.base_state, n=N_BASE)
+    L = st16.lifted(st16.x)
+    prof = Profile(x=st16.x, sigma_rr=L["sigma_rr"], sigma_tt=L["sigma_tt"], slope=L["slope"],
+                   curvature=L["curvature"], nu=PROBLEM.nu)
+    lam16_state = smallest(st16, m, model=MODEL, N=N_OP).value
+    lam16_prof = smallest(prof, m, model=MODEL, N=N_OP).value
+    lam_state = smallest(st_dw, m, model=MODEL, N=N_OP).value
+    # d lambda / d delta at the threshold (to turn a lambda error into a d_w error)
+    h = 1e-3 * dw
+    lam_p = smallest(bs.from_guess(PROBLEM, dw + h, st_dw, n=N_BASE), m, model=MODEL, N=N_OP).value
+    lam_m = smallest(bs.from_guess(PROBLEM, dw - h, st_dw, n=N_BASE), m, model=MODEL, N=N_OP).value
+    slope = (lam_p - lam_m) / (2 * h)
+
+    # tolerance search: the base-state part of the d_w error must stay within the
+    # spectral total error budget
+    search, tol = [], None
+    for t in TOLS:
+        try:
+            b = _bvp.continuation(PROBLEM, [dw], t)[0]
+            lam_b = bvp_lambda(b, m)
+        except Exception as exc:  # noqa: BLE001
+            search.append(dict(tol=t, error=str(exc)[:160]))
+            continue
+        implied = abs(lam_b - lam_state) / abs(slope) / dw
+        ok = implied <= budget
+        search.append(dict(tol=t, nodes=b.nodes, implied_rel_dw_error=implied, matched=ok))
+        if ok:
+            tol = t
+            break
+    if tol is None:
+        tol = TOLS[-1]
+
+    # the reference threshold the classical way, timed, and the spectral one again
+    t_b = time.perf_counter()
+    res = bvp_threshold(PROBLEM, MODES, tol)
+    t_bvp = time.perf_counter() - t_b
+    t_s = C.timeit(lambda: T.threshold(PROBLEM, modes=MODES, check=False), repeat=3, warmup=0)
+    bvp_err = {m2: abs(res["modes_d_w"][m2] - ref_d[m2]) / ref_d[m2]
+               for m2 in res["modes_d_w"] if ref_d.get(m2)}
+    base_part = {m2: abs(res["modes_d_w"][m2] - spec_d[m2]) / spec_d[m2]
+                 for m2 in res["modes_d_w"] if spec_d.get(m2)}
+    ratio = t_bvp / t_s["median"]
+    return dict(
+        reference=dict(N=Nr, N_base=Nbr, m=ref.m, d_w=ref.d_w_over_h, modes_d_w=ref_d,
+                       seconds=t_ref),
+        spectral=dict(N=N_OP, N_base=N_BASE, m=spec_result.m, d_w=spec_result.d_w_over_h,
+                      rel_error_vs_reference=spec_err, max_rel_error=budget,
+                      time_same_run=t_s, time_from_part_c=t_spec_check_false),
+        profile_path_check=dict(delta=16.0, lambda_state=lam16_state, lambda_profile=lam16_prof,
+                                rel_diff=abs(lam16_prof - lam16_state) / abs(lam16_state)),
+        dlambda_ddelta=slope, tol_search=search,
+        bvp=dict(tol=tol, m=res["m"], d_w=res["d_w"], modes_d_w=res["modes_d_w"],
+                 base_state_solves=res["solves"], seconds=t_bvp,
+                 rel_error_vs_reference=bvp_err, max_rel_error=max(bvp_err.values()),
+                 rel_diff_vs_spectral_same_operator=base_part,
+                 same_m_star=res["m"] == spec_result.m),
+        ratio=ratio, target_ratio=TARGETS["bvp_ratio"],
+        verdict=C.verdict(ratio, TARGETS["bvp_ratio"], "min"))
+
+
+def main():
+    p = C.parser(__doc__.splitlines()[1])
+    p.add_argument("--skip-bvp", action="store_true", help="skip part (e)")
+    p.add_argument("--only", default="abcde", help="parts to run, e.g. 'd'")
+    args = p.parse_args()
+    rep = args.repeat or (5 if args.quick else 30)
+    rep_c = args.repeat or (2 if args.quick else 5)
+    env = C.environment()
+    print(f"{NAME}: {env['cpus']} CPUs, BLAS threads {env['blas_threads']}, load "
+          f"{env['loadavg']}, PETSc build: {env['petsc_build']}, SLEPc: {env['slepc']}",
+          flush=True)
+    out = dict(environment=env, problem=dict(nu=PROBLEM.nu, x0=PROBLEM.x0, A="inf", tau=0.0),
+               targets=TARGETS)
+    state16 = bs.continuation(PROBLEM, [16.0], n=N_BASE)[0]
+    if "a" in args.only:
+        out["a_eigensolve"] = part_a(state16, rep)
+        print("  (a) done", flush=True)
+    if "b" in args.only:
+        out["b_root"] = part_b(max(5, rep // 3))
+        print("  (b) done", flush=True)
+    spec = None
+    if "c" in args.only or "e" in args.only:
+        out["c_threshold"], spec = part_c(rep_c)
+        print("  (c) done", flush=True)
+    if "d" in args.only:
+        out["d_scaling"] = part_d(state16, args.quick)
+    if "e" in args.only and not args.skip_bvp:
+        out["e_bvp_reference"] = part_e(spec, out["c_threshold"]["time_check_false"],
+                                        args.quick)
+        print("  (e) done", flush=True)
+    C.write_json(NAME, out, args.out)
+    report(out)
+
+
+def report(out):
+    if "a_eigensolve" in out:
+        a = out["a_eigensolve"]
+        print(f"\n(a) one eigen-solve: coupled, m = 7, N = 64 (reduced pencil {a['size']}x"
+              f"{a['size']}), base state d/h = {a['delta']:g} at N_base = {a['N_base']}")
+        rows = [("smallest() total", C.ms(a["time_smallest"]["median"]), f"< {a['target_ms']:g} ms",
+                 a["verdict"]),
+                ("  assemble()", C.ms(a["time_assemble"]["median"]), "", ""),
+                ("  QZ eig(A, B) with vectors", C.ms(a["time_qz_with_vectors"]["median"]), "", ""),
+                ("  rest (mode tails, sorting)", C.ms(a["time_rest"]), "", ""),
+                ("  [QZ values only]", C.ms(a["time_qz_values_only"]["median"]), "", ""),
+                ("  [eigvals(B^-1 A)]", C.ms(a["time_standard_eig_B_inv_A"]["median"]), "", "")]
+        print(C.table(rows, ["case", "median", "target", ""]))
+        print(f"  lambda_min = {a['lambda_min']:.10g} ({a['rejected']} rejected)")
+        C.print_profile(a["profile_x20"], "(a) profile of 20 smallest() calls")
+    if "b_root" in out:
+        b = out["b_root"]
+        print(f"\n(b) one d_w(m) root, m = 7: Brent on [{b['bracket'][0]:.4g}, "
+              f"{b['bracket'][1]:.4g}], {b['evaluations']} evaluations, d_w/h = {b['d_w']:.10g}")
+        rows = [("_root (Brent only)", C.ms(b["time_root"]["median"]), f"< {b['target_ms']:g} ms",
+                 b["verdict_root"]),
+                ("threshold(modes=[7], check=False)", C.ms(b["time_threshold_modes7"]["median"]),
+                 f"< {b['target_ms']:g} ms", b["verdict_threshold_modes7"]),
+                ("  one base-state Newton, N_base = 96", C.ms(b["time_one_newton_N96"]["median"]),
+                 "", ""),
+                ("  one lambda_min, N = 48", C.ms(b["time_one_lambda_N48"]["median"]), "", "")]
+        print(C.table(rows, ["case", "median", "target", ""]))
+        print("  where the time goes (cumulative, _root):",
+              ", ".join(f"{k} {1e3 * v:.1f} ms" for k, v in b["parts_root"].items()))
+        print("  where the time goes (cumulative, threshold([7])):",
+              ", ".join(f"{k} {1e3 * v:.1f} ms" for k, v in b["parts_threshold_modes7"].items()))
+        C.print_profile(b["profile_root"], "(b) profile of _root")
+        C.print_profile(b["profile_threshold_modes7"], "(b) profile of threshold(modes=[7])")
+    if "c_threshold" in out:
+        c = out["c_threshold"]
+        print(f"\n(c) threshold over m = 3..14: m* = {c['m']}, d_w/h = {c['d_w']:.10g}, "
+              f"drift {c['result']['drift']:.1e}, resolution change "
+              f"{c['result']['resolution_change']:.1e}")
+        rows = [("check=False", C.ms(c["time_check_false"]["median"]), f"< {c['target_s']:g} s",
+                 c["verdict_check_false"]),
+                ("check=True", C.ms(c["time_check_true"]["median"]), f"< {c['target_s']:g} s",
+                 c["verdict_check_true"])]
+        print(C.table(rows, ["case", "median", "target", ""]))
+        print("  where the time goes (cumulative, check=False):",
+              ", ".join(f"{k} {1e3 * v:.0f} ms" for k, v in c["parts"].items()),
+              "| calls:", c["calls"])
+        C.print_profile(c["profile"], "(c) profile of threshold(check=False)")
+    if "d_scaling" in out:
+        d = out["d_scaling"]
+        print(f"\n(d) eigen backends vs N (coupled, m = 7, d/h = {d['delta']:g}, k = 8, target 0); "
+              "times in ms, [rel. error of lambda_min]")
+        keys = ["reduced_dense", "reduced_sparse", "reduced_slepc", "full_dense", "full_sparse",
+                "full_slepc"]
+
+        def cell(v):
+            if isinstance(v, dict):
+                return f"{1e3 * v['time']:.1f} [{v['rel_diff_lambda']:.0e}]"
+            return "skipped" if "skipped" in str(v) else "error"
+        rows = [[r["N"], f"{r['size_reduced']}/{r['size_full']}",
+                 f"{1e3 * r['time_assemble']:.1f}", f"{1e3 * r['time_smallest_dense']:.1f}"]
+                + [cell(r[k]) for k in keys] for r in d["rows"]]
+        print(C.table(rows, ["N", "size red/full", "assemble", "smallest()"] + keys))
+        print(f"  accuracy in [] relative to lambda_min = {d['lambda_ref_N64']:.10g} "
+              "(dense, reduced, N = 64)")
+        if d["note"]:
+            print("  " + d["note"])
+    if "e_bvp_reference" in out:
+        e = out["e_bvp_reference"]
+        print("\n(e) reference threshold the classical way (solve_bvp + dense QZ, same operator)")
+        print(f"  reference: spectral N = {e['reference']['N']}, N_base = "
+              f"{e['reference']['N_base']}: m* = {e['reference']['m']}, d_w/h = "
+              f"{e['reference']['d_w']:.10g}")
+        print(f"  Profile path check at d/h = 16: |lambda(Profile) - lambda(BaseState)|/lambda = "
+              f"{e['profile_path_check']['rel_diff']:.1e}")
+        print(C.table([(f"{r['tol']:g}", r.get("nodes", "-"),
+                        f"{r['implied_rel_dw_error']:.1e}" if "implied_rel_dw_error" in r else r.get("error"),
+                        r.get("matched", "")) for r in e["tol_search"]],
+                      ["tol", "nodes", "implied d_w err", "matched"]))
+        rows = [("spectral threshold() (same run)", C.ms(e["spectral"]["time_same_run"]["median"]),
+                 e["spectral"]["m"], f"{e['spectral']['d_w']:.10g}",
+                 f"{e['spectral']['max_rel_error']:.1e}"),
+                (f"solve_bvp (tol {e['bvp']['tol']:g}) + QZ, {e['bvp']['base_state_solves']} solves",
+                 C.ms(e["bvp"]["seconds"]), e["bvp"]["m"], f"{e['bvp']['d_w']:.10g}",
+                 f"{e['bvp']['max_rel_error']:.1e}")]
+        print(C.table(rows, ["case", "time", "m*", "d_w/h", "max rel err (all m)"]))
+        print(f"  ratio bvp / spectral = {e['ratio']:.1f}x (target >= {e['target_ratio']:g}x: "
+              f"{e['verdict']})")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,483 @@
+"""The labelled result table of a parameter scan, stored as CSV or HDF5.
+
+One row per scanned point (see :func:`stability.scan.scan`), one column per
+quantity.  Columns and units:
+
+==================  =====================================================
+tau, A, nu, x0      dimensionless groups of the point: tau = mu a h / l_g^2
+                    (Eq. 32), A = a / l_g, Poisson's ratio, x0 = r_ind / l_g
+E, rho, h, a, mu,   (sheet scans only) the scanned SI parameters
+r_ind, g            [Pa, kg/m^3, m, m, -, m, m/s^2]
+l_g                 (sheet scans) elasto-gravitational length [m] (Eq. 2)
+m                   the first unstable mode m* (integer, Eq. 30)
+d_w_over_h          wrinkling threshold d_w / h = d_w(m*) / h (Eq. 31)
+d_w                 (sheet scans) the threshold in metres
+m_continuous        minimiser of d_w(m) over real m (parabola, see threshold)
+R_over_lg           detachment radius R / l_g of the base state at d_w
+d_w_m{m}            d_w(m) / h of every scanned mode m
+converged           the threshold passed its resolution checks
+drift               drift ratio of lambda_min(m*) between N and 3N/2
+resolution_change   |d_w(3N/2) - d_w(N)| / d_w(N)
+continued           the point was started from its neighbour's threshold
+error               empty, or why the point failed (then results are empty)
+backend, model,     the solver settings of the row
+N, N_base
+seconds             wall time of the point [s]; the only run-dependent column
+==================  =====================================================
+
+Missing values are never written as NaN.  A missing value means, in a
+``d_w_m{m}`` column, that mode m is still stable in the searched range of d;
+in a result column of a failed point (``error`` not empty), that nothing was
+computed.  In CSV a missing value is an empty cell.  In HDF5 every numeric
+column ``/table/<name>`` holds the fill value ``FILL`` (-1, attribute
+``fill_value``) there and ``/mask/<name>`` is True; in addition the boolean
+dataset ``/stable`` [row, mode] (modes in ``/modes``) is True exactly where
+a mode is stable in range, and ``/grid/<key>`` holds the scanned values.
+Both formats carry the same JSON metadata (CSV: the ``# meta:`` comment
+line; HDF5: the root attribute ``meta``) with the grid, the fixed parameters,
+the solver settings and the toolkit version; nothing in them depends on the
+time or the machine except the ``seconds`` column (:data:`TIMING_COLUMNS`),
+which :meth:`ScanTable.same_as` ignores.
+"""
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+import tempfile
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["ScanTable", "TIMING_COLUMNS", "FILL", "FORMAT", "FORMAT_VERSION", "file_format"]
+
+FORMAT = "sheet-stability scan"
+FORMAT_VERSION = 1
+#: columns that legitimately differ between two runs of the same scan
+TIMING_COLUMNS = ("seconds",)
+#: the HDF5 fill value of a missing numeric entry (all stored quantities are >= 0)
+FILL = -1
+TYPES = ("float", "int", "bool", "str")
+_HDF5_SUFFIXES = (".h5", ".hdf5", ".hdf")
+_HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
+
+
+def file_format(path) -> str:
+    """'csv' or 'hdf5' from the file name (.csv, .h5 / .hdf5 / .hdf)."""
+    suffix = Path(path).suffix.lower()
+    if suffix == ".csv":
+        return "csv"
+    if suffix in _HDF5_SUFFIXES:
+        return "hdf5"
+    raise ValueError(f"output file {str(path)!r}: name it *.csv or *.h5 (HDF5)")
+
+
+# --------------------------------------------------------------- values ----
+
+def _cell(value, kind: str) -> str:
+    """One CSV cell: repr of floats (exact round trip), '' for missing."""
+    if value is None:
+        return ""
+    if kind == "float":
+        return repr(float(value))
+    if kind == "int":
+        return str(int(value))
+    if kind == "bool":
+        return "True" if value else "False"
+    return str(value)
+
+
+def _parse_cell(text: str, kind: str, name: str):
+    if kind == "str":
+        return text
+    if text == "":
+        if kind == "bool":
+            raise ValueError(f"column {name!r}: empty boolean cell")
+        return None
+    try:
+        if kind == "float":
+            return float(text)
+        if kind == "int":
+            return int(text)
+    except ValueError:
+        raise ValueError(f"column {name!r}: {text!r} is not a {kind}") from None
+    if text not in ("True", "False"):
+        raise ValueError(f"column {name!r}: {text!r} is not True / False")
+    return text == "True"
+
+
+def _json_float(v):
+    """inf as the string 'inf' so that the metadata is standard JSON."""
+    if isinstance(v, float) and not math.isfinite(v):
+        if math.isnan(v):
+            raise ValueError("NaN in the scan metadata")
+        return "inf" if v > 0 else "-inf"
+    return v
+
+
+def _unjson_float(v):
+    return float(v) if v in ("inf", "-inf") else v
+
+
+def _atomic_write(path: Path, write) -> None:
+    """Call ``write(tmp_path)`` and move the result over ``path`` (os.replace)."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp",
+                               dir=str(path.parent) or ".")
+    os.close(fd)
+    try:
+        write(Path(tmp))
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+
+
+# ---------------------------------------------------------------- table ----
+
+@dataclass(frozen=True)
+class ScanTable:
+    """Labelled scan results (one row per point) and the scan's metadata.
+
+    Attributes
+    ----------
+    columns : tuple of str     column names (see the module docstring)
+    types : tuple of str       per column 'float', 'int', 'bool' or 'str'
+    rows : tuple of tuple      values; None marks a missing float / int
+    grid : tuple of (key, values)   the scanned parameters in scan order
+        (the last one varies fastest)
+    fixed : tuple of (name, value)  the parameters held fixed
+    kind : 'problem' (dimensionless grid) or 'sheet' (SI grid)
+    model, backend : str; N, N_base : int; modes : tuple of int
+    check : bool               the 3N/2 resolution check was run
+    chain : int                longest continuation run (see :func:`scan`)
+    version : str              toolkit version that started the scan
+    """
+
+    columns: tuple
+    types: tuple
+    rows: tuple
+    grid: tuple
+    fixed: tuple
+    kind: str
+    model: str
+    backend: str
+    N: int
+    N_base: int
+    modes: tuple
+    check: bool
+    chain: int
+    version: str
+
+    def __post_init__(self):
+        if len(self.columns) != len(self.types):
+            raise ValueError("ScanTable: columns and types differ in length")
+        bad = [t for t in self.types if t not in TYPES]
+        if bad:
+            raise ValueError(f"ScanTable: unknown column types {bad}")
+        for i, row in enumerate(self.rows):
+            if len(row) != len(self.columns):
+                raise ValueError(f"ScanTable row {i}: {len(row)} values for "
+                                 f"{len(self.columns)} columns")
+            for v, t in zip(row, self.types):
+                if t == "float" and v is not None and math.isnan(v):
+                    raise ValueError(f"ScanTable row {i}: NaN (use None for missing)")
+
+    # -- access -----------------------------------------------------------
+
+    def __len__(self) -> int:
+        return len(self.rows)
+
+    @property
+    def keys(self) -> tuple:
+        """The scanned parameters (the identity of a point)."""
+        return tuple(k for k, _ in self.grid)
+
+    def index(self, name: str) -> int:
+        try:
+            return self.columns.index(name)
+        except ValueError:
+            raise KeyError(f"no column {name!r}; columns: {', '.join(self.columns)}") from None
+
+    def row(self, i: int) -> dict:
+        return dict(zip(self.columns, self.rows[i]))
+
+    def records(self) -> list:
+        """The rows as a list of dicts."""
+        return [dict(zip(self.columns, r)) for r in self.rows]
+
+    def key_of(self, row) -> tuple:
+        """The scanned-parameter values of a row (a tuple or a dict)."""
+        if isinstance(row, dict):
+            return tuple(float(row[k]) for k in self.keys)
+        return tuple(float(row[self.index(k)]) for k in self.keys)
+
+    def column(self, name: str, masked: bool = False) -> np.ndarray:
+        """One column as a NumPy array.
+
+        Float columns are float64 with NaN where a value is missing (a stable
+        mode or a failed point); an int column with missing values becomes
+        float64 with NaN too.  ``masked=True`` returns a numpy.ma array of the
+        column's own type instead.  Bool columns are bool, str columns object.
+        """
+        j = self.index(name)
+        kind = self.types[j]
+        vals = [r[j] for r in self.rows]
+        if kind in ("bool", "str"):
+            return np.array(vals, dtype=bool if kind == "bool" else object)
+        missing = np.array([v is None for v in vals], dtype=bool)
+        dtype = np.float64 if kind == "float" else np.int64
+        if masked:
+            data = np.array([FILL if v is None else v for v in vals], dtype=dtype)
+            return np.ma.MaskedArray(data, mask=missing)
+        if kind == "int" and not missing.any():
+            return np.array(vals, dtype=np.int64)
+        return np.array([np.nan if v is None else v for v in vals], dtype=np.float64)
+
+    def stable(self) -> np.ndarray:
+        """bool [row, mode]: mode ``modes[k]`` is stable in the searched range."""
+        err = self.column("error")
+        out = np.zeros((len(self), len(self.modes)), dtype=bool)
+        for k, m in enumerate(self.modes):
+            d = self.column(f"d_w_m{m}", masked=True)
+            out[:, k] = np.ma.getmaskarray(d) & (err == "")
+        return out
+
+    # -- comparison -------------------------------------------------------
+
+    def differences(self, other: "ScanTable", ignore=TIMING_COLUMNS) -> list:
+        """What differs from ``other`` (metadata, columns, values), ignoring
+        the timing columns; floats must agree exactly (bit for bit)."""
+        out = [f"{name}: {a!r} != {b!r}" for name, a, b in self._meta_pairs(other) if a != b]
+        if self.columns != other.columns:
+            return out + [f"columns {self.columns} != {other.columns}"]
+        if len(self) != len(other):
+            return out + [f"{len(self)} rows != {len(other)} rows"]
+        keep = [j for j, c in enumerate(self.columns) if c not in ignore]
+        for i, (a, b) in enumerate(zip(self.rows, other.rows)):
+            for j in keep:
+                if a[j] != b[j]:
+                    out.append(f"row {i} column {self.columns[j]}: {a[j]!r} != {b[j]!r}")
+        return out
+
+    def same_as(self, other: "ScanTable", ignore=TIMING_COLUMNS) -> bool:
+        """Equal metadata and values, except the columns in ``ignore``."""
+        return not self.differences(other, ignore)
+
+    def _meta_pairs(self, other):
+        for name in ("types", "grid", "fixed", "kind", "model", "backend", "N", "N_base",
+                     "modes", "check", "chain", "version"):
+            yield name, getattr(self, name), getattr(other, name)
+
+    def with_rows(self, rows) -> "ScanTable":
+        return replace(self, rows=tuple(tuple(r) for r in rows))
+
+    # -- metadata ---------------------------------------------------------
+
+    @property
+    def description(self) -> str:
+        """A timestamp-free, human-readable account of the scan."""
+        scanned = "; ".join(f"{k} = {_span(v)}" for k, v in self.grid) or "a single point"
+        fixed = ", ".join(f"{k} = {v:g}" if isinstance(v, float) else f"{k} = {v}"
+                          for k, v in self.fixed)
+        modes = _span_int(self.modes)
+        return (f"Wrinkling thresholds of a heavy sheet lifted from a frictional plane "
+                f"(m*, d_w/h and d_w(m)/h per mode; physics.md sec. 4, paper Eqs. 30-35). "
+                f"Scanned ({self.kind}): {scanned}. Fixed: {fixed}. Model {self.model}, "
+                f"backend {self.backend}, N = {self.N}, N_base = {self.N_base}, "
+                f"modes {modes}, resolution check {'on' if self.check else 'off'}, "
+                f"continuation runs of <= {self.chain} points. sheet-stability "
+                f"{self.version}. Missing value: mode stable in range (d_w_m*) or "
+                f"failed point (see column error); never NaN.")
+
+    def meta(self) -> dict:
+        """The JSON-able metadata shared by the CSV and HDF5 files."""
+        return dict(format=FORMAT, format_version=FORMAT_VERSION, kind=self.kind,
+                    grid=[[k, [_json_float(float(x)) for x in v]] for k, v in self.grid],
+                    fixed=[[k, _json_float(v)] for k, v in self.fixed],
+                    model=self.model, backend=self.backend, N=self.N, N_base=self.N_base,
+                    modes=list(self.modes), check=self.check, chain=self.chain,
+                    toolkit_version=self.version, columns=list(self.columns),
+                    types=list(self.types), description=self.description)
+
+    @classmethod
+    def empty(cls, meta: dict) -> "ScanTable":
+        """A table without rows from :meth:`meta` output (checks the format)."""
+        if meta.get("format") != FORMAT:
+            raise ValueError(f"not a {FORMAT} file (format {meta.get('format')!r})")
+        if meta.get("format_version") != FORMAT_VERSION:
+            raise ValueError(f"scan file format {meta.get('format_version')} is not "
+                             f"{FORMAT_VERSION}: written by another toolkit version")
+        return cls(columns=tuple(meta["columns"]), types=tuple(meta["types"]), rows=(),
+                   grid=tuple((k, tuple(float(_unjson_float(x)) for x in v))
+                              for k, v in meta["grid"]),
+                   fixed=tuple((k, _unjson_float(v)) for k, v in meta["fixed"]),
+                   kind=meta["kind"], model=meta["model"], backend=meta["backend"],
+                   N=int(meta["N"]), N_base=int(meta["N_base"]),
+                   modes=tuple(int(m) for m in meta["modes"]), check=bool(meta["check"]),
+                   chain=int(meta["chain"]), version=meta["toolkit_version"])
+
+    # -- CSV --------------------------------------------------------------
+
+    def csv_header(self) -> str:
+        """The comment lines and the header line of the CSV file."""
+        buf = io.StringIO()
+        buf.write(f"# {FORMAT} (format {FORMAT_VERSION}): {self.description}\n")
+        buf.write("# units: tau, A = a/l_g, nu, x0 = r_ind/l_g, d_w_over_h and d_w_m<m> = "
+                  "d_w/h dimensionless; SI columns in SI units; seconds = wall time\n")
+        buf.write("# meta: " + json.dumps(self.meta(), sort_keys=True) + "\n")
+        csv.writer(buf, lineterminator="\n").writerow(self.columns)
+        return buf.getvalue()
+
+    def csv_line(self, row) -> str:
+        """One data line (a tuple in column order or a dict)."""
+        if isinstance(row, dict):
+            row = tuple(row[c] for c in self.columns)
+        buf = io.StringIO()
+        csv.writer(buf, lineterminator="\n").writerow(
+            [_cell(v, t) for v, t in zip(row, self.types)])
+        return buf.getvalue()
+
+    def to_csv(self, path) -> None:
+        """Write the table as CSV (atomically: temp file + os.replace)."""
+        text = self.csv_header() + "".join(self.csv_line(r) for r in self.rows)
+        _atomic_write(Path(path), lambda p: p.write_text(text))
+
+    @classmethod
+    def _read_csv(cls, path) -> "ScanTable":
+        text = Path(path).read_text()
+        lines = text.split("\n")
+        if lines and lines[-1] != "":
+            lines = lines[:-1]           # an interrupted, partly written last line
+        meta, body = None, []
+        for line in lines:
+            if not body and line.startswith("#"):
+                if line.startswith("# meta: "):
+                    meta = json.loads(line[len("# meta: "):])
+                continue
+            if line:
+                body.append(line)
+        if meta is None:
+            raise ValueError(f"{path}: no '# meta:' line; not a {FORMAT} CSV file")
+        table = cls.empty(meta)
+        records = list(csv.reader(body))
+        if not records or tuple(records[0]) != table.columns:
+            raise ValueError(f"{path}: the header line does not match the metadata")
+        rows = []
+        for k, rec in enumerate(records[1:]):
+            if len(rec) != len(table.columns):
+                if k == len(records) - 2:
+                    break                # truncated last record
+                raise ValueError(f"{path}: data line {k + 1} has {len(rec)} fields, "
+                                 f"expected {len(table.columns)}")
+            rows.append(tuple(_parse_cell(v, t, c) for v, t, c
+                              in zip(rec, table.types, table.columns)))
+        return table.with_rows(rows)
+
+    # -- HDF5 -------------------------------------------------------------
+
+    def to_hdf5(self, path) -> None:
+        """Write the table as HDF5 (atomically: temp file + os.replace).
+
+        Layout: root attributes ``meta`` (JSON), ``description``,
+        ``toolkit_version``, ``model``, ``backend``, ``N``, ``N_base``,
+        ``kind``, ``grid_keys``; ``/grid/<key>``, ``/modes``,
+        ``/table/<column>`` (attribute ``type``; numeric ones also
+        ``fill_value``), ``/mask/<column>`` for numeric columns (True =
+        missing) and ``/stable`` [row, mode].
+        """
+        h5py = _h5py()
+        _atomic_write(Path(path), lambda p: self._write_h5(h5py, p))
+
+    def _write_h5(self, h5py, path) -> None:
+        with h5py.File(path, "w", track_order=True) as f:
+            f.attrs["meta"] = json.dumps(self.meta(), sort_keys=True)
+            f.attrs["description"] = self.description
+            f.attrs["toolkit_version"] = self.version
+            for name in ("model", "backend", "kind"):
+                f.attrs[name] = getattr(self, name)
+            f.attrs["N"], f.attrs["N_base"] = self.N, self.N_base
+            f.attrs["grid_keys"] = ",".join(self.keys)
+            g = f.create_group("grid")
+            for k, v in self.grid:
+                g.create_dataset(k, data=np.array(v, dtype=np.float64))
+            f.create_dataset("modes", data=np.array(self.modes, dtype=np.int64))
+            t, m = f.create_group("table", track_order=True), f.create_group("mask")
+            for j, (name, kind) in enumerate(zip(self.columns, self.types)):
+                vals = [r[j] for r in self.rows]
+                if kind == "str":
+                    ds = t.create_dataset(name, data=np.array(vals, dtype=object),
+                                          dtype=h5py.string_dtype("utf-8"))
+                elif kind == "bool":
+                    ds = t.create_dataset(name, data=np.array(vals, dtype=bool))
+                else:
+                    col = self.column(name, masked=True)
+                    ds = t.create_dataset(name, data=col.filled(FILL))
+                    ds.attrs["fill_value"] = FILL
+                    m.create_dataset(name, data=np.ma.getmaskarray(col))
+                ds.attrs["type"] = kind
+            st = f.create_dataset("stable", data=self.stable())
+            st.attrs["description"] = ("True where mode /modes[k] is still stable in the "
+                                       "searched range of d (its d_w_m<m> is missing)")
+
+    @classmethod
+    def _read_h5(cls, path) -> "ScanTable":
+        h5py = _h5py()
+        with h5py.File(path, "r") as f:
+            table = cls.empty(json.loads(f.attrs["meta"]))
+            cols = []
+            for name, kind in zip(table.columns, table.types):
+                ds = f["table"][name]
+                if kind == "str":
+                    cols.append([str(s) for s in ds.asstr()[()]])
+                elif kind == "bool":
+                    cols.append([bool(v) for v in ds[()]])
+                else:
+                    miss = f["mask"][name][()]
+                    cast = float if kind == "float" else int
+                    cols.append([None if mk else cast(v) for v, mk in zip(ds[()], miss)])
+        return table.with_rows(zip(*cols) if cols and cols[0] else [])
+
+    # -- any format -------------------------------------------------------
+
+    def write(self, path) -> None:
+        """CSV or HDF5 by the file name."""
+        (self.to_csv if file_format(path) == "csv" else self.to_hdf5)(path)
+
+    @classmethod
+    def read(cls, path) -> "ScanTable":
+        """Read a table written by :meth:`to_csv` or :meth:`to_hdf5` (or a
+        partial file left by an interrupted scan)."""
+        path = Path(path)
+        with open(path, "rb") as fh:
+            is_h5 = fh.read(8) == _HDF5_SIGNATURE
+        return cls._read_h5(path) if is_h5 else cls._read_csv(path)
+
+
+def _h5py():
+    try:
+        import h5py
+    except ImportError as exc:
+        raise ImportError("HDF5 output needs h5py: pip install h5py "
+                          "(or 'sheet-stability[io]'); or write .csv") from exc
+    return h5py
+
+
+def _span(values) -> str:
+    v = list(values)
+    if len(v) <= 4:
+        return ", ".join(f"{x:g}" for x in v)
+    return f"{len(v)} values from {v[0]:g} to {v[-1]:g}"
+
+
+def _span_int(modes) -> str:
+    m = list(modes)
+    if len(m) > 2 and m == list(range(m[0], m[-1] + 1)):
+        return f"{m[0]}..{m[-1]}"
+    return ",".join(str(x) for x in m)

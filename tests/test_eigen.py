@@ -1,0 +1,83 @@
+"""Eigen backends: dense QZ, ARPACK shift-invert and SLEPc agree."""
+import numpy as np
+import pytest
+
+from basestates import Problem, solve
+from stability import assemble, eigen, smallest
+
+
+@pytest.fixture(scope="module")
+def pencil():
+    st = solve(Problem(nu=0.47, x0=0.3), 16.0)
+    return assemble(st, 7, model="coupled", N=48)
+
+
+def lam_min(values):
+    return values.real.min()
+
+
+def test_sparse_matches_dense(pencil):
+    d = eigen.solve(pencil.A, pencil.B, "dense").values
+    s = eigen.solve(pencil.A, pencil.B, "sparse", k=6).values
+    assert abs(lam_min(s) - lam_min(d)) < 1e-8 * abs(lam_min(d))
+
+
+def test_sparse_on_the_unreduced_pencil(pencil):
+    """The singular M of the unreduced pencil: shift-invert maps its infinite
+    eigenvalues to 0 and still finds the same lambda_min."""
+    d = lam_min(eigen.solve(pencil.A, pencil.B, "dense").values)
+    K, M = pencil.full
+    s = eigen.solve(K, M, "sparse", k=6).values
+    assert abs(s.real[np.argmin(np.abs(s - d))] - d) < 1e-7 * abs(d)
+
+
+def test_slepc_matches_dense(pencil, slepc):
+    d = lam_min(eigen.solve(pencil.A, pencil.B, "dense").values)
+    s = eigen.solve(pencil.A, pencil.B, "slepc", k=6).values
+    assert abs(lam_min(s) - d) < 1e-8 * abs(d)
+
+
+def test_slepc_on_the_unreduced_pencil(pencil, slepc):
+    d = lam_min(eigen.solve(pencil.A, pencil.B, "dense").values)
+    K, M = pencil.full
+    s = eigen.solve(K, M, "slepc", k=6).values
+    assert abs(s.real[np.argmin(np.abs(s - d))] - d) < 1e-7 * abs(d)
+
+
+def test_slepc_options_database(pencil, slepc):
+    s = eigen.solve(pencil.A, pencil.B, "slepc", k=6, options={"eps_nev": 3}).values
+    assert s.size >= 3
+
+
+def test_smallest_through_slepc(slepc):
+    st = solve(Problem(nu=0.47, x0=0.3), 16.0)
+    a = smallest(st, 7, backend="dense").value
+    b = smallest(st, 7, backend="slepc").value
+    assert abs(a - b) < 1e-8 * abs(a)
+
+
+def test_missing_slepc_is_explained(monkeypatch):
+    import builtins
+    real = builtins.__import__
+
+    def fake(name, *a, **k):
+        if name.startswith(("slepc4py", "petsc4py")):
+            raise ImportError(f"No module named {name!r}")
+        return real(name, *a, **k)
+
+    monkeypatch.setattr(builtins, "__import__", fake)
+    with pytest.raises(eigen.SlepcMissing, match="pip install petsc petsc4py slepc slepc4py"):
+        eigen.solve(np.eye(3), np.eye(3), "slepc")
+
+
+def test_unknown_backend():
+    with pytest.raises(ValueError, match="backend"):
+        eigen.solve(np.eye(3), np.eye(3), "magma")
+
+
+def test_drift_ratio_separates_spurious():
+    good = np.array([1.0, 2.0, 3.0])
+    high = np.array([1.0 + 1e-12, 2.0 + 1e-12, 3.0 - 1e-12, 57.0])
+    assert np.all(eigen.drift(good, high) < 1e-10)
+    bad = np.array([1.0, 2.0, -40.0])
+    assert eigen.drift(bad, high)[2] > 0.1

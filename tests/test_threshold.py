@@ -1,0 +1,81 @@
+"""The wrinkling threshold and the frictionless regression against the paper."""
+import numpy as np
+import pytest
+
+from basestates import MATERIALS, Problem, solve
+from stability import DEFAULT_MODEL, smallest, threshold
+
+PAPER_M0, PAPER_DW0 = 7, 16.33      # Eqs. 30-31 (finite-element simulations)
+
+
+@pytest.fixture(scope="module")
+def frictionless():
+    return threshold(Problem(nu=0.47, x0=0.3))
+
+
+def test_default_model_is_coupled():
+    assert DEFAULT_MODEL == "coupled"
+
+
+@pytest.mark.parametrize("material", ["htv4000", "mold_star_15", "elite_double_8", "ecoflex_00_20"])
+def test_frictionless_universal_threshold(material):
+    """m in {7, 8} and d_w/h within 1.0 of 16.33 for every Table I material's nu."""
+    nu = MATERIALS[material]["nu"]
+    res = threshold(Problem(nu=nu, x0=0.3), modes=range(4, 12), check=False)
+    assert res.m in (7, 8)
+    assert abs(res.d_w_over_h - PAPER_DW0) < 1.0
+
+
+def test_threshold_result_is_consistent(frictionless):
+    r = frictionless
+    assert r.converged and r.model == "coupled" and r.backend == "dense"
+    finite = [t for t in r.modes if t.d_w_over_h is not None]
+    assert min(finite, key=lambda t: t.d_w_over_h).m == r.m
+    assert r.d_w_over_h == min(t.d_w_over_h for t in finite)
+    # the eigenvalue of m* vanishes at threshold, other modes are stable there
+    assert abs(r.eigenpair.value) < 1e-6
+    for m in (r.m - 2, r.m + 3):
+        assert smallest(r.base_state, m).value > 0
+    # the eigenmode is clamped at both ends
+    f = r.eigenpair.f
+    assert abs(f[0]) < 1e-10 and abs(f[-1]) < 1e-10 and np.abs(f).max() == pytest.approx(1.0)
+
+
+def test_threshold_converged_in_N(frictionless):
+    """d_w changes by less than 1e-4 relative between N and 3N/2 (and the
+    base state's N and 3/2 of it); the eigenvalue is confirmed by the drift ratio."""
+    assert frictionless.resolution_change < 1e-4
+    assert frictionless.drift < 1e-5
+
+
+def test_eigenvalue_error_falls_exponentially():
+    st = solve(Problem(nu=0.47, x0=0.3), 16.8, n=128)
+    ref = smallest(st, 7, N=40).value
+    ns = np.array([16, 18, 20])        # beyond N ~ 24 the rounding floor (~1e-8) is reached
+    errs = np.array([abs(smallest(st, 7, N=n).value - ref) for n in ns])
+    rate = -np.diff(np.log(errs)) / np.diff(ns)
+    assert np.all(rate > 0.3) and errs[-1] < 1e-7
+
+
+def test_paper_model_is_reported_too():
+    r = threshold(Problem(nu=0.47, x0=0.3), modes=range(4, 10), model="paper", check=False)
+    assert r.model == "paper" and 4 <= r.m <= 9
+
+
+def test_hint_continuation_gives_the_same_threshold(frictionless):
+    p = Problem(nu=0.47, x0=0.3, tau=0.3)
+    cold = threshold(p, modes=range(5, 11), check=False)
+    warm = threshold(p, modes=range(5, 11), check=False, hint=frictionless)
+    assert warm.m == cold.m and abs(warm.d_w_over_h - cold.d_w_over_h) < 1e-8 * cold.d_w_over_h
+
+
+def test_friction_delays_wrinkling(frictionless):
+    r = threshold(Problem(nu=0.47, x0=0.3, tau=1.0), modes=range(5, 12), check=False)
+    assert r.d_w_over_h > frictionless.d_w_over_h and r.m >= frictionless.m
+
+
+def test_errors():
+    with pytest.raises(ValueError, match="m = -1"):
+        threshold(Problem(), modes=[-1, 5])
+    with pytest.raises(ValueError, match="empty"):
+        threshold(Problem(), modes=[])

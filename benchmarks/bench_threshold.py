@@ -250,7 +250,8 @@ def part_e(spec_result, t_spec_check_false, quick):
     ref_d = {t.m: t.d_w_over_h for t in ref.modes}
     spec_d = {t.m: t.d_w_over_h for t in spec_result.modes}
     spec_err = {m: abs(spec_d[m] - ref_d[m]) / ref_d[m] for m in ref_d if ref_d[m] and spec_d[m]}
-    budget = max(spec_err.values())
+    # accuracy budget: the spectral error of d_w(m*) itself (stricter than the max over m)
+    budget = spec_err[spec_result.m]
 
     # sanity: the Profile path reproduces the BaseState path (at d/h = 16, lambda ~ 0.09)
     m = spec_result.m
@@ -303,7 +304,8 @@ def part_e(spec_result, t_spec_check_false, quick):
         reference=dict(N=Nr, N_base=Nbr, m=ref.m, d_w=ref.d_w_over_h, modes_d_w=ref_d,
                        seconds=t_ref),
         spectral=dict(N=N_OP, N_base=N_BASE, m=spec_result.m, d_w=spec_result.d_w_over_h,
-                      rel_error_vs_reference=spec_err, max_rel_error=budget,
+                      rel_error_vs_reference=spec_err, max_rel_error=max(spec_err.values()),
+                      rel_error_m_star=budget,
                       time_same_run=t_s, time_from_part_c=t_spec_check_false),
         profile_path_check=dict(delta=16.0, lambda_state=lam16_state, lambda_profile=lam16_prof,
                                 rel_diff=abs(lam16_prof - lam16_state) / abs(lam16_state)),
@@ -311,6 +313,10 @@ def part_e(spec_result, t_spec_check_false, quick):
         bvp=dict(tol=tol, m=res["m"], d_w=res["d_w"], modes_d_w=res["modes_d_w"],
                  base_state_solves=res["solves"], seconds=t_bvp,
                  rel_error_vs_reference=bvp_err, max_rel_error=max(bvp_err.values()),
+                 rel_error_m_star=bvp_err.get(spec_result.m),
+                 matched_m_star=bvp_err.get(spec_result.m, 1.0) <= 2.0 * budget,
+                 modes_at_least_as_accurate=int(sum(bvp_err[k] <= spec_err.get(k, 0.0)
+                                                    for k in bvp_err)),
                  rel_diff_vs_spectral_same_operator=base_part,
                  same_m_star=res["m"] == spec_result.m),
         ratio=ratio, target_ratio=TARGETS["bvp_ratio"],
@@ -431,11 +437,16 @@ def report(out):
                       ["tol", "nodes", "implied d_w err", "matched"]))
         rows = [("spectral threshold() (same run)", C.ms(e["spectral"]["time_same_run"]["median"]),
                  e["spectral"]["m"], f"{e['spectral']['d_w']:.10g}",
+                 f"{e['spectral']['rel_error_m_star']:.1e}",
                  f"{e['spectral']['max_rel_error']:.1e}"),
                 (f"solve_bvp (tol {e['bvp']['tol']:g}) + QZ, {e['bvp']['base_state_solves']} solves",
                  C.ms(e["bvp"]["seconds"]), e["bvp"]["m"], f"{e['bvp']['d_w']:.10g}",
-                 f"{e['bvp']['max_rel_error']:.1e}")]
-        print(C.table(rows, ["case", "time", "m*", "d_w/h", "max rel err (all m)"]))
+                 f"{e['bvp']['rel_error_m_star']:.1e}", f"{e['bvp']['max_rel_error']:.1e}")]
+        print(C.table(rows, ["case", "time", "m*", "d_w/h", "rel err d_w(m*)",
+                             "max rel err (all m)"]))
+        print(f"  solve_bvp at least as accurate as spectral for "
+              f"{e['bvp']['modes_at_least_as_accurate']}/{len(e['bvp']['rel_error_vs_reference'])}"
+              " modes (errors against the high-resolution spectral reference)")
         print(f"  ratio bvp / spectral = {e['ratio']:.1f}x (target >= {e['target_ratio']:g}x: "
               f"{e['verdict']})")
 

@@ -65,7 +65,20 @@ def headline() -> list:
 def main():
     p = C.parser(__doc__.splitlines()[1])
     p.add_argument("--skip-bvp", action="store_true")
+    p.add_argument("--summary-only", action="store_true",
+                   help="do not run anything: summarise the existing results/*.json")
+    p.add_argument("--markdown", action="store_true", help="print the summary as Markdown")
     args = p.parse_args()
+    if args.summary_only:
+        rows = headline()
+        if args.markdown:
+            print("| measure | value | target | verdict |\n| --- | --- | --- | --- |")
+            for r in rows:
+                print(f"| {r[0]} | {r[1]:.3g} {r[2]} | {r[3]} | {r[4]} |")
+        else:
+            print(C.table([(r[0], f"{r[1]:.3g} {r[2]}", r[3], r[4]) for r in rows],
+                          ["measure", "value", "target", ""]))
+        return 0
     passthrough = ["--threads", str(args.threads)]
     if args.quick:
         passthrough.append("--quick")

@@ -56,6 +56,8 @@ class ThresholdResult:
     resolution_change : float  |d_w(3N/2) - d_w(N)| / d_w(N), NaN-free (0 if unchecked)
     m_continuous : float    minimiser of d_w(m) over real m (parabola through
                             the three modes around m*)
+    delta_searched : float  the largest d/h examined: a mode with d_w_over_h None
+                            is stable at least up to there
     """
 
     problem: Problem
@@ -71,6 +73,7 @@ class ThresholdResult:
     drift: float = 0.0
     resolution_change: float = 0.0
     m_continuous: float = 0.0
+    delta_searched: float = 0.0
 
     @property
     def converged(self) -> bool:
@@ -84,6 +87,7 @@ class ThresholdResult:
                     R_over_lg=self.base_state.X, F_tilde=self.base_state.F,
                     modes=[dict(m=t.m, d_w_over_h=t.d_w_over_h) for t in self.modes],
                     drift=self.drift, resolution_change=self.resolution_change,
+                    delta_searched=self.delta_searched,
                     converged=self.converged,
                     nu=p.nu, x0=p.x0, A=None if math.isinf(p.A) else p.A, tau=p.tau)
 
@@ -189,6 +193,8 @@ def threshold(problem: Problem, modes=DEFAULT_MODES, model: str = DEFAULT_MODEL,
             break
         st = bs.from_guess(problem, d, prev_state, n=N_base) if d / prev_state.delta < 1.31 \
             else bs.continuation(problem, [d], n=N_base, start=prev_state)[-1]
+        if not st.converged:            # N_base no longer resolves the base state
+            break
         lam = {m: lambda_min(st, m, model, N, backend) for m in pending}
         for m in list(pending):
             if lam[m] <= 0:
@@ -200,9 +206,11 @@ def threshold(problem: Problem, modes=DEFAULT_MODES, model: str = DEFAULT_MODEL,
     roots = {}
     for m, (lo_state, a, b) in sorted(brackets.items()):
         roots[m] = _root(problem, m, lo_state, a, b, model, N, N_base, backend, xtol)
+    searched = prev_state.delta
     if not roots:
-        raise RuntimeError(f"no mode of {modes} goes unstable below d/h = {delta_max:g}: "
-                           "raise delta_max")
+        raise RuntimeError(f"no mode of {modes} goes unstable below d/h = {searched:g} "
+                           f"(delta_max = {delta_max:g}; the base state needs more than "
+                           f"N_base = {N_base} points beyond): raise delta_max or N_base")
     table = tuple(ModeThreshold(m, roots[m][0] if m in roots else None) for m in modes)
     m_star = min(roots, key=lambda m: roots[m][0])
     d_w, cache = roots[m_star]
@@ -231,4 +239,4 @@ def threshold(problem: Problem, modes=DEFAULT_MODES, model: str = DEFAULT_MODEL,
     return ThresholdResult(problem=problem, m=m_star, d_w_over_h=float(d_w), modes=table,
                            eigenpair=pair, base_state=base, model=model, backend=backend,
                            N=N, N_base=N_base, drift=drift, resolution_change=res_change,
-                           m_continuous=mc)
+                           m_continuous=mc, delta_searched=float(searched))

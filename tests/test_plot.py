@@ -59,8 +59,7 @@ def test_stability_map_artists():
 
 
 def test_stability_map_on_given_axes_and_all_stable():
-    Figure_ = Figure
-    fig0 = Figure_()
+    fig0 = Figure()
     ax = fig0.add_subplot()
     deltas = np.linspace(1, 2, 3)
     fig = plot.stability_map(deltas, [5, 6], np.ones((3, 2)), ax=ax, colorbar=False)

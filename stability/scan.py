@@ -25,8 +25,8 @@ make it so:
 Identity is bit for bit in every column except ``seconds`` (wall time per
 point, :data:`~stability.scantable.TIMING_COLUMNS`), which
 :meth:`ScanTable.same_as` ignores.  It needs the same BLAS thread count in
-every run: OpenBLAS with 1 and 2 threads gives d_w differing by ~1e-14
-relative, so run MPI ranks and the serial reference with
+every run: OpenBLAS with 1 and 2 threads gives d_w differing by up to
+~1e-12 relative (measured), so run MPI ranks and the serial reference with
 ``OPENBLAS_NUM_THREADS=1`` (which is also the fast choice on a small
 machine).
 """
@@ -44,9 +44,9 @@ import numpy as np
 import basestates as bs
 from basestates import Problem, Sheet
 from .eigen import BACKENDS, SlepcMissing, slepc_available
-from .operator import MIN_N, MODELS
+from .operator import DEFAULT_MODEL, MIN_N, MODELS
 from .scantable import ScanTable, file_format
-from .threshold import DEFAULT_MODEL, DEFAULT_MODES, ModeThreshold, ThresholdResult, threshold
+from .threshold import DEFAULT_MODES, ModeThreshold, ThresholdResult, threshold
 
 __all__ = ["scan", "grid_points", "Point", "ScanTable", "PROBLEM_KEYS", "SHEET_KEYS",
            "DEFAULT_CHAIN", "ProgressBar"]
@@ -158,6 +158,8 @@ def grid_points(base: Problem | None, grid: dict, sheet: Sheet | None = None,
     keys = [k for k, _ in items]
     line = len(items[-1][1]) if items else 1
     lengths = _runs(line, chain)
+    starts = [sum(lengths[:r]) for r in range(len(lengths))]
+    run_at = [(r, starts[r]) for r, n in enumerate(lengths) for _ in range(n)]  # per position
     points = []
     for i, combo in enumerate(itertools.product(*(v for _, v in items))):
         values = dict(zip(keys, combo))
@@ -167,11 +169,7 @@ def grid_points(base: Problem | None, grid: dict, sheet: Sheet | None = None,
             at = ", ".join(f"{k} = {v:g}" for k, v in values.items())
             raise ValueError(f"grid point {at}: {exc}") from None
         j, pos = divmod(i, line)            # line number, position in the line
-        run, start = 0, 0
-        for run, n in enumerate(lengths):
-            if pos < start + n:
-                break
-            start += n
+        run, start = run_at[pos]
         previous = i - 1 if pos > start else None
         points.append(Point(index=i, values=tuple(values.items()), problem=problem,
                             sheet=s, chain=j * len(lengths) + run, previous=previous))
@@ -497,6 +495,10 @@ def _assign(points, rows: dict, size: int) -> list:
 
 
 def _run_mpi(comm, points, rows: dict, settings, sink, report):
+    """Every rank computes its runs (:func:`_assign`); workers send each row
+    to rank 0 at once, rank 0 writes them as they come (between its own
+    points) and waits for every worker's 'done'.  Messages are
+    (kind, sender rank, payload) with kind 'row', 'done' or 'fail'."""
     from mpi4py import MPI
     rank, size = comm.Get_rank(), comm.Get_size()
     mine = _assign(points, rows, size)[rank]
@@ -506,7 +508,7 @@ def _run_mpi(comm, points, rows: dict, settings, sink, report):
             for i in mine:
                 p = points[i]
                 rows[i] = solve_point(p, rows.get(p.previous), points, settings)
-                comm.send(("row", i, rows[i]), dest=0, tag=_TAG)
+                comm.send(("row", rank, (i, rows[i])), dest=0, tag=_TAG)
         except BaseException as exc:
             comm.send(("fail", rank, _message(exc)), dest=0, tag=_TAG)
             raise
@@ -515,20 +517,23 @@ def _run_mpi(comm, points, rows: dict, settings, sink, report):
     finished = 0
 
     def receive(block: bool) -> None:
+        """Take the workers' messages: all pending ones, or (block) until every
+        worker has reported that it is done."""
         nonlocal finished
-        while finished < size - 1 and (block or comm.Iprobe(source=MPI.ANY_SOURCE,
-                                                            tag=_TAG)):
+        while finished < size - 1:
+            if not block and not comm.Iprobe(source=MPI.ANY_SOURCE, tag=_TAG):
+                return
             what, who, payload = comm.recv(source=MPI.ANY_SOURCE, tag=_TAG)
             if what == "row":
-                rows[who] = payload
-                sink.add(payload)
+                i, row = payload
+                rows[i] = row
+                sink.add(row)
                 if report:
-                    report(len(rows), total, payload)
+                    report(len(rows), total, row)
             elif what == "done":
                 finished += 1
             else:
                 raise RuntimeError(f"MPI rank {who} failed: {payload}")
-            block = block and finished < size - 1
 
     for i in mine:
         p = points[i]

@@ -25,21 +25,21 @@ from .scan import DEFAULT_CHAIN, scan
 from .scantable import ScanTable, file_format
 
 __all__ = ["add_scan_parser", "run_scan", "add_fit_parser", "run_fit", "parse_values",
-           "mpi_world", "main"]
+           "scan_arguments", "mpi_world", "main"]
 
-#: option dest -> (grid key, 'problem' | 'sheet' | 'both', help)
+#: option dest -> (grid key, 'problem' | 'sheet' | 'both', help with its default)
 SCANNED = {
-    "tau": ("tau", "problem", "relative frictional stress mu a h / l_g^2 (Eq. 32)"),
-    "a_over_lg": ("A", "problem", "sheet radius a / l_g ('inf' allowed)"),
-    "x0": ("x0", "problem", "indenter radius r_ind / l_g"),
-    "nu": ("nu", "both", "Poisson's ratio, in (-1, 0.5]"),
-    "E": ("E", "sheet", "Young's modulus [Pa]"),
-    "rho": ("rho", "sheet", "density [kg/m^3]"),
-    "h": ("h", "sheet", "thickness [m]"),
-    "a": ("a", "sheet", "sheet radius [m]"),
-    "mu": ("mu", "sheet", "friction coefficient"),
-    "r_ind": ("r_ind", "sheet", "indenter radius [m]"),
-    "g": ("g", "sheet", "gravity [m/s^2]"),
+    "tau": ("tau", "problem", "relative frictional stress mu a h / l_g^2, Eq. 32 (default 0)"),
+    "a_over_lg": ("A", "problem", "sheet radius a / l_g, 'inf' allowed (default inf)"),
+    "x0": ("x0", "problem", "indenter radius r_ind / l_g (default 0.3)"),
+    "nu": ("nu", "both", "Poisson's ratio in (-1, 0.5] (default 0.47, or the material's)"),
+    "E": ("E", "sheet", "Young's modulus [Pa] (default: the material's)"),
+    "rho": ("rho", "sheet", "density [kg/m^3] (default: the material's)"),
+    "h": ("h", "sheet", "thickness [m] (needed for a sheet)"),
+    "a": ("a", "sheet", "sheet radius [m] (needed for a sheet)"),
+    "mu": ("mu", "sheet", "friction coefficient (default: the material's, else 0)"),
+    "r_ind": ("r_ind", "sheet", "indenter radius [m] (default 1e-3)"),
+    "g": ("g", "sheet", "gravity [m/s^2] (default 9.81)"),
 }
 
 
@@ -101,13 +101,9 @@ def _add_scanned(p) -> None:
         "scanned option varies fastest. Dimensionless groups, or a sheet in SI "
         "(--material or --E ...) whose SI parameters are scanned instead.")
     for dest, (key, kind, text) in SCANNED.items():
-        d = defaults[dest]
-        shown = "the material's" if d is None else (f"{d:g}" if isinstance(d, float) else d)
-        where = {"problem": "dimensionless", "sheet": "SI sheet",
-                 "both": "both"}[kind]
+        where = {"problem": "dimensionless", "sheet": "SI", "both": "either"}[kind]
         g.add_argument(_flag(dest), dest=dest, action=_Ordered, type=_values_type(_flag(dest)),
-                       default=d, metavar="VALUES",
-                       help=f"{text} [{where}] (default {shown})")
+                       default=defaults[dest], metavar="VALUES", help=f"[{where}] {text}")
     p.set_defaults(scan_order=None)
 
 
@@ -239,29 +235,35 @@ def _json_value(v):
 def _print_table(table: ScanTable, out) -> None:
     keys = list(table.keys) or ["tau"]
     head = "".join(f"{k:>11}" for k in keys)
-    print(f"{head}    m     d_w/h   m_cont  conv  cont", file=out)
+    si = "d_w" in table.columns
+    print(f"{head}    m     d_w/h{'  d_w [mm]' if si else ''}   m_cont  conv  cont", file=out)
     for r in table.records():
         par = "".join(f"{r[k]:11.5g}" for k in keys)
         if r["error"]:
             print(f"{par}  failed: {r['error']}", file=out)
             continue
-        print(f"{par} {r['m']:4d} {r['d_w_over_h']:9.4f} {r['m_continuous']:8.3f} "
+        mm = f" {r['d_w'] * 1e3:9.4f}" if si else ""
+        print(f"{par} {r['m']:4d} {r['d_w_over_h']:9.4f}{mm} {r['m_continuous']:8.3f} "
               f"{'yes' if r['converged'] else 'NO':>5} {'yes' if r['continued'] else '-':>5}",
               file=out)
 
 
 def run_scan(args) -> int:
-    """Run ``scan`` for parsed arguments; returns the exit status."""
-    try:
-        kw = scan_arguments(args)
-    except ValueError as exc:
-        fail(str(exc))
+    """Run ``scan`` for parsed arguments; returns the exit status.
+
+    Under MPI every rank runs this; only rank 0 prints (errors included)."""
     comm = mpi_world()
     root = comm is None or comm.Get_rank() == 0
+
+    def error(message: str):
+        if root:
+            fail(message)
+        raise SystemExit(2)
+
     try:
-        table = scan(comm=comm, **kw)
+        table = scan(comm=comm, **scan_arguments(args))
     except (ValueError, FileExistsError, SlepcMissing, ImportError) as exc:
-        fail(str(exc))
+        error(str(exc))
     except KeyboardInterrupt:
         if root:
             where = f"; partial results in {args.out}, continue with --resume" \

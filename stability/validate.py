@@ -1,11 +1,188 @@
-"""``python -m stability validate``: the README's validation table, recomputed."""
+"""``python -m stability validate``: the README's validation table, recomputed.
+
+Every row is computed here from the toolkit; nothing is typed by hand.  The
+paper's numbers are quoted with their equation.  ``--write README.md``
+replaces the block between the markers; tests/test_readme.py checks that the
+README holds exactly what this command prints.
+"""
 from __future__ import annotations
 
+import math
+import re
+
+import basestates as bs
+from basestates import MATERIALS, Problem, Sheet
+
+from .threshold import threshold
+
+START, END = "<!-- validation:start -->", "<!-- validation:end -->"
+
+PAPER = dict(c_b=2 ** 1.5, k_b=4 * math.pi, c_s=(32 / 9) ** 0.25, k_s=5 * math.sqrt(2) * math.pi / 3,
+             m0=7, d_w0=16.33)
+
+
+def _pct(value, ref):
+    return f"{100 * (value / ref - 1):+.1f} %"
+
+
+def _richardson(lo, hi, d_lo, d_hi):
+    """Limit of a quantity with a d^(-1/2) correction, from d_lo and d_hi."""
+    a, b = d_lo ** -0.5, d_hi ** -0.5
+    return (hi * a - lo * b) / (a - b)
+
+
+def base_state_rows():
+    rows = []
+    d = 1e-4
+    s = bs.solve(Problem(nu=0.5, x0=0.000625), d, n=128)
+    rows.append(("R / (l_g (d/h)^(1/4)), d/h = 1e-4, r_ind = 6.25e-4 l_g", "2.828 (Eq. 16)",
+                 f"{s.X / d ** 0.25:.4f}", _pct(s.X / d ** 0.25, PAPER["c_b"])))
+    rows.append(("F / (rho g h l_g^2 (d/h)^(1/2)), same", "12.566 (Eq. 17)",
+                 f"{s.F / d ** 0.5:.4f}", _pct(s.F / d ** 0.5, PAPER["k_b"])))
+    for outer in ("clamped", "sliding"):
+        lo, hi = bs.continuation(Problem(nu=1 / 3, x0=0.05, outer=outer), [40.0, 160.0], n=160)
+        c = _richardson(lo.X / 40 ** 0.75, hi.X / 160 ** 0.75, 40, 160)
+        k = _richardson(lo.F / 40 ** 1.5, hi.F / 160 ** 1.5, 40, 160)
+        rows.append((f"c_s = R / (l_g (d/h)^(3/4)), d >> h, nu = 1/3, {outer} edge",
+                     "1.373 (Eq. 23)", f"{c:.3f}", _pct(c, PAPER["c_s"])))
+        rows.append((f"k_s = F / (rho g h l_g^2 (d/h)^(3/2)), {outer} edge", "7.405 (Eq. 24)",
+                     f"{k:.3f}", _pct(k, PAPER["k_s"])))
+    p = Problem(nu=1 / 3, x0=1e-3, gravity=0.0, outer="clamped")
+    s = bs.solve_fixed_radius(p, 300.0, 1.0, n=160)
+    v = s.F / (p.kappa * 300.0 ** 3) * (1 - p.x0 ** (2 / 3)) ** 3
+    rows.append(("Schwerin: F a^2 / (E h d^3), no gravity, d/h = 300, r_ind = 1e-3 a",
+                 "1.0472 = pi/3 (S6)", f"{v:.4f}", _pct(v, math.pi / 3)))
+    return rows
+
+
+def _pair(problem, modes=range(3, 15)):
+    out = {}
+    for model in ("coupled", "paper"):
+        r = threshold(problem, modes=modes, model=model, check=False)
+        out[model] = r
+    return out
+
+
+def _fmt(r, sheet=None):
+    if sheet is not None:
+        return f"m = {r.m}, d_w = {r.d_w_over_h * sheet.h * 1e3:.2f} mm"
+    return f"m = {r.m}, d_w/h = {r.d_w_over_h:.2f}"
+
+
+def threshold_rows():
+    rows = []
+    for name in ("htv4000", "mold_star_15", "elite_double_8", "ecoflex_00_20"):
+        nu = MATERIALS[name]["nu"]
+        r = _pair(Problem(nu=nu, x0=0.3))
+        rows.append((f"frictionless, a/l_g = inf, x0 = 0.3, nu = {nu} ({name})",
+                     "m = 7, d_w/h = 16.33 (Eqs. 30-31)", _fmt(r["coupled"]), _fmt(r["paper"])))
+    for x0 in (0.1, 0.5):
+        r = _pair(Problem(nu=0.47, x0=x0))
+        rows.append((f"frictionless, a/l_g = inf, nu = 0.47, x0 = {x0}", "(universal)",
+                     _fmt(r["coupled"]), _fmt(r["paper"])))
+    for A in (20.0, 50.0, 100.0):
+        r = _pair(Problem(nu=0.47, x0=0.3, A=A))
+        rows.append((f"frictionless, nu = 0.47, x0 = 0.3, a/l_g = {A:g}",
+                     "m ~ 7 for a/l_g > 20 (Fig. 7a)", _fmt(r["coupled"]), _fmt(r["paper"])))
+    for mu, paper in ((0.0, "d_w = 4.4 mm (Fig. 6a)"), (0.32, "m = 8, d_w = 4.9 mm (Figs. 2, 6b)")):
+        sheet = Sheet.from_material("mold_star_15", h=0.27e-3, a=0.104, r_ind=1e-3, mu=mu)
+        r = _pair(sheet.problem())
+        rows.append((f"Mold Star 15, h = 0.27 mm, a = 104 mm, r_ind = 1 mm, mu = {mu} "
+                     f"(tau = {sheet.tau:.3f})", paper, _fmt(r["coupled"], sheet),
+                     _fmt(r["paper"], sheet)))
+    return rows
+
+
+def mode_curve_rows(problem=Problem(nu=0.47, x0=0.3), modes=range(4, 15)):
+    out = {}
+    for model in ("coupled", "paper"):
+        r = threshold(problem, modes=modes, model=model, check=False)
+        out[model] = {t.m: t.d_w_over_h for t in r.modes}
+    return [(str(m), *(("stable" if out[k][m] is None else f"{out[k][m]:.3f}") for k in ("coupled", "paper")))
+            for m in modes]
+
+
+def _err(v, floor=1e-9):
+    """An error to one digit; at the rounding floor it is not reproducible, so say so."""
+    return f"< {floor:.0e}" if v < floor else f"{v:.0e}"
+
+
+def convergence_rows(ns=(16, 24, 32, 48, 64, 96)):
+    """Relative errors at d/h = 16 (nu = 0.47, x0 = 0.3) against N = 160 (base)
+    and N_mode = 64 (eigenvalue of m = 7, coupled)."""
+    from .spectrum import smallest
+    p = Problem(nu=0.47, x0=0.3)
+    ref = bs.solve(p, 16.0, n=160)
+    lam_ref = smallest(ref, 7, N=64).value
+    rows = []
+    for n in ns:
+        s = bs.from_guess(p, 16.0, ref, n=n)
+        e = [abs(s.X / ref.X - 1), abs(s.F / ref.F - 1), abs(s.sigma_rr_X / ref.sigma_rr_X - 1)]
+        try:
+            lam = _err(abs(smallest(ref, 7, N=n).value / lam_ref - 1), 1e-7) if n <= 48 else "-"
+        except RuntimeError:
+            lam = "unresolved"
+        rows.append((str(n), *(_err(v) for v in e), lam))
+    return rows
+
+
+def _table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def render() -> str:
+    parts = [START,
+             "Base states (`basestates`): limits against the paper.",
+             "",
+             _table(("quantity", "paper", "computed", "difference"), base_state_rows()),
+             "",
+             "Wrinkling threshold (`stability threshold`), default model `coupled` beside the "
+             "paper's Eq. 29 (`paper`); N = 48, N_base = 96, modes 3..14.",
+             "",
+             _table(("case", "paper (FES)", "coupled (default)", "paper model, Eq. 29"),
+                    threshold_rows()),
+             "",
+             "Per-mode threshold d_w(m)/h, frictionless, a/l_g = inf, x0 = 0.3, nu = 0.47:",
+             "",
+             _table(("m", "coupled", "paper model"), mode_curve_rows()),
+             "",
+             "Spectral convergence at d/h = 16 (nu = 0.47, x0 = 0.3): relative error of the "
+             "base state against N = 160 and of lambda_min(m = 7, coupled) against N = 64 "
+             "(the eigenvalue's rounding floor is ~1e-8 absolute; 'unresolved': no eigenfunction passes the tail "
+             "test).",
+             "",
+             _table(("N", "R", "F", "sigma_rr(R)", "lambda_min"), convergence_rows()),
+             END]
+    return "\n".join(parts)
+
+
+def splice(text: str, table: str) -> str:
+    pattern = re.compile(re.escape(START) + ".*?" + re.escape(END), re.S)
+    if not pattern.search(text):
+        raise ValueError(f"no {START} ... {END} block to replace")
+    return pattern.sub(lambda _: table, text)
+
+
+def current(path: str) -> str:
+    text = open(path).read()
+    m = re.search(re.escape(START) + ".*?" + re.escape(END), text, re.S)
+    return m.group(0) if m else ""
+
+
 def add_parser(sub):
-    p = sub.add_parser("validate", help="recompute the README validation table")
+    p = sub.add_parser("validate", help="recompute the README validation table",
+                       description="Recompute every row of the README's validation table "
+                                   "(paper value, computed values, difference) and print it; "
+                                   "with --write, replace the table in that file.")
     p.add_argument("--write", metavar="README", help="replace the table in this file")
     return p
 
 
 def run(args):
-    raise NotImplementedError
+    table = render()
+    if args.write:
+        text = open(args.write).read()
+        open(args.write, "w").write(splice(text, table))
+    print(table)

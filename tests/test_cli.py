@@ -1,0 +1,68 @@
+"""The command lines of basestates and stability."""
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+
+from basestates.cli import main as bs_main
+from stability.cli import main as st_main
+
+
+def run(mod, *args):
+    return subprocess.run([sys.executable, "-m", mod, *args], capture_output=True, text=True, timeout=600)
+
+
+def test_basestate_json(capsys):
+    assert bs_main(["--d-over-h", "4", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    for key in ("R_over_lg", "F_tilde", "N", "converged"):
+        assert key in out
+    assert out["converged"] is True and out["N"] == 96
+
+
+def test_basestate_si_and_csv(tmp_path, capsys):
+    csv = tmp_path / "p.csv"
+    assert bs_main(["--material", "mold_star_15", "--h", "0.27e-3", "--a", "0.104", "--mu", "0",
+                    "--d", "4.66e-3", "--json", "--out", str(csv)]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert math.isclose(out["R_m"], out["R_over_lg"] * out["l_g_m"])
+    lines = csv.read_text().splitlines()
+    assert lines[1].startswith("x,W,slope") and len(lines) > 300
+    assert "nan" not in csv.read_text().lower()
+
+
+def test_basestate_bad_input_names_parameter():
+    r = run("basestates", "--d-over-h", "4", "--nu", "0.7")
+    assert r.returncode == 2 and "nu = 0.7" in r.stderr
+    r = run("basestates", "--d-over-h", "16", "--a-over-lg", "5")
+    assert r.returncode == 2 and "whole sheet lifts off" in r.stderr
+    r = run("basestates", "--d", "1e-3")
+    assert r.returncode == 2 and "needs a sheet" in r.stderr
+
+
+def test_threshold_json(capsys):
+    st_main(["threshold", "--nu", "0.47", "--x0", "0.3", "--a-over-lg", "inf", "--tau", "0",
+             "--modes", "5:9", "--json", "--no-check"])
+    out = json.loads(capsys.readouterr().out)
+    for key in ("model", "backend", "N", "m", "d_w_over_h", "modes"):
+        assert key in out
+    assert out["model"] == "coupled" and out["backend"] == "dense"
+    assert [row["m"] for row in out["modes"]] == [5, 6, 7, 8, 9]
+    assert out["m"] == 7 and abs(out["d_w_over_h"] - 16.33) < 1.0
+
+
+def test_threshold_si_gives_metres(capsys):
+    st_main(["threshold", "--material", "mold_star_15", "--h", "0.27e-3", "--a", "0.104",
+             "--mu", "0.32", "--modes", "6:10", "--json", "--no-check"])
+    out = json.loads(capsys.readouterr().out)
+    assert math.isclose(out["d_w"], out["d_w_over_h"] * 0.27e-3)
+    assert 4e-3 < out["d_w"] < 6e-3
+
+
+def test_threshold_errors():
+    r = run("stability", "threshold", "--modes=-1:3")
+    assert r.returncode == 2 and "m = -1" in r.stderr
+    r = run("stability", "threshold", "--N", "6", "--modes", "5:6")
+    assert r.returncode == 2 and "N = 6" in r.stderr

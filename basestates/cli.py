@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import dataclasses
 import json
 import math
 import sys
@@ -42,7 +43,8 @@ def add_problem_arguments(p: argparse.ArgumentParser, outer: bool = True) -> Non
                             "contact region, 'clamped' is the paper's u_r(R) = 0")
     s = p.add_argument_group("sheet in SI units (replaces the groups above)")
     s.add_argument("--material", choices=sorted(MATERIALS),
-                   help="a material of the paper's Table I (sets E, nu, rho, mu)")
+                   help="a material of the paper's Table I (sets E, nu, rho, mu; an "
+                        "explicit --E, --nu, --rho or --mu overrides it)")
     s.add_argument("--E", type=parse_float, help="Young's modulus [Pa]")
     s.add_argument("--rho", type=parse_float, help="density [kg/m^3]")
     s.add_argument("--h", type=parse_float, help="thickness [m]")
@@ -64,8 +66,10 @@ def sheet_from_args(args, mu=None) -> Sheet | None:
                          + " (metres)")
     mu = args.mu if mu is None else mu
     if args.material is not None:
-        return Sheet.from_material(args.material, h=args.h, a=args.a, r_ind=args.r_ind,
-                                   mu=mu, rho=args.rho, g=args.g)
+        sheet = Sheet.from_material(args.material, h=args.h, a=args.a, r_ind=args.r_ind,
+                                    mu=mu, rho=args.rho, g=args.g)
+        overrides = {k: getattr(args, k) for k in ("E", "nu") if getattr(args, k) is not None}
+        return dataclasses.replace(sheet, **overrides) if overrides else sheet
     missing = [n for n in ("rho",) if getattr(args, n) is None]
     if args.nu is None:
         missing.append("nu")

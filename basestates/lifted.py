@@ -71,8 +71,15 @@ def _grid(n: int) -> _Grid:
                  P3 @ D3, cheb.first_kind(n - 2), P2, P2 @ D1, P2 @ D2)
 
 
-def _split(u, n):
-    return u[:n], u[n:2 * n], u[2 * n], u[2 * n + 1]
+def _unpack(u, problem, n, X_fixed):
+    """Grid, fields, F, X, the map factor c = 2/(X - x0) and the collocation points."""
+    G = _grid(n)
+    W, Psi, F = u[:n], u[n:2 * n], u[2 * n]
+    X = u[2 * n + 1] if X_fixed is None else X_fixed
+    x0 = problem.x0
+    x3 = x0 + (X - x0) * (G.s3 + 1.0) / 2.0
+    x2 = x0 + (X - x0) * (G.s2 + 1.0) / 2.0
+    return G, W, Psi, F, X, 2.0 / (X - x0), x3, x2
 
 
 def residual(u, problem: Problem, delta: float, n: int, X_fixed=None):
@@ -81,16 +88,8 @@ def residual(u, problem: Problem, delta: float, n: int, X_fixed=None):
     With ``X_fixed`` the radius is given (no free boundary) and the moment-free
     row W''(X) = 0 is dropped: 2n + 1 unknowns (W, Psi, F).
     """
-    G = _grid(n)
-    if X_fixed is None:
-        W, Psi, F, X = _split(u, n)
-    else:
-        W, Psi, F = u[:n], u[n:2 * n], u[2 * n]
-        X = X_fixed
+    G, W, Psi, F, X, c, x3, x2 = _unpack(u, problem, n, X_fixed)
     x0 = problem.x0
-    c = 2.0 / (X - x0)
-    x3 = x0 + (X - x0) * (G.s3 + 1.0) / 2.0
-    x2 = x0 + (X - x0) * (G.s2 + 1.0) / 2.0
     dW3 = c * (G.P3D1 @ W)
     rW = (x3 * c ** 3 * (G.P3D3 @ W) + c ** 2 * (G.P3D2 @ W) - dW3 / x3
           - (G.P3 @ Psi) * dW3 + problem.gravity * x3 ** 2 / 2.0 - F / (2.0 * math.pi))
@@ -108,17 +107,9 @@ def residual(u, problem: Problem, delta: float, n: int, X_fixed=None):
 
 def jacobian(u, problem: Problem, delta: float, n: int, X_fixed=None):
     """Exact Jacobian of :func:`residual` with respect to u."""
-    G = _grid(n)
+    G, W, Psi, F, X, c, x3, x2 = _unpack(u, problem, n, X_fixed)
     free = X_fixed is None
-    if free:
-        W, Psi, F, X = _split(u, n)
-    else:
-        W, Psi, F = u[:n], u[n:2 * n], u[2 * n]
-        X = X_fixed
     x0 = problem.x0
-    c = 2.0 / (X - x0)
-    x3 = x0 + (X - x0) * (G.s3 + 1.0) / 2.0
-    x2 = x0 + (X - x0) * (G.s2 + 1.0) / 2.0
     nb = 5 if free else 4
     m = len(u)
     J = np.zeros((m, m))

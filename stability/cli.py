@@ -94,7 +94,10 @@ def _parser():
                                             "from a frictional plane.")
     sub = p.add_subparsers(dest="command", required=True)
     _threshold_parser(sub)
-    from . import validate
+    from . import map_cli, scan_cli, validate
+    scan_cli.add_scan_parser(sub)
+    scan_cli.add_fit_parser(sub)
+    map_cli.add_map_parser(sub)
     validate.add_parser(sub)
     return p
 
@@ -104,6 +107,15 @@ def main(argv=None) -> int:
     try:
         if args.command == "threshold":
             _run_threshold(args)
+        elif args.command == "scan":
+            from . import scan_cli
+            return scan_cli.run_scan(args)
+        elif args.command == "fit":
+            from . import scan_cli
+            return scan_cli.run_fit(args)
+        elif args.command == "map":
+            from . import map_cli
+            map_cli.run_map(args)
         elif args.command == "validate":
             from . import validate
             validate.run(args)

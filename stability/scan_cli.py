@@ -2,7 +2,7 @@
 
 ``add_scan_parser(sub)`` / ``run_scan(args)`` and ``add_fit_parser(sub)`` /
 ``run_fit(args)`` plug into the subparsers of ``python -m stability``;
-``python -m stability.scan_cli {scan,fit} ...`` runs them on their own.
+(registered in :mod:`stability.cli`).
 
 Scanned parameters take ``start:stop:count`` (count values, both ends
 included), a comma list, or one number (then it is fixed).  The last scanned
@@ -304,22 +304,3 @@ def run_fit(args) -> int:
     else:
         print(res.report())
     return 0
-
-
-def _parser():
-    p = argparse.ArgumentParser(prog="python -m stability.scan_cli",
-                                description="Scans of the wrinkling threshold and the "
-                                            "friction fit (also python -m stability).")
-    sub = p.add_subparsers(dest="command", required=True)
-    add_scan_parser(sub)
-    add_fit_parser(sub)
-    return p
-
-
-def main(argv=None) -> int:
-    args = _parser().parse_args(argv)
-    return run_scan(args) if args.command == "scan" else run_fit(args)
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -58,6 +58,7 @@ class ThresholdResult:
                             the three modes around m*)
     delta_searched : float  the largest d/h examined: a mode with d_w_over_h None
                             is stable at least up to there
+    continued : bool        the search started from ``hint`` (False: from the plate)
     """
 
     problem: Problem
@@ -74,6 +75,7 @@ class ThresholdResult:
     resolution_change: float = 0.0
     m_continuous: float = 0.0
     delta_searched: float = 0.0
+    continued: bool = False
 
     @property
     def converged(self) -> bool:
@@ -87,7 +89,7 @@ class ThresholdResult:
                     R_over_lg=self.base_state.X, F_tilde=self.base_state.F,
                     modes=[dict(m=t.m, d_w_over_h=t.d_w_over_h) for t in self.modes],
                     drift=self.drift, resolution_change=self.resolution_change,
-                    delta_searched=self.delta_searched,
+                    delta_searched=self.delta_searched, continued=self.continued,
                     converged=self.converged,
                     nu=p.nu, x0=p.x0, A=None if math.isinf(p.A) else p.A, tau=p.tau)
 
@@ -141,17 +143,17 @@ def _start(problem, modes, model, N, N_base, backend, delta_lo, delta_max, ratio
             st = bs.from_guess(problem, d0, hint.base_state, n=N_base)
             for _ in range(8):
                 if all(lambda_min(st, m, model, N, backend) > 0 for m in modes):
-                    return st, _grid(d0, delta_max, ratio)
+                    return st, _grid(d0, delta_max, ratio), True
                 d0 *= 0.8
                 st = bs.from_guess(problem, d0, st, n=N_base)
         except bs.NewtonError:
-            pass                        # too far from the neighbour: start afresh
+            pass        # too far from the neighbour: start afresh (result.continued = False)
     st = bs.continuation(problem, [delta_lo], n=N_base)[0]
     unstable = [m for m in modes if lambda_min(st, m, model, N, backend) <= 0]
     if unstable:
         raise ValueError(f"modes {unstable} are already unstable at d/h = {delta_lo:g}: "
                          "lower delta_lo")
-    return st, _grid(delta_lo, delta_max, ratio)
+    return st, _grid(delta_lo, delta_max, ratio), False
 
 
 def threshold(problem: Problem, modes=DEFAULT_MODES, model: str = DEFAULT_MODEL, N: int = 48,
@@ -172,9 +174,10 @@ def threshold(problem: Problem, modes=DEFAULT_MODES, model: str = DEFAULT_MODEL,
         d_w_over_h = None (the low modes m = 2, 3 may never go unstable)
     check : recompute the threshold at 3N/2 and 3 N_base/2 (resolution check)
     hint : the threshold of a neighbouring problem (continuation along a
-        scanned parameter): the search starts just below its d_w from its base
-        state instead of from the small-lift plate, after checking that every
-        mode is still stable there.
+        scanned parameter); only its ``d_w_over_h`` and ``base_state`` are used.
+        The search starts just below that d_w from that base state instead of
+        from the small-lift plate, after checking that every mode is still
+        stable there; ``result.continued`` says whether it could.
     progress : callable(delta), called after each grid point
     """
     modes = tuple(int(m) for m in modes)
@@ -183,7 +186,7 @@ def threshold(problem: Problem, modes=DEFAULT_MODES, model: str = DEFAULT_MODEL,
     for m in modes:
         if m < 0:
             raise ValueError(f"m = {m}: the azimuthal wavenumber must be >= 0")
-    first, deltas = _start(problem, modes, model, N, N_base, backend, delta_lo, delta_max,
+    first, deltas, continued = _start(problem, modes, model, N, N_base, backend, delta_lo, delta_max,
                            ratio, hint)
     pending = set(modes)
     prev_state = first
@@ -239,4 +242,5 @@ def threshold(problem: Problem, modes=DEFAULT_MODES, model: str = DEFAULT_MODEL,
     return ThresholdResult(problem=problem, m=m_star, d_w_over_h=float(d_w), modes=table,
                            eigenpair=pair, base_state=base, model=model, backend=backend,
                            N=N, N_base=N_base, drift=drift, resolution_change=res_change,
-                           m_continuous=mc, delta_searched=float(searched))
+                           m_continuous=mc, delta_searched=float(searched),
+                           continued=continued)

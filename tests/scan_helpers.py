@@ -38,7 +38,7 @@ def run(args, cwd, launcher=(), check=True, timeout=600) -> subprocess.Completed
 
 
 def scan_cli(args, cwd, **kw) -> subprocess.CompletedProcess:
-    return run(["-m", "stability.scan_cli", "scan", *args], cwd, **kw)
+    return run(["-m", "stability", "scan", *args], cwd, **kw)
 
 
 def csv_without(path, drop=("seconds",)) -> str:

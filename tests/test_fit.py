@@ -101,7 +101,7 @@ def test_table_and_cli_json(tmp_path, capsys):
     assert res.get("m", "paper").param("c")[0] != pytest.approx(C, rel=1e-3)
     path = tmp_path / "t.csv"
     table.to_csv(path)
-    from stability.scan_cli import main
+    from stability.cli import main
     assert main(["fit", str(path), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     for key in ("c", "c_low", "c_high", "m0", "d_w0_over_h", "method"):
@@ -113,7 +113,7 @@ def test_table_and_cli_json(tmp_path, capsys):
 
 
 def test_cli_fit_errors(tmp_path, capsys):
-    from stability.scan_cli import main
+    from stability.cli import main
     with pytest.raises(SystemExit):
         main(["fit", str(tmp_path / "missing.csv")])
     assert "no such file" in capsys.readouterr().err

@@ -236,7 +236,7 @@ def test_cli_sheet_scan_has_d_w_in_metres(tmp_path):
     (["--nu", "0.3,0.7"], ["nu = 0.7"]),
 ])
 def test_cli_bad_input_names_the_parameter(argv, words, capsys):
-    from stability.scan_cli import main
+    from stability.cli import main
     with pytest.raises(SystemExit) as err:
         main(["scan", *SMALL, *argv])
     assert err.value.code == 2
@@ -246,7 +246,7 @@ def test_cli_bad_input_names_the_parameter(argv, words, capsys):
 
 
 def test_cli_help_is_complete(capsys):
-    from stability.scan_cli import main
+    from stability.cli import main
     for cmd in ("scan", "fit"):
         with pytest.raises(SystemExit):
             main([cmd, "--help"])

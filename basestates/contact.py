@@ -33,7 +33,11 @@ import numpy as np
 
 from .sheet import Problem
 
-__all__ = ["robin", "coefficients", "stresses", "radial_displacement"]
+__all__ = ["robin", "coefficients", "stresses", "radial_displacement", "LiftOff"]
+
+
+class LiftOff(ValueError):
+    """The detachment radius reached the sheet edge: no contact region is left."""
 
 
 def _ratio(X, A):
@@ -48,7 +52,7 @@ def robin(problem: Problem, X):
         return nu / X, 0.0 * X
     r = _ratio(X, problem.A)
     if np.any(np.real(r) >= 1.0):
-        raise ValueError(
+        raise LiftOff(
             f"detachment radius X = {np.real(X):.4g} l_g reached the sheet radius "
             f"A = {problem.A:.4g} l_g: the whole sheet lifts off, there is no contact "
             "region. Lower d or use a larger sheet.")

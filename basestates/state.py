@@ -46,9 +46,13 @@ class BaseState:
 
     @property
     def converged(self) -> bool:
-        """Newton converged and both fields resolved (tail < TAIL_TOL)."""
-        return bool(self.residual < 1e-6 and self.tail < TAIL_TOL
-                    and math.isfinite(self.X) and math.isfinite(self.F))
+        """Both fields resolved (tail < TAIL_TOL) and finite.
+
+        Newton convergence itself is not in question: a state exists only if
+        its Newton iteration converged (else NewtonError).  The residual is
+        reported, not tested: its rounding floor grows like N^4 with the
+        third-derivative rows, so a fixed bound would reject good states."""
+        return bool(self.tail < TAIL_TOL and math.isfinite(self.X) and math.isfinite(self.F))
 
     @property
     def x(self) -> np.ndarray:

@@ -8,6 +8,14 @@ if ROOT not in sys.path:
     sys.path.insert(0, ROOT)
 
 
+@pytest.fixture(autouse=True, scope="session")
+def _one_blas_thread():
+    """Small matrices: one BLAS thread is faster and keeps results bit-reproducible."""
+    from threadpoolctl import threadpool_limits
+    with threadpool_limits(limits=1, user_api="blas"):
+        yield
+
+
 @pytest.fixture
 def slepc():
     """Skip without SLEPc, unless SHEET_REQUIRE_SLEPC=1 (CI), where it fails."""

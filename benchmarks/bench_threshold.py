@@ -158,6 +158,50 @@ def part_c(rep):
 
 
 # ---------------------------------------------------------------- (d)
+#: PETSc options of the SLEPc variants tried on the unreduced pencil (K, M).  Out of the
+#: box it fails: PETSc's own LU (no MUMPS/SuperLU in this build) needs every diagonal
+#: entry in the sparsity pattern and does not pivot, and K has zero diagonals on its
+#: boundary rows.
+SLEPC_VARIANTS = {
+    "full_slepc": (None, False),
+    "full_slepc_nzdiag": ({"st_pc_factor_nonzeros_along_diagonal": ""}, True),
+    "full_slepc_svd": ({"st_pc_type": "svd"}, False),
+}
+
+
+def with_diagonal(K):
+    """K as CSR with every diagonal entry stored (explicit zeros kept)."""
+    import scipy.sparse as sp
+    n = K.shape[0]
+    coo = sp.coo_matrix(K)
+    i = np.arange(n)
+    return sp.csr_matrix((np.concatenate([coo.data, np.zeros(n)]),
+                          (np.concatenate([coo.row, i]), np.concatenate([coo.col, i]))),
+                         shape=K.shape)
+
+
+def clear_petsc_options(options):
+    """eigen._slepc writes options into PETSc's global database and leaves them there."""
+    if not options:
+        return
+    from petsc4py import PETSc
+    db = PETSc.Options()
+    for key in options:
+        try:
+            db.delValue(key)
+        except Exception:  # noqa: BLE001
+            pass
+
+
+def error_text(exc):
+    cause = exc.__cause__ or exc.__context__
+    msg = f"{type(exc).__name__}: {exc}"
+    if cause is not None:
+        lines = [ln.strip() for ln in str(cause).splitlines() if ln.strip()]
+        msg = f"{type(cause).__name__}: " + " | ".join(lines[-2:] if len(lines) > 1 else lines)
+    return msg[:240]
+
+
 def part_d(state, quick):
     have_slepc = eigen.slepc_available()
     rows = []
@@ -179,17 +223,19 @@ def part_d(state, quick):
         row["lambda_min_dense"] = ref.value
         row["time_smallest_dense"] = C.timeit(lambda: smallest(state, 7, model=MODEL, N=N),
                                               repeat=reps, warmup=0)["median"]
-        cases = [("reduced", "dense", P.A, P.B), ("reduced", "sparse", P.A, P.B),
-                 ("reduced", "slepc", P.A, P.B), ("full", "dense", K, M),
-                 ("full", "sparse", K, M), ("full", "slepc", K, M)]
-        for pencil, backend, A, B in cases:
-            key = f"{pencil}_{backend}"
+        cases = [("reduced_dense", "dense", P.A, P.B, None), ("reduced_sparse", "sparse", P.A, P.B, None),
+                 ("reduced_slepc", "slepc", P.A, P.B, None), ("full_dense", "dense", K, M, None),
+                 ("full_sparse", "sparse", K, M, None)]
+        for key, (opts, diag) in SLEPC_VARIANTS.items():
+            cases.append((key, "slepc", with_diagonal(K) if diag else K, M, opts))
+        for key, backend, A, B, opts in cases:
             if backend == "slepc" and not have_slepc:
                 row[key] = "skipped: SLEPc not installed"
                 continue
             try:
-                spec = eigen.solve(A, B, backend=backend, k=8, target=0.0)
-                t = C.timeit(lambda: eigen.solve(A, B, backend=backend, k=8, target=0.0),
+                spec = eigen.solve(A, B, backend=backend, k=8, target=0.0, options=opts)
+                t = C.timeit(lambda: eigen.solve(A, B, backend=backend, k=8, target=0.0,
+                                                 options=opts),
                              repeat=reps, warmup=0)["median"]
                 vals = spec.values
                 near = vals[np.argmin(np.abs(vals - ref.value))] if vals.size else np.nan
@@ -197,11 +243,16 @@ def part_d(state, quick):
                                 rel_diff_lambda=float(abs(near - lam_ref) / abs(lam_ref)),
                                 rel_diff_same_N_dense=float(abs(near - ref.value) / abs(ref.value)))
             except Exception as exc:  # noqa: BLE001
-                row[key] = f"error: {type(exc).__name__}: {str(exc)[:120]}"
+                row[key] = "error: " + error_text(exc)
+            finally:
+                if backend == "slepc":
+                    clear_petsc_options(opts)
         rows.append(row)
         print(f"  (d) N = {N} done", flush=True)
     return dict(m=7, model=MODEL, delta=state.delta, k=8, target=0.0, slepc=have_slepc,
                 lambda_ref_N64=lam_ref, rows=rows,
+                slepc_variants={k: dict(options=v[0], explicit_diagonal=v[1])
+                                for k, v in SLEPC_VARIANTS.items()},
                 note=None if have_slepc else "skipped: SLEPc not installed (slepc4py/petsc4py "
                 "not importable); dense and ARPACK columns measured")
 
@@ -409,7 +460,7 @@ def report(out):
         print(f"\n(d) eigen backends vs N (coupled, m = 7, d/h = {d['delta']:g}, k = 8, target 0); "
               "times in ms, [rel. error of lambda_min]")
         keys = ["reduced_dense", "reduced_sparse", "reduced_slepc", "full_dense", "full_sparse",
-                "full_slepc"]
+                "full_slepc", "full_slepc_nzdiag", "full_slepc_svd"]
 
         def cell(v):
             if isinstance(v, dict):
@@ -423,6 +474,12 @@ def report(out):
               "(dense, reduced, N = 64)")
         if d["note"]:
             print("  " + d["note"])
+        errs = {r[k] for r in d["rows"] for k in keys if isinstance(r.get(k), str)
+                and r[k].startswith("error")}
+        for e in sorted(errs):
+            print("  " + e)
+        print("  full_slepc: eigen.solve(K, M, 'slepc') as is; _nzdiag: explicit diagonal + "
+              "-st_pc_factor_nonzeros_along_diagonal; _svd: -st_pc_type svd")
     if "e_bvp_reference" in out:
         e = out["e_bvp_reference"]
         print("\n(e) reference threshold the classical way (solve_bvp + dense QZ, same operator)")

@@ -10,7 +10,9 @@ dense  : scipy.linalg.eig (LAPACK ggev, the QZ algorithm); the default.
 sparse : ARPACK (scipy.sparse.linalg.eigs) in shift-invert mode on the
          operator (A - sigma B)^-1 B, factorised once by SuperLU.
 slepc  : SLEPc EPS, problem type GNHEP, spectral transformation sinvert
-         with target sigma, which = TARGET_REAL, KSP preonly + PC LU.
+         with target sigma, which = TARGET_REAL, KSP preonly + PC LU, on
+         dense PETSc matrices (LAPACK LU with pivoting); scipy.sparse input
+         becomes AIJ with a nonzero-diagonal reordering.
          Options can be passed through the PETSc options database, e.g.
          ``-eps_nev 8 -st_pc_factor_mat_solver_type petsc``.
 
@@ -101,8 +103,18 @@ def _slepc(A, B, k, target, options=None):
             opts[key] = val
 
     def mat(X):
-        X = sp.csr_matrix(X)
-        return PETSc.Mat().createAIJ(size=X.shape, csr=(X.indptr, X.indices, X.data), comm=comm)
+        # Collocation matrices are dense: MATSEQDENSE factorises with LAPACK's
+        # partially pivoted LU.  (PETSc's own sparse LU does not pivot and stops
+        # on the zero diagonal of the boundary rows of the unreduced pencil;
+        # sparse input therefore gets the nonzero-diagonal reordering.)
+        if sp.issparse(X):
+            C, n = sp.coo_matrix(X), X.shape[0]   # PETSc LU needs the diagonal stored
+            diag = np.arange(n)
+            X = sp.coo_matrix((np.r_[C.data, np.zeros(n)], (np.r_[C.row, diag],
+                               np.r_[C.col, diag])), shape=X.shape).tocsr()
+            return PETSc.Mat().createAIJ(size=X.shape, csr=(X.indptr, X.indices, X.data),
+                                         comm=comm)
+        return PETSc.Mat().createDense(size=X.shape, array=np.array(X, dtype=float), comm=comm)
 
     mA, mB = mat(A), mat(B)
     eps = SLEPc.EPS().create(comm=comm)
@@ -117,7 +129,10 @@ def _slepc(A, B, k, target, options=None):
         st.setType(SLEPc.ST.Type.SINVERT)
         ksp = st.getKSP()
         ksp.setType(PETSc.KSP.Type.PREONLY)
-        ksp.getPC().setType(PETSc.PC.Type.LU)
+        pc = ksp.getPC()
+        pc.setType(PETSc.PC.Type.LU)
+        if sp.issparse(A):
+            PETSc.Options()["st_pc_factor_nonzeros_along_diagonal"] = 1e-14
         eps.setFromOptions()
         eps.solve()
         nconv = eps.getConverged()

@@ -93,6 +93,39 @@ def threshold_rows():
     return rows
 
 
+def friction_rows(taus=tuple(0.25 * k for k in range(9))):
+    """The fitted c of m = m0 (1 + c tau) and d_w/h = (d_w0/h)(1 + c tau)^2 over
+    tau < 2 (Eqs. 34-35), and k of d_w/h = k m^2 (Eq. 33), both models."""
+    import numpy as np
+    from .fit import fit
+    from .scan import scan
+    fits = {}
+    for A in (33.5, math.inf):
+        for model in ("coupled", "paper"):
+            t = scan(Problem(nu=0.47, x0=0.32, A=A), {"tau": np.array(taus)}, model=model,
+                     modes=range(4, 15), check=False, progress=False)
+            fits[A, model] = fit(t)
+
+    def c(f, observable):
+        v, lo, hi = f.get(observable, "paper").param("c")
+        return f"c = {v:.3f} [{lo:.3f}, {hi:.3f}]"
+
+    def k(f):
+        v, lo, hi = f.scaling[0].param("k")
+        return f"k = {v:.3f} [{lo:.3f}, {hi:.3f}]"
+
+    rows = []
+    for A in (33.5, math.inf):
+        where = f"a/l_g = {A:g}, nu = 0.47, x0 = 0.32, tau = 0..2 (9 points)"
+        for obs, law, paper in (("m", "c from integer m, m0 fixed (the paper's fit)", "c = 0.14 (Fig. 9b)"),
+                                ("m_continuous", "c from the continuous m", "c = 0.14"),
+                                ("d_w_over_h", "c from d_w/h, d_w0 fixed (Eq. 35)", "c = 0.14 (Fig. 9c)")):
+            rows.append((f"{law}; {where}", paper, c(fits[A, "coupled"], obs), c(fits[A, "paper"], obs)))
+        rows.append((f"d_w/h = k m^2 (Eq. 33); {where}", "k = 0.33 (Fig. 9a)",
+                     k(fits[A, "coupled"]), k(fits[A, "paper"])))
+    return rows
+
+
 def mode_curve_rows(problem=Problem(nu=0.47, x0=0.3), modes=range(4, 15)):
     out = {}
     for model in ("coupled", "paper"):
@@ -143,6 +176,10 @@ def render() -> str:
              "",
              _table(("case", "paper (FES)", "coupled (default)", "paper model, Eq. 29"),
                     threshold_rows()),
+             "",
+             "Friction (`stability scan` + `stability fit`): fits over tau < 2, 95 % intervals.",
+             "",
+             _table(("fit", "paper", "coupled (default)", "paper model, Eq. 29"), friction_rows()),
              "",
              "Per-mode threshold d_w(m)/h, frictionless, a/l_g = inf, x0 = 0.3, nu = 0.47:",
              "",

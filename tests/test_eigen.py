@@ -81,3 +81,13 @@ def test_drift_ratio_separates_spurious():
     assert np.all(eigen.drift(good, high) < 1e-10)
     bad = np.array([1.0, 2.0, -40.0])
     assert eigen.drift(bad, high)[2] > 0.1
+
+
+def test_slepc_sparse_input(pencil, slepc):
+    """scipy.sparse input goes through PETSc AIJ and its own LU (reordered for a
+    nonzero diagonal)."""
+    import scipy.sparse as sp
+    d = lam_min(eigen.solve(pencil.A, pencil.B, "dense").values)
+    K, M = pencil.full
+    s = eigen.solve(sp.csr_matrix(K), sp.csr_matrix(M), "slepc", k=6).values
+    assert abs(s.real[np.argmin(np.abs(s - d))] - d) < 1e-7 * abs(d)

@@ -90,6 +90,19 @@ def petsc_build_state() -> str:
     return "running"
 
 
+def git_state() -> dict:
+    """Commit of the package code measured, and whether the work tree differs from it."""
+    import subprocess
+    try:
+        head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, text=True,
+                              capture_output=True, timeout=10).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--", "basestates", "stability"],
+                               cwd=ROOT, text=True, capture_output=True, timeout=10).stdout.strip()
+        return dict(commit=head or None, package_modified=bool(dirty))
+    except (OSError, subprocess.SubprocessError):
+        return dict(commit=None, package_modified=None)
+
+
 def environment() -> dict:
     try:
         load = os.getloadavg()
@@ -100,7 +113,7 @@ def environment() -> dict:
     return dict(python=platform.python_version(), numpy=np.__version__,
                 scipy=scipy.__version__, machine=platform.machine(),
                 cpus=os.cpu_count(), blas_threads=THREADS, loadavg=load,
-                petsc_build=petsc_build_state(), slepc=slepc_available(),
+                petsc_build=petsc_build_state(), slepc=slepc_available(), git=git_state(),
                 started=time.strftime("%Y-%m-%d %H:%M:%S"))
 
 

@@ -21,6 +21,7 @@ import time
 
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse as sp
 from scipy.optimize import brentq
 
 import basestates as bs
@@ -118,7 +119,11 @@ def part_b(rep):
     m = 7
     lo, a, b = bracket_for(m)
     args = (PROBLEM, m, lo, a, b, MODEL, N_OP, N_BASE, "dense", 1e-10)
-    root, cache = T._root(*args)
+    try:
+        root, cache = T._root(*args)
+    except TypeError as exc:   # stability.threshold._root is internal: its signature may move
+        raise RuntimeError(f"stability.threshold._root changed its signature ({exc}); "
+                           "update part_b of benchmarks/bench_threshold.py") from exc
     t_root = C.timeit(lambda: T._root(*args), repeat=rep, warmup=1)
     total, rows = full_profile(lambda: T._root(*args))
     t_thr = C.timeit(lambda: T.threshold(PROBLEM, modes=[m], check=False),
@@ -145,12 +150,22 @@ def part_c(rep):
     t0 = C.timeit(lambda: T.threshold(PROBLEM, modes=MODES, check=False), repeat=rep, warmup=0)
     r1 = T.threshold(PROBLEM, modes=MODES, check=True)
     t1 = C.timeit(lambda: T.threshold(PROBLEM, modes=MODES, check=True), repeat=rep, warmup=0)
+    backends = {}
+    for be in ("sparse", "slepc"):
+        if be == "slepc" and not eigen.slepc_available():
+            backends[be] = "skipped: SLEPc not installed"
+            continue
+        rb = T.threshold(PROBLEM, modes=MODES, check=False, backend=be)
+        tb = C.timeit(lambda: T.threshold(PROBLEM, modes=MODES, check=False, backend=be),
+                      repeat=rep, warmup=0)
+        backends[be] = dict(time=tb, m=rb.m, d_w=rb.d_w_over_h,
+                            rel_diff_vs_dense=abs(rb.d_w_over_h - r0.d_w_over_h) / r0.d_w_over_h)
     total, rows = full_profile(lambda: T.threshold(PROBLEM, modes=MODES, check=False))
     ncalls = {k: sum(r["ncalls"] for r in rows if r["function"].endswith(k))
               for k in ("(newton)", "(assemble)", "(_dense)")}
     return dict(modes=list(MODES), result=r1.to_dict(), m=r0.m, d_w=r0.d_w_over_h,
                 modes_d_w={t.m: t.d_w_over_h for t in r0.modes},
-                time_check_false=t0, time_check_true=t1,
+                time_check_false=t0, time_check_true=t1, check_false_other_backends=backends,
                 profile=top(total, rows), profile_cumulative=top(total, rows, key="cumtime"),
                 parts=profile_parts(rows), calls=ncalls, target_s=TARGETS["threshold_s"],
                 verdict_check_false=C.verdict(t0["median"], TARGETS["threshold_s"]),
@@ -158,26 +173,17 @@ def part_c(rep):
 
 
 # ---------------------------------------------------------------- (d)
-#: PETSc options of the SLEPc variants tried on the unreduced pencil (K, M).  Out of the
-#: box it fails: PETSc's own LU (no MUMPS/SuperLU in this build) needs every diagonal
-#: entry in the sparsity pattern and does not pivot, and K has zero diagonals on its
-#: boundary rows.
+#: SLEPc variants tried on the unreduced pencil (K, M): (PETSc options, pass K as
+#: scipy.sparse).  Before commit 99c80c4 eigen._slepc always built AIJ matrices and
+#: failed on (K, M) with "Matrix is missing diagonal entries" (PETSc's own LU needs the
+#: diagonal stored and does not pivot; K has zero diagonals on its boundary rows).
+#: Since 99c80c4 dense input becomes a dense PETSc matrix (LAPACK pivoted LU) and
+#: sparse input AIJ with the diagonal stored and a nonzero-diagonal reordering.
 SLEPC_VARIANTS = {
-    "full_slepc": (None, False),
-    "full_slepc_nzdiag": ({"st_pc_factor_nonzeros_along_diagonal": ""}, True),
+    "full_slepc": (None, False),          # dense K: MATSEQDENSE, pivoted LU
+    "full_slepc_aij": (None, True),       # sparse K: AIJ, PETSc LU, no pivoting
     "full_slepc_svd": ({"st_pc_type": "svd"}, False),
 }
-
-
-def with_diagonal(K):
-    """K as CSR with every diagonal entry stored (explicit zeros kept)."""
-    import scipy.sparse as sp
-    n = K.shape[0]
-    coo = sp.coo_matrix(K)
-    i = np.arange(n)
-    return sp.csr_matrix((np.concatenate([coo.data, np.zeros(n)]),
-                          (np.concatenate([coo.row, i]), np.concatenate([coo.col, i]))),
-                         shape=K.shape)
 
 
 def clear_petsc_options(options):
@@ -227,7 +233,8 @@ def part_d(state, quick):
                  ("reduced_slepc", "slepc", P.A, P.B, None), ("full_dense", "dense", K, M, None),
                  ("full_sparse", "sparse", K, M, None)]
         for key, (opts, diag) in SLEPC_VARIANTS.items():
-            cases.append((key, "slepc", with_diagonal(K) if diag else K, M, opts))
+            cases.append((key, "slepc", sp.csr_matrix(K) if diag else K,
+                          sp.csr_matrix(M) if diag else M, opts))
         for key, backend, A, B, opts in cases:
             if backend == "slepc" and not have_slepc:
                 row[key] = "skipped: SLEPc not installed"
@@ -251,7 +258,7 @@ def part_d(state, quick):
         print(f"  (d) N = {N} done", flush=True)
     return dict(m=7, model=MODEL, delta=state.delta, k=8, target=0.0, slepc=have_slepc,
                 lambda_ref_N64=lam_ref, rows=rows,
-                slepc_variants={k: dict(options=v[0], explicit_diagonal=v[1])
+                slepc_variants={k: dict(options=v[0], scipy_sparse_input=v[1])
                                 for k, v in SLEPC_VARIANTS.items()},
                 note=None if have_slepc else "skipped: SLEPc not installed (slepc4py/petsc4py "
                 "not importable); dense and ARPACK columns measured")
@@ -450,6 +457,9 @@ def report(out):
                  c["verdict_check_false"]),
                 ("check=True", C.ms(c["time_check_true"]["median"]), f"< {c['target_s']:g} s",
                  c["verdict_check_true"])]
+        for be, v in c["check_false_other_backends"].items():
+            rows.append((f"check=False, backend={be}", C.ms(v["time"]["median"]) if isinstance(v, dict)
+                         else v, "", f"d_w diff {v['rel_diff_vs_dense']:.0e}" if isinstance(v, dict) else ""))
         print(C.table(rows, ["case", "median", "target", ""]))
         print("  where the time goes (cumulative, check=False):",
               ", ".join(f"{k} {1e3 * v:.0f} ms" for k, v in c["parts"].items()),
@@ -460,7 +470,7 @@ def report(out):
         print(f"\n(d) eigen backends vs N (coupled, m = 7, d/h = {d['delta']:g}, k = 8, target 0); "
               "times in ms, [rel. error of lambda_min]")
         keys = ["reduced_dense", "reduced_sparse", "reduced_slepc", "full_dense", "full_sparse",
-                "full_slepc", "full_slepc_nzdiag", "full_slepc_svd"]
+                "full_slepc", "full_slepc_aij", "full_slepc_svd"]
 
         def cell(v):
             if isinstance(v, dict):
@@ -478,8 +488,8 @@ def report(out):
                 and r[k].startswith("error")}
         for e in sorted(errs):
             print("  " + e)
-        print("  full_slepc: eigen.solve(K, M, 'slepc') as is; _nzdiag: explicit diagonal + "
-              "-st_pc_factor_nonzeros_along_diagonal; _svd: -st_pc_type svd")
+        print("  full_slepc: eigen.solve(K, M, 'slepc') with dense K; _aij: K as scipy.sparse "
+              "(AIJ, PETSc LU); _svd: dense K with -st_pc_type svd")
     if "e_bvp_reference" in out:
         e = out["e_bvp_reference"]
         print("\n(e) reference threshold the classical way (solve_bvp + dense QZ, same operator)")

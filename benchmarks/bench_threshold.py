@@ -8,7 +8,8 @@
 (d) SLEPc against dense (and ARPACK) as N grows, on the reduced pencil (A, B)
     and on the unreduced sparse pencil (K, M);
 (e) the threshold the classical way: solve_bvp base states + dense QZ on the
-    same operator, at matched accuracy, as a ratio measured in the same run.
+    same operator, at matched accuracy, as a ratio measured in the same run;
+(f) threshold() with other public settings (N_base, xtol, ratio, N): time and error.
 Writes benchmarks/results/bench_threshold.json.  No timing is asserted.
 """
 from __future__ import annotations
@@ -381,10 +382,32 @@ def part_e(spec_result, t_spec_check_false, quick):
         verdict=C.verdict(ratio, TARGETS["bvp_ratio"], "min"))
 
 
+# ---------------------------------------------------------------- (f)
+#: threshold() settings tried (its public parameters only): do they reach 0.5 s?
+SETTINGS = ({}, dict(N_base=64), dict(N_base=80), dict(xtol=1e-8), dict(ratio=1.3),
+            dict(N_base=80, xtol=1e-8, ratio=1.3), dict(N_base=80, xtol=1e-8, ratio=1.3, N=40))
+
+
+def part_f(ref_d_w, rep):
+    rows = []
+    for kw in SETTINGS:
+        row = dict(settings=kw)
+        try:
+            r = T.threshold(PROBLEM, modes=MODES, check=False, **kw)
+            t = C.timeit(lambda: T.threshold(PROBLEM, modes=MODES, check=False, **kw),
+                         repeat=rep, warmup=0)
+            row.update(time=t, m=r.m, d_w=r.d_w_over_h,
+                       rel_error_vs_reference=abs(r.d_w_over_h - ref_d_w) / ref_d_w)
+        except Exception as exc:  # noqa: BLE001
+            row["error"] = f"{type(exc).__name__}: {str(exc)[:160]}"
+        rows.append(row)
+    return dict(reference_d_w=ref_d_w, rows=rows, target_s=TARGETS["threshold_s"])
+
+
 def main():
     p = C.parser(__doc__.splitlines()[1])
     p.add_argument("--skip-bvp", action="store_true", help="skip part (e)")
-    p.add_argument("--only", default="abcde", help="parts to run, e.g. 'd'")
+    p.add_argument("--only", default="abcdef", help="parts to run, e.g. 'd'")
     args = p.parse_args()
     rep = args.repeat or (5 if args.quick else 30)
     rep_c = args.repeat or (2 if args.quick else 5)
@@ -411,6 +434,13 @@ def main():
         out["e_bvp_reference"] = part_e(spec, out["c_threshold"]["time_check_false"],
                                         args.quick)
         print("  (e) done", flush=True)
+    if "f" in args.only:
+        if "e_bvp_reference" in out:
+            ref_d_w = out["e_bvp_reference"]["reference"]["d_w"]
+        else:
+            ref_d_w = T.threshold(PROBLEM, modes=MODES, N=96, N_base=160, check=False).d_w_over_h
+        out["f_settings"] = part_f(ref_d_w, rep_c)
+        print("  (f) done", flush=True)
     C.write_json(NAME, out, args.out)
     report(out)
 
@@ -516,6 +546,19 @@ def report(out):
               " modes (errors against the high-resolution spectral reference)")
         print(f"  ratio bvp / spectral = {e['ratio']:.1f}x (target >= {e['target_ratio']:g}x: "
               f"{e['verdict']})")
+    if "f_settings" in out:
+        f = out["f_settings"]
+        print(f"\n(f) threshold(m = 3..14, check=False) with other public settings "
+              f"(reference d_w/h = {f['reference_d_w']:.10g})")
+        rows = []
+        for r in f["rows"]:
+            name = ", ".join(f"{k}={v:g}" for k, v in r["settings"].items()) or "defaults"
+            if "error" in r:
+                rows.append((name, "-", "-", r["error"][:70]))
+            else:
+                rows.append((name, C.ms(r["time"]["median"]), r["m"],
+                             f"{r['rel_error_vs_reference']:.1e}"))
+        print(C.table(rows, ["settings", "median", "m*", "d_w rel err"]))
 
 
 if __name__ == "__main__":

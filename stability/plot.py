@@ -27,7 +27,7 @@ import math
 import numpy as np
 
 __all__ = ["stability_map", "friction_curves", "dw_vs_m2", "m_vs_size", "wrinkle_mode",
-           "stress_profile", "neutral_curve", "PAPER"]
+           "stress_profile", "neutral_curve", "convergence", "PAPER"]
 
 #: The paper's constants (see module docstring).
 PAPER = dict(m0=7.0, d_w0_over_h=16.33, c=0.14, k_m2=0.33, a_over_lg_boundary=16.3)
@@ -40,8 +40,7 @@ def _mpl():
         import matplotlib  # noqa: F401
         from matplotlib.figure import Figure
     except ImportError as exc:  # pragma: no cover - depends on the environment
-        raise ImportError("stability.plot needs matplotlib: pip install matplotlib "
-                          "(or 'sheet-stability[plot]')") from exc
+        raise ImportError("stability.plot needs matplotlib: pip install matplotlib") from exc
     return Figure
 
 
@@ -438,4 +437,25 @@ def stress_profile(state, ax=None, *, label=None, linestyle="-", n=301, x_max=No
     ax.set_ylabel(r"$h\sigma / (B/\ell_g^2)$")
     if legend:
         ax.legend(fontsize="small")
+    return fig
+
+
+def convergence(series, ax=None, *, title=None):
+    """Spectral convergence: errors against N on a semi-log axis.
+
+    ``series`` maps a label to ``(N, errors)``; exponential convergence is a
+    straight line, an algebraic one a curve flattening out.  Errors at or below
+    zero (exact to rounding) are left out.
+    """
+    fig, (ax,) = _axes(ax)
+    for label, (ns, errs) in series.items():
+        ns, errs = np.asarray(ns, float), np.asarray(errs, float)
+        keep = errs > 0
+        ax.semilogy(ns[keep], errs[keep], "o-", label=label)
+    ax.set_xlabel("Chebyshev points N")
+    ax.set_ylabel("relative error")
+    ax.grid(True, which="major", alpha=0.3)
+    ax.legend(fontsize="small")
+    if title:
+        ax.set_title(title, fontsize="medium")
     return fig

@@ -55,6 +55,25 @@ def base_state_rows():
     return rows
 
 
+def elite_rows():
+    """Fig. 8: the Elite Double 8 sheet over mu = 0 .. 2.  The paper's Table II
+    (an image) is not in the text; h = 0.5 mm, a = 150 mm are its Fig. 10 sheet."""
+    import numpy as np
+    from .scan import scan
+    sheet = Sheet.from_material("elite_double_8", h=0.5e-3, a=0.15, r_ind=1e-3, mu=0.0)
+    out = []
+    for model in ("coupled", "paper"):
+        t = scan(None, {"mu": np.linspace(0.0, 2.0, 9)}, sheet=sheet, model=model,
+                 modes=range(4, 16), check=False, progress=False)
+        m, d = t.column("m"), t.column("d_w_over_h")
+        mono = bool(np.all(np.diff(m) >= 0) and np.all(np.diff(d) > 0))
+        out.append(f"m = {int(m[0])} -> {int(m[-1])}, d_w = {d[0] * sheet.h * 1e3:.2f} -> "
+                   f"{d[-1] * sheet.h * 1e3:.2f} mm; monotone: {'yes' if mono else 'no'}")
+    return [(f"Elite Double 8, h = 0.5 mm, a = 150 mm (Fig. 10 sheet), mu = 0 -> 2 "
+             f"(tau = 0 -> {2.0 * sheet.a * sheet.h / sheet.l_g ** 2:.2f})",
+             "m and d_w/h increase monotonically with mu (Fig. 8)", *out)]
+
+
 def _pair(problem, modes=range(3, 15)):
     out = {}
     for model in ("coupled", "paper"):
@@ -159,6 +178,35 @@ def convergence_rows(ns=(16, 24, 32, 48, 64, 96)):
     return rows
 
 
+def convergence_figure(path):
+    """Write the spectral-convergence figure of the README (errors against N)."""
+    import numpy as np
+    from .plot import convergence
+    from .spectrum import smallest
+    p = Problem(nu=0.47, x0=0.3)
+    ref = bs.solve(p, 16.0, n=160)
+    ns = [16, 20, 24, 32, 40, 48, 64, 80, 96, 128]
+    base = {"R": [], "F": [], "sigma_rr(R)": []}
+    for n in ns:
+        s = bs.from_guess(p, 16.0, ref, n=n)
+        base["R"].append(abs(s.X / ref.X - 1))
+        base["F"].append(abs(s.F / ref.F - 1))
+        base["sigma_rr(R)"].append(abs(s.sigma_rr_X / ref.sigma_rr_X - 1))
+    series = {f"base state {k}, d/h = 16": (ns, v) for k, v in base.items()}
+    from . import eigen
+    from .operator import assemble
+    for m in (7, 14):                    # the eigenvalue nearest the converged one
+        lam_ref = smallest(ref, m, N=64).value
+        mn = list(range(10, 34, 2))
+        errs = []
+        for n in mn:
+            P = assemble(ref, m, N=n)
+            errs.append(float(np.min(np.abs(eigen.solve(P.A, P.B).values - lam_ref)) / abs(lam_ref)))
+        series[f"lambda_min, m = {m}, coupled"] = (mn, errs)
+    fig = convergence(series, title="nu = 0.47, x0 = 0.3, a/l_g = inf")
+    fig.savefig(path, dpi=110)
+
+
 def _table(header, rows):
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(r) + " |" for r in rows]
@@ -175,7 +223,7 @@ def render() -> str:
              "paper's Eq. 29 (`paper`); N = 48, N_base = 96, modes 3..14.",
              "",
              _table(("case", "paper (FES)", "coupled (default)", "paper model, Eq. 29"),
-                    threshold_rows()),
+                    threshold_rows() + elite_rows()),
              "",
              "Friction (`stability scan` + `stability fit`): fits over tau < 2, 95 % intervals.",
              "",
@@ -214,10 +262,13 @@ def add_parser(sub):
                                    "(paper value, computed values, difference) and print it; "
                                    "with --write, replace the table in that file.")
     p.add_argument("--write", metavar="README", help="replace the table in this file")
+    p.add_argument("--figure", metavar="PNG", help="also write the convergence figure here")
     return p
 
 
 def run(args):
+    if args.figure:
+        convergence_figure(args.figure)
     table = render()
     if args.write:
         text = open(args.write).read()

@@ -11,26 +11,15 @@ import csv
 import dataclasses
 import json
 import math
-import os
 import sys
 
+from .blas import blas_threads
 from .continuation import solve
 from .lifted import NewtonError
 from .sheet import MATERIALS, OUTER_CONDITIONS, Problem, Sheet
 
 __all__ = ["main", "add_problem_arguments", "problem_from_args", "parse_float", "fail",
            "blas_threads"]
-
-
-def blas_threads():
-    """Limit BLAS to SHEET_BLAS_THREADS threads (default 1) for a command.
-
-    The matrices here are at most a few hundred wide: a threaded BLAS spends
-    more on synchronisation than it gains (measured 2x slower with 2 threads on
-    2 cores); parallelism belongs to the parameter grid (MPI ranks)."""
-    from threadpoolctl import threadpool_limits
-    return threadpool_limits(limits=int(os.environ.get("SHEET_BLAS_THREADS", "1")),
-                             user_api="blas")
 
 
 def parse_float(text: str) -> float:

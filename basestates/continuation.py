@@ -6,6 +6,7 @@ import math
 import numpy as np
 
 from . import chebyshev as cheb
+from .blas import single_threaded
 from .lifted import NewtonError, newton, plate_guess
 from .sheet import Problem
 from .state import BaseState
@@ -44,6 +45,7 @@ def _check_delta(delta):
         raise ValueError(f"delta = d/h = {delta}: the lift must be positive and finite")
 
 
+@single_threaded
 def continuation(problem: Problem, deltas, n: int = 96, start: BaseState | None = None,
                  max_ratio: float = 1.3, X_fixed: float | None = None):
     """States at each delta of the increasing sequence ``deltas``.

@@ -58,8 +58,11 @@ def cli_scan(ranks, points, out):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--points", type=int, default=30)
+    ap.add_argument("--quick", action="store_true", help="6 points, as a smoke test")
+    ap.add_argument("--threads", default="1", help="(accepted for run_all; BLAS is pinned to 1)")
+    ap.add_argument("--repeat", type=int, default=1, help="(accepted for run_all; one run)")
     args = ap.parse_args()
-    n = args.points
+    n = 6 if args.quick else args.points
     base = Problem(nu=0.47, x0=0.32, A=33.5)
     grid = {"tau": np.linspace(0.0, 2.0, n)}
     res = {"points": n, "machine": "2 cores, shared", "blas_threads": 1}

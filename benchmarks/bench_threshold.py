@@ -222,7 +222,7 @@ def part_d(state, quick):
         row = dict(N=N, repeat=reps)
         row["time_assemble"] = C.timeit(lambda: assemble(state, 7, model=MODEL, N=N),
                                         repeat=reps, warmup=0)["median"]
-        P = assemble(state, 7, model=MODEL, N=N)
+        P = assemble(state, 7, model=MODEL, N=N, full=True)
         K, M = P.full
         row["size_reduced"], row["size_full"] = P.A.shape[0], K.shape[0]
         row["nnz_full_fraction"] = float(np.count_nonzero(K)) / K.size

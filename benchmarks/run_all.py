@@ -16,7 +16,7 @@ import subprocess
 import sys
 import time
 
-SCRIPTS = ("bench_basestate.py", "bench_threshold.py")
+SCRIPTS = ("bench_basestate.py", "bench_threshold.py", "bench_scan.py")
 
 
 def headline() -> list:

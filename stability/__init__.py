@@ -10,6 +10,7 @@ from .eigen import BACKENDS, SlepcMissing, slepc_available
 from .spectrum import Eigenpair, smallest
 from .threshold import DEFAULT_MODES, ModeThreshold, ThresholdResult, lambda_min, threshold
 from .load import load_multiplier
+from . import fit, plot, scan  # noqa: E402  (modules: stability.scan.scan, stability.fit.fit)
 
 
 

@@ -97,10 +97,12 @@ def _sparse(A, B, k, target):
 def _slepc(A, B, k, target, options=None):
     PETSc, SLEPc = _import_slepc()
     comm = PETSc.COMM_SELF
-    if options:
-        opts = PETSc.Options()
-        for key, val in options.items():
-            opts[key] = val
+    opts = PETSc.Options()
+    options = dict(options or {})
+    if sp.issparse(A):      # PETSc's own LU does not pivot: put nonzeros on the diagonal
+        options.setdefault("st_pc_factor_nonzeros_along_diagonal", 1e-14)
+    for key, val in options.items():
+        opts[key] = val
 
     def mat(X):
         # Collocation matrices are dense: MATSEQDENSE factorises with LAPACK's
@@ -129,10 +131,7 @@ def _slepc(A, B, k, target, options=None):
         st.setType(SLEPc.ST.Type.SINVERT)
         ksp = st.getKSP()
         ksp.setType(PETSc.KSP.Type.PREONLY)
-        pc = ksp.getPC()
-        pc.setType(PETSc.PC.Type.LU)
-        if sp.issparse(A):
-            PETSc.Options()["st_pc_factor_nonzeros_along_diagonal"] = 1e-14
+        ksp.getPC().setType(PETSc.PC.Type.LU)
         eps.setFromOptions()
         eps.solve()
         nconv = eps.getConverged()
@@ -146,6 +145,8 @@ def _slepc(A, B, k, target, options=None):
         eps.destroy()
         mA.destroy()
         mB.destroy()
+        for key in options:      # leave the global options database as found
+            opts.delValue(key)
     return _sorted(vals, vecs, "slepc")
 
 

@@ -85,7 +85,8 @@ class Pencil:
     A, B : (N - 4) x (N - 4) arrays, B invertible
     Z : N x (N - 4) array, f = Z y on the nodes ``x``
     Phi : N x (N - 4) array or None, phi = Phi y (coupled model)
-    K, M : unreduced (2N or N square) matrices with the boundary rows (M singular)
+    K, M : unreduced (2N or N square) matrices with the boundary rows (M singular),
+           None unless assembled with ``full=True``
     m, model, N, x
     """
 
@@ -110,6 +111,9 @@ class Pencil:
 
     @property
     def full(self) -> tuple[np.ndarray, np.ndarray]:
+        """The unreduced pencil (K, M); needs ``assemble(..., full=True)``."""
+        if self.K is None:
+            raise ValueError("the unreduced pencil was not built: assemble(..., full=True)")
         return self.K, self.M
 
 
@@ -174,13 +178,21 @@ def _phi_inner_rows(m, x0):
     return _span_rows(V)
 
 
+@lru_cache(maxsize=None)
+def _clamped_basis(n):
+    """Orthonormal basis of {f : f = f' = 0 at both ends}; row scaling by the map
+    factor c does not change this null space, so it depends on n alone."""
+    D = _ops(n)[0]
+    return sla.null_space(_f_rows(0, D, 1.0, 1.0))
+
+
 def _f_rows(m, D, c, x_in):
     """f = f' = 0 at the detachment line (end -1) and at the indenter (end 0)."""
     return np.array([D[0][-1], c * D[1][-1], D[0][0], c * D[1][0]])
 
 
 def assemble(base, m: int, model: str = DEFAULT_MODEL, N: int = 48, A: float | None = None,
-             load_multiplier: bool = False) -> Pencil:
+             load_multiplier: bool = False, full: bool = False) -> Pencil:
     """Assemble the m-mode pencil about ``base`` (a BaseState or a Profile).
 
     Parameters
@@ -193,6 +205,8 @@ def assemble(base, m: int, model: str = DEFAULT_MODEL, N: int = 48, A: float | N
         defaults to the base state's, or inf for a Profile.
     load_multiplier : if True assemble bending = Lambda x stress instead:
         A is the bending (plus membrane) operator and B the stress operator.
+    full : also build the unreduced pencil (K, M) with its boundary rows
+        (``Pencil.full``; for the shift-invert backends and checks).
     """
     _check(m, model, N)
     F = fields_of(base)
@@ -238,18 +252,22 @@ def assemble(base, m: int, model: str = DEFAULT_MODEL, N: int = 48, A: float | N
     mass = w[:, None] * PD[0]
     if disk:
         Cf = np.array([D[0][-1], c * D[1][-1]] + ([cheb.interp(n_full, [0.0])[0]] if extra else []))
+        Zf = S @ sla.null_space(Cf @ S)
     else:
         Cf = _f_rows(m, D, c, x_in)
-    Zf = S @ sla.null_space(Cf @ S)
+        Zf = _clamped_basis(N)
     nb = Cf.shape[0]
     if model == "paper":
         lhs, rhs = (bend, stress) if load_multiplier else (bend - stress, mass)
         Ared, Bred = lhs @ Zf, rhs @ Zf
-        K = np.vstack([lhs, Cf])
-        M = np.vstack([rhs, np.zeros((nb, n_full))])
+        K = M = None
+        if full:
+            K = np.vstack([lhs, Cf])
+            M = np.vstack([rhs, np.zeros((nb, n_full))])
         if disk:                                        # report the half x >= 0
             Zf, xn = Zf[half], xn[half]
-            K, M = K @ S, M @ S
+            if full:
+                K, M = K @ S, M @ S
         return Pencil(Ared, Bred, Zf, None, K, M, int(m), model, N, xn)
 
     if fld["slope"] is None or fld["curvature"] is None:
@@ -270,6 +288,8 @@ def assemble(base, m: int, model: str = DEFAULT_MODEL, N: int = 48, A: float | N
     Ared = Aff - Afp @ G
     Bred = (stress if load_multiplier else mass) @ Zf
     Phi = -Zp @ G
+    if not full:
+        return Pencil(Ared, Bred, Zf, Phi, None, None, int(m), model, N, xn)
     zero = np.zeros((N - 4, N))
     K = np.block([[bend - stress if not load_multiplier else bend, -brW],
                   [Cf, np.zeros((nb, N))],

@@ -43,6 +43,7 @@ import numpy as np
 
 import basestates as bs
 from basestates import Problem, Sheet
+from basestates.blas import single_threaded
 from .eigen import BACKENDS, SlepcMissing, slepc_available
 from .operator import DEFAULT_MODEL, MIN_N, MODELS
 from .scantable import ScanTable, file_format
@@ -561,6 +562,7 @@ def _on_root(comm, fn):
     return outcome[1]
 
 
+@single_threaded
 def scan(base: Problem | None, grid: dict, *, sheet: Sheet | None = None,
          model: str = DEFAULT_MODEL, backend: str = "dense", N: int = 48, N_base: int = 96,
          modes=DEFAULT_MODES, check: bool = True, chain: int = DEFAULT_CHAIN, out=None,

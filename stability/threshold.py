@@ -21,6 +21,7 @@ from scipy.optimize import brentq
 
 import basestates as bs
 from basestates import BaseState, Problem
+from basestates.blas import single_threaded
 from basestates.contact import LiftOff
 from . import eigen
 from .operator import DEFAULT_MODEL, assemble
@@ -123,10 +124,16 @@ def mode_curve(problem: Problem, modes=DEFAULT_MODES, deltas=None, model=DEFAULT
 
 
 def _root(problem, m, lo_state, d_lo, d_hi, model, N, N_base, backend, xtol):
-    cache = {}
+    cache = {lo_state.delta: lo_state}
 
     def g(delta):
-        st = bs.from_guess(problem, delta, lo_state, n=N_base)
+        # Newton from a secant prediction through the two nearest known states
+        near = sorted(cache.values(), key=lambda s: abs(s.delta - delta))[:2]
+        guess = near[0].vector
+        if len(near) == 2 and near[0].N == near[1].N == N_base:
+            a, b = near
+            guess = a.vector + (b.vector - a.vector) * (delta - a.delta) / (b.delta - a.delta)
+        st = bs.from_guess(problem, delta, guess if near[0].N == N_base else near[0], n=N_base)
         cache[delta] = st
         return lambda_min(st, m, model, N, backend)
 
@@ -164,6 +171,7 @@ def _start(problem, modes, model, N, N_base, backend, delta_lo, delta_max, ratio
     return st, _grid(delta_lo, delta_max, ratio), False
 
 
+@single_threaded
 def threshold(problem: Problem, modes=DEFAULT_MODES, model: str = DEFAULT_MODEL, N: int = 48,
               N_base: int = 96, backend: str = "dense", delta_lo: float = 2.0,
               delta_max: float = 60.0, ratio: float = 1.15, xtol: float = 1e-10,

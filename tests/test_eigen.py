@@ -9,7 +9,7 @@ from stability import assemble, eigen, smallest
 @pytest.fixture(scope="module")
 def pencil():
     st = solve(Problem(nu=0.47, x0=0.3), 16.0)
-    return assemble(st, 7, model="coupled", N=48)
+    return assemble(st, 7, model="coupled", N=48, full=True)
 
 
 def lam_min(values):

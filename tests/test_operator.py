@@ -67,7 +67,7 @@ def test_models_differ_by_the_coupling():
 def test_reduced_pencil_has_only_finite_eigenvalues():
     st = solve(Problem(nu=0.47, x0=0.3), 16.0)
     for model in ("paper", "coupled"):
-        P = assemble(st, 7, model=model, N=32)
+        P = assemble(st, 7, model=model, N=32, full=True)
         assert P.A.shape == (28, 28)
         assert np.linalg.cond(P.B) < 1e12          # B invertible: no infinite eigenvalue
         K, M = P.full

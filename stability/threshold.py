@@ -123,22 +123,36 @@ def mode_curve(problem: Problem, modes=DEFAULT_MODES, deltas=None, model=DEFAULT
     return np.asarray(deltas), states, lam
 
 
-def _root(problem, m, lo_state, d_lo, d_hi, model, N, N_base, backend, xtol):
-    cache = {lo_state.delta: lo_state}
+def _root(problem, m, bracket, model, N, N_base, backend, xtol, states=None):
+    """First root of lambda_min(delta, m) in the bracket ((state_lo, lam_lo), (state_hi, lam_hi)).
+
+    Brent's method; the bracket's end values are known from the sweep, and every
+    base state is solved by Newton from a secant prediction through the two
+    nearest states already computed (``states``, shared between modes).
+    """
+    (lo, lam_lo), (hi, lam_hi) = bracket
+    states = {} if states is None else states
+    states.setdefault(lo.delta, lo)
+    states.setdefault(hi.delta, hi)
+    known = {lo.delta: lam_lo, hi.delta: lam_hi}
 
     def g(delta):
-        # Newton from a secant prediction through the two nearest known states
-        near = sorted(cache.values(), key=lambda s: abs(s.delta - delta))[:2]
-        guess = near[0].vector
-        if len(near) == 2 and near[0].N == near[1].N == N_base:
+        if delta in known:
+            return known[delta]
+        near = sorted((s for s in states.values() if s.N == N_base),
+                      key=lambda s: abs(s.delta - delta))[:2]
+        if len(near) == 2:
             a, b = near
             guess = a.vector + (b.vector - a.vector) * (delta - a.delta) / (b.delta - a.delta)
-        st = bs.from_guess(problem, delta, guess if near[0].N == N_base else near[0], n=N_base)
-        cache[delta] = st
+        else:
+            guess = near[0] if near else lo
+        st = bs.from_guess(problem, delta, guess, n=N_base)
+        states[delta] = st
         return lambda_min(st, m, model, N, backend)
 
-    root = brentq(g, d_lo, d_hi, xtol=xtol * d_lo, rtol=4 * np.finfo(float).eps, maxiter=100)
-    return root, cache
+    root = brentq(g, lo.delta, hi.delta, xtol=xtol * lo.delta, rtol=4 * np.finfo(float).eps,
+                  maxiter=100)
+    return root, states
 
 
 def _parabola_min(modes, values):
@@ -157,18 +171,20 @@ def _start(problem, modes, model, N, N_base, backend, delta_lo, delta_max, ratio
         try:
             st = bs.from_guess(problem, d0, hint.base_state, n=N_base)
             for _ in range(8):
-                if all(lambda_min(st, m, model, N, backend) > 0 for m in modes):
-                    return st, _grid(d0, delta_max, ratio), True
+                lam = {m: lambda_min(st, m, model, N, backend) for m in modes}
+                if all(v > 0 for v in lam.values()):
+                    return st, _grid(d0, delta_max, ratio), True, lam
                 d0 *= 0.8
                 st = bs.from_guess(problem, d0, st, n=N_base)
         except (bs.NewtonError, LiftOff):
             pass        # too far from the neighbour: start afresh (result.continued = False)
     st = bs.continuation(problem, [delta_lo], n=N_base)[0]
-    unstable = [m for m in modes if lambda_min(st, m, model, N, backend) <= 0]
+    lam = {m: lambda_min(st, m, model, N, backend) for m in modes}
+    unstable = [m for m in modes if lam[m] <= 0]
     if unstable:
         raise ValueError(f"modes {unstable} are already unstable at d/h = {delta_lo:g}: "
                          "lower delta_lo")
-    return st, _grid(delta_lo, delta_max, ratio), False
+    return st, _grid(delta_lo, delta_max, ratio), False, lam
 
 
 @single_threaded
@@ -202,13 +218,13 @@ def threshold(problem: Problem, modes=DEFAULT_MODES, model: str = DEFAULT_MODEL,
     for m in modes:
         if m < 0:
             raise ValueError(f"m = {m}: the azimuthal wavenumber must be >= 0")
-    first, deltas, continued = _start(problem, modes, model, N, N_base, backend, delta_lo, delta_max,
-                           ratio, hint)
+    first, deltas, continued, prev_lam = _start(problem, modes, model, N, N_base, backend,
+                                                delta_lo, delta_max, ratio, hint)
     pending = set(modes)
     prev_state = first
     brackets = {}
     for d in deltas[1:]:
-        if not pending or (brackets and d > span * min(b for _, _, b in brackets.values())):
+        if not pending or (brackets and d > span * min(b[1][0].delta for b in brackets.values())):
             break
         try:
             st = bs.from_guess(problem, d, prev_state, n=N_base) if d / prev_state.delta < 1.31 \
@@ -220,14 +236,14 @@ def threshold(problem: Problem, modes=DEFAULT_MODES, model: str = DEFAULT_MODEL,
         lam = {m: lambda_min(st, m, model, N, backend) for m in pending}
         for m in list(pending):
             if lam[m] <= 0:
-                brackets[m] = (prev_state, prev_state.delta, d)
+                brackets[m] = ((prev_state, prev_lam[m]), (st, lam[m]))
                 pending.discard(m)
-        prev_state = st
+        prev_state, prev_lam = st, lam
         if progress:
             progress(d)
-    roots = {}
-    for m, (lo_state, a, b) in sorted(brackets.items()):
-        roots[m] = _root(problem, m, lo_state, a, b, model, N, N_base, backend, xtol)
+    roots, states = {}, {}
+    for m, bracket in sorted(brackets.items()):
+        roots[m] = _root(problem, m, bracket, model, N, N_base, backend, xtol, states)
     searched = prev_state.delta
     if not roots:
         raise RuntimeError(f"no mode of {modes} goes unstable below d/h = {searched:g} "
@@ -236,7 +252,8 @@ def threshold(problem: Problem, modes=DEFAULT_MODES, model: str = DEFAULT_MODEL,
     table = tuple(ModeThreshold(m, roots[m][0] if m in roots else None) for m in modes)
     m_star = min(roots, key=lambda m: roots[m][0])
     d_w, cache = roots[m_star]
-    base = cache.get(d_w) or bs.from_guess(problem, d_w, brackets[m_star][0], n=N_base)
+    (lo_star, _), (hi_star, _) = brackets[m_star]
+    base = cache.get(d_w) or bs.from_guess(problem, d_w, lo_star, n=N_base)
     pair = smallest(base, m_star, model=model, N=N, backend=backend)
     drift = res_change = 0.0
     if check:
@@ -249,9 +266,9 @@ def threshold(problem: Problem, modes=DEFAULT_MODES, model: str = DEFAULT_MODEL,
         v2 = eigen.solve(P2.A, P2.B).values
         j = int(np.argmin(np.abs(v1 - pair.value)))
         drift = float(_drift(v1, v2)[j])
-        a, b = brackets[m_star][1], brackets[m_star][2]
-        lo2 = bs.from_guess(problem, a, brackets[m_star][0], n=Nb2)
-        d_w2, _ = _root(problem, m_star, lo2, a, b, model, N2, Nb2, backend, xtol)
+        ends = [bs.from_guess(problem, s.delta, s, n=Nb2) for s in (lo_star, hi_star)]
+        bracket2 = [(s, lambda_min(s, m_star, model, N2, backend)) for s in ends]
+        d_w2, _ = _root(problem, m_star, bracket2, model, N2, Nb2, backend, xtol)
         res_change = abs(d_w2 - d_w) / d_w
     mc = float(m_star)
     i = modes.index(m_star)

@@ -52,7 +52,22 @@ def _threshold_parser(sub):
     add_problem_arguments(p, outer=False)
     add_solver_arguments(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--out", metavar="FILE.json",
+                   help="also save the result (the JSON object plus the eigenmode f(x), "
+                        "phi(x) and the base-state profile at threshold) to this file")
     return p
+
+
+def _save_threshold(path, out, res):
+    pair, prof = res.eigenpair, res.base_state.profile()
+    data = dict(out, eigenmode=dict(x=pair.x.tolist(), f=pair.f.tolist(),
+                                    phi=None if pair.phi is None else pair.phi.tolist(),
+                                    lambda_=pair.value),
+                base_state={k: v.tolist() for k, v in prof.items()},
+                units="x = r/l_g, W = w/h, stresses in B/(h l_g^2), u_r in h^2/l_g; "
+                      "d_w and lengths without _over_ in metres")
+    with open(path, "w") as fh:
+        json.dump(data, fh)
 
 
 def _run_threshold(args):
@@ -66,6 +81,8 @@ def _run_threshold(args):
                    R=res.base_state.X * sheet.l_g)
         for row in out["modes"]:
             row["d_w"] = None if row["d_w_over_h"] is None else row["d_w_over_h"] * sheet.h
+    if args.out:
+        _save_threshold(args.out, out, res)
     if args.json:
         print(json.dumps(out))
         return

@@ -66,3 +66,12 @@ def test_threshold_errors():
     assert r.returncode == 2 and "m = -1" in r.stderr
     r = run("stability", "threshold", "--N", "6", "--modes", "5:6")
     assert r.returncode == 2 and "N = 6" in r.stderr
+
+
+def test_threshold_saves_result(tmp_path, capsys):
+    path = tmp_path / "t.json"
+    st_main(["threshold", "--modes", "6:8", "--no-check", "--out", str(path)])
+    data = json.loads(path.read_text())
+    assert data["m"] == 7 and len(data["eigenmode"]["x"]) == len(data["eigenmode"]["f"])
+    assert max(abs(v) for v in data["eigenmode"]["f"]) == 1.0
+    assert "nan" not in path.read_text().lower()

@@ -13,13 +13,11 @@ import json
 import math
 import sys
 
-from .blas import blas_threads
 from .continuation import solve
 from .lifted import NewtonError
 from .sheet import MATERIALS, OUTER_CONDITIONS, Problem, Sheet
 
-__all__ = ["main", "add_problem_arguments", "problem_from_args", "parse_float", "fail",
-           "blas_threads"]
+__all__ = ["main", "add_problem_arguments", "problem_from_args", "parse_float", "fail"]
 
 
 def parse_float(text: str) -> float:
@@ -128,11 +126,6 @@ def _write_csv(path, state, sheet):
 
 
 def main(argv=None) -> int:
-    with blas_threads():
-        return _main(argv)
-
-
-def _main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
         problem, sheet = problem_from_args(args)

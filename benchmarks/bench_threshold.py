@@ -105,21 +105,25 @@ def part_a(state, rep):
 
 # ---------------------------------------------------------------- (b)
 def bracket_for(m):
-    """The grid bracket of threshold() for mode m alone: (lo_state, a, b)."""
+    """The grid bracket of threshold() for mode m alone: ((lo, lam_lo), (hi, lam_hi))."""
     grid = T._grid(2.0, 60.0, 1.15)
     prev = bs.continuation(PROBLEM, [grid[0]], n=N_BASE)[0]
+    lam_prev = T.lambda_min(prev, m, MODEL, N_OP)
     for d in grid[1:]:
         st = bs.from_guess(PROBLEM, d, prev, n=N_BASE)
-        if T.lambda_min(st, m, MODEL, N_OP) <= 0:
-            return prev, prev.delta, d
-        prev = st
+        lam = T.lambda_min(st, m, MODEL, N_OP)
+        if lam <= 0:
+            return (prev, lam_prev), (st, lam)
+        prev, lam_prev = st, lam
     raise RuntimeError(f"m = {m} stable up to {grid[-1]}")
 
 
 def part_b(rep):
     m = 7
-    lo, a, b = bracket_for(m)
-    args = (PROBLEM, m, lo, a, b, MODEL, N_OP, N_BASE, "dense", 1e-10)
+    bracket = bracket_for(m)
+    (lo, _), (hi, _) = bracket
+    a, b = lo.delta, hi.delta
+    args = (PROBLEM, m, bracket, MODEL, N_OP, N_BASE, "dense", 1e-10)
     try:
         root, cache = T._root(*args)
     except TypeError as exc:   # stability.threshold._root is internal: its signature may move
@@ -134,7 +138,7 @@ def part_b(rep):
     st = bs.from_guess(PROBLEM, root, lo, n=N_BASE)
     t_newton = C.timeit(lambda: bs.from_guess(PROBLEM, root, lo, n=N_BASE), repeat=rep)
     t_lam = C.timeit(lambda: T.lambda_min(st, m, MODEL, N_OP), repeat=rep)
-    return dict(m=m, bracket=[a, b], d_w=root, evaluations=len(cache), N=N_OP, N_base=N_BASE,
+    return dict(m=m, bracket=[a, b], d_w=root, evaluations=len(cache) - 2, N=N_OP, N_base=N_BASE,
                 newton_iterations_at_root=st.iterations,
                 time_root=t_root, time_one_newton_N96=t_newton, time_one_lambda_N48=t_lam,
                 profile_root=top(total, rows), parts_root=profile_parts(rows),

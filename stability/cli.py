@@ -10,7 +10,7 @@ import json
 import math
 import sys
 
-from basestates.cli import add_problem_arguments, blas_threads, fail, problem_from_args
+from basestates.cli import add_problem_arguments, fail, problem_from_args
 from basestates.lifted import NewtonError
 
 from .eigen import BACKENDS, SlepcMissing
@@ -120,11 +120,6 @@ def _parser():
 
 
 def main(argv=None) -> int:
-    with blas_threads():
-        return _main(argv)
-
-
-def _main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
         if args.command == "threshold":

@@ -113,6 +113,7 @@ def _grid(delta_lo, delta_hi, ratio):
     return np.geomspace(delta_lo, delta_hi, n)
 
 
+@single_threaded
 def mode_curve(problem: Problem, modes=DEFAULT_MODES, deltas=None, model=DEFAULT_MODEL, N=48,
                N_base=96, backend="dense"):
     """lambda_min(delta, m) on a grid: (deltas, states, array [len(deltas), len(modes)])."""

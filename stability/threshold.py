@@ -179,7 +179,7 @@ def _start(problem, modes, model, N, N_base, backend, delta_lo, delta_max, ratio
                 st = bs.from_guess(problem, d0, st, n=N_base)
         except (bs.NewtonError, LiftOff):
             pass        # too far from the neighbour: start afresh (result.continued = False)
-    st = bs.continuation(problem, [delta_lo], n=N_base)[0]
+    st = bs.continuation(problem, [delta_lo], n=N_base, max_ratio=3.0)[0]   # easy plate regime
     lam = {m: lambda_min(st, m, model, N, backend) for m in modes}
     unstable = [m for m in modes if lam[m] <= 0]
     if unstable:

@@ -91,16 +91,17 @@ class ThresholdResult:
                     and self.base_state.converged)
 
     def to_dict(self) -> dict:
+        """JSON-ready; the headline (model, backend, N, m, d_w_over_h) comes last,
+        so that the end of a long line still shows it."""
         p = self.problem
-        return dict(model=self.model, backend=self.backend, N=self.N, N_base=self.N_base,
-                    m=self.m, d_w_over_h=self.d_w_over_h, m_continuous=self.m_continuous,
+        return dict(modes=[dict(m=t.m, d_w_over_h=t.d_w_over_h) for t in self.modes],
+                    nu=p.nu, x0=p.x0, A=None if math.isinf(p.A) else p.A, tau=p.tau,
                     R_over_lg=self.base_state.X, F_tilde=self.base_state.F,
-                    modes=[dict(m=t.m, d_w_over_h=t.d_w_over_h) for t in self.modes],
                     drift=self.drift, resolution_change=self.resolution_change,
                     delta_searched=self.delta_searched, continued=self.continued,
-                    checked=self.checked,
-                    converged=self.converged,
-                    nu=p.nu, x0=p.x0, A=None if math.isinf(p.A) else p.A, tau=p.tau)
+                    checked=self.checked, converged=self.converged, N_base=self.N_base,
+                    m_continuous=self.m_continuous, model=self.model, backend=self.backend,
+                    N=self.N, m=self.m, d_w_over_h=self.d_w_over_h)
 
 
 def lambda_min(base: BaseState, m: int, model=DEFAULT_MODEL, N=48, backend="dense", **kw) -> float:

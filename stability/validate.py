@@ -10,6 +10,8 @@ from __future__ import annotations
 import math
 import re
 
+import numpy as np
+
 import basestates as bs
 from basestates import MATERIALS, Problem, Sheet
 
@@ -58,7 +60,6 @@ def base_state_rows():
 def elite_rows():
     """Fig. 8: the Elite Double 8 sheet over mu = 0 .. 2.  The paper's Table II
     (an image) is not in the text; h = 0.5 mm, a = 150 mm are its Fig. 10 sheet."""
-    import numpy as np
     from .scan import scan
     sheet = Sheet.from_material("elite_double_8", h=0.5e-3, a=0.15, r_ind=1e-3, mu=0.0)
     out = []
@@ -115,7 +116,6 @@ def threshold_rows():
 def friction_rows(taus=tuple(0.25 * k for k in range(9))):
     """The fitted c of m = m0 (1 + c tau) and d_w/h = (d_w0/h)(1 + c tau)^2 over
     tau < 2 (Eqs. 34-35), and k of d_w/h = k m^2 (Eq. 33), both models."""
-    import numpy as np
     from .fit import fit
     from .scan import scan
     fits = {}
@@ -180,7 +180,6 @@ def convergence_rows(ns=(16, 24, 32, 48, 64, 96)):
 
 def convergence_figure(path):
     """Write the spectral-convergence figure of the README (errors against N)."""
-    import numpy as np
     from .plot import convergence
     from .spectrum import smallest
     p = Problem(nu=0.47, x0=0.3)

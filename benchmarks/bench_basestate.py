@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import _common as C  # first: pins BLAS threads before numpy is imported
 
-import math
 
 import numpy as np
 
@@ -184,7 +183,7 @@ def report(out):
             ("  same at N = 96", C.ms(b["time_N96"]["median"]), C.ms(b["time_N96"]["min"]), "", "")]
     print(C.table(rows, ["case", "median", "min", "target", ""]))
     if b["unresolved_deltas"]:
-        print(f"  N = 64 states flagged unresolved (tail > 1e-7): d/h = "
+        print("  N = 64 states flagged unresolved (tail > 1e-7): d/h = "
               + ", ".join(f"{d:.3g}" for d in b["unresolved_deltas"]))
     print(f"  rel. error of N = 64 at d/h = 16 vs N = 160: X {a['rel_error_vs_N160']['X']:.2e}, "
           f"F {a['rel_error_vs_N160']['F']:.2e}")

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import _common as C  # first: pins BLAS threads before numpy is imported
 
-import math
 import sys
 import time
 
@@ -26,7 +25,6 @@ import scipy.sparse as sp
 from scipy.optimize import brentq
 
 import basestates as bs
-import stability
 from stability import eigen
 from stability.operator import assemble
 from stability.spectrum import smallest

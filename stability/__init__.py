@@ -10,10 +10,11 @@ from .eigen import BACKENDS, SlepcMissing, slepc_available
 from .spectrum import Eigenpair, smallest
 from .threshold import DEFAULT_MODES, ModeThreshold, ThresholdResult, lambda_min, threshold
 from .load import load_multiplier
-from . import fit, plot, scan  # noqa: E402  (modules: stability.scan.scan, stability.fit.fit)
+from . import fit, plot, scan  # modules: stability.scan.scan, stability.fit.fit, stability.plot
 
 
 
 __all__ = ["Profile", "MODELS", "BACKENDS", "DEFAULT_MODEL", "Pencil", "assemble",
            "SlepcMissing", "slepc_available", "Eigenpair", "smallest", "ModeThreshold",
-           "ThresholdResult", "lambda_min", "threshold", "load_multiplier", "DEFAULT_MODES"]
+           "ThresholdResult", "lambda_min", "threshold", "load_multiplier", "DEFAULT_MODES",
+           "fit", "plot", "scan"]

@@ -488,7 +488,7 @@ def _assign(points, rows: dict, size: int) -> list:
             runs.setdefault(p.chain, []).append(p.index)
     load = [0] * size
     work = [[] for _ in range(size)]
-    for chain, idx in sorted(runs.items(), key=lambda kv: (-len(kv[1]), kv[0])):
+    for _, idx in sorted(runs.items(), key=lambda kv: (-len(kv[1]), kv[0])):
         r = min(range(size), key=lambda k: (load[k], k))
         work[r].extend(idx)
         load[r] += len(idx)

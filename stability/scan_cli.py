@@ -25,7 +25,7 @@ from .scan import DEFAULT_CHAIN, scan
 from .scantable import ScanTable, file_format
 
 __all__ = ["add_scan_parser", "run_scan", "add_fit_parser", "run_fit", "parse_values",
-           "scan_arguments", "mpi_world", "main"]
+           "scan_arguments", "mpi_world"]
 
 #: option dest -> (grid key, 'problem' | 'sheet' | 'both', help with its default)
 SCANNED = {

@@ -4,7 +4,6 @@ import math
 import subprocess
 import sys
 
-import pytest
 
 from basestates.cli import main as bs_main
 from stability.cli import main as st_main

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 from scipy.special import jn_zeros
 
-from basestates import BaseState, Problem, solve
+from basestates import Problem, solve
 from stability import Profile, assemble, load_multiplier
 
 

@@ -2,7 +2,6 @@
 on small synthetic data; the ``map`` subcommand writes a non-empty PNG."""
 import argparse
 import math
-import os
 from types import SimpleNamespace
 
 import numpy as np

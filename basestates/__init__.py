@@ -1,12 +1,18 @@
 """Axisymmetric base states of a heavy elastic disk lifted at its centre.
 
-Dimensionless core (:class:`Problem`), SI edge (:class:`Sheet`).
+Dimensionless core (:class:`Problem`), SI edge (:class:`Sheet`).  Modules:
+``sheet`` (parameters), ``chebyshev`` (collocation core), ``lifted`` (the FvK
+system of the lifted disk and its Newton solve), ``contact`` (the frictional
+contact region and the Robin condition), ``continuation`` (the loading
+branch), ``state`` (the result), ``paper`` (the paper's reference numbers),
+``jsonable`` (the JSON convention), ``cli`` (``python -m basestates``).
 """
 from .sheet import MATERIALS, Problem, Sheet
-from .lifted import NewtonError
-from .state import BaseState
-from .continuation import continuation, from_guess, solve, solve_fixed_radius
+from .lifted import N_BASE_DEFAULT, N_BASE_MIN, NewtonError
+from .state import BaseState, RadialProfile
+from .continuation import branch, solve, solve_fixed_radius
 
 __version__ = "0.1.0"
-__all__ = ["Sheet", "Problem", "MATERIALS", "BaseState", "NewtonError", "solve",
-           "continuation", "from_guess", "solve_fixed_radius", "__version__"]
+__all__ = ["Sheet", "Problem", "MATERIALS", "BaseState", "RadialProfile", "NewtonError",
+           "solve", "branch", "solve_fixed_radius", "N_BASE_DEFAULT", "N_BASE_MIN",
+           "__version__"]

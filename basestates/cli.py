@@ -14,7 +14,8 @@ import math
 import sys
 
 from .continuation import solve
-from .lifted import NewtonError
+from .jsonable import jsonable
+from .lifted import N_BASE_DEFAULT, NewtonError
 from .sheet import MATERIALS, OUTER_CONDITIONS, Problem, Sheet
 
 __all__ = ["main", "add_problem_arguments", "problem_from_args", "parse_float", "fail"]
@@ -102,7 +103,8 @@ def _parser() -> argparse.ArgumentParser:
     lift.add_argument("--d-over-h", type=parse_float, help="lift d / h (dimensionless)")
     lift.add_argument("--d", type=parse_float, help="lift d [m] (needs a sheet in SI)")
     add_problem_arguments(p)
-    p.add_argument("--N", type=int, default=96, help="Chebyshev points in the lifted disk (default 96)")
+    p.add_argument("--N", type=int, default=N_BASE_DEFAULT,
+                   help=f"Chebyshev points in the lifted disk (default {N_BASE_DEFAULT})")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--out", help="write the radial profile to this CSV file")
     return p
@@ -118,8 +120,9 @@ def _write_csv(path, state, sheet):
         w = csv.writer(fh)
         header = cols + (["r_m", "w_m", "sigma_rr_Pa", "sigma_tt_Pa", "u_r_m"] if si else [])
         w.writerow(header)
-        for i in range(prof["x"].size):
-            row = [repr(float(prof[c][i])) if c != "region" else int(prof[c][i]) for c in cols]
+        for i in range(prof.x.size):
+            row = [repr(float(getattr(prof, c)[i])) if c != "region" else int(prof.region[i])
+                   for c in cols]
             if si:
                 row += [repr(float(si[k][i])) for k in ("r", "w", "sigma_rr", "sigma_tt", "u_r")]
             w.writerow(row)
@@ -136,19 +139,17 @@ def main(argv=None) -> int:
             delta = args.d / sheet.h
         else:
             delta = args.d_over_h
-        state = solve(problem, delta, n=args.N)
+        state = solve(problem, delta, N=args.N)
     except (ValueError, NewtonError) as exc:
         fail(str(exc))
     out = state.summary()
     if sheet is not None:
         si = state.to_si(sheet)
         out.update(R_m=si["R"], F_N=si["F"], d_m=si["d"], l_g_m=sheet.l_g)
-    if out.get("A") == math.inf:
-        out["A"] = None
     if args.out:
         _write_csv(args.out, state, sheet)
     if args.json:
-        print(json.dumps(out))
+        print(json.dumps(jsonable(out)))
     else:
         print(f"lift d/h = {state.delta:.6g}   ({problem})")
         print(f"  detachment radius R / l_g = {state.X:.10g}")

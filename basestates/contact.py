@@ -3,7 +3,8 @@
 Under complete slip the substrate exerts the Coulomb traction mu rho g h on the
 sheet, pointing outward (it resists the inward slip).  The axisymmetric in-plane
 balance (paper Eq. 25 / S40) with sigma_rr(a) = 0 (S42) is solved in closed
-form (S45-S46).  In the units of physics.md (stress B / (h l_g^2), length l_g)
+form (S45-S46).  In the units of docs/derivation.md section 1 (stress
+B / (h l_g^2), length l_g)
 the friction body force is tau / A per unit length and
 
     sigma_rr = P - Q / x^2 - (2 + nu) tau x / (3 A)
@@ -14,7 +15,7 @@ law); P, Q are fixed by sigma_rr(A) = 0 and sigma_rr(X) = S, the radial stress
 that the lifted disk delivers at the detachment line.  Continuity of traction
 and of u_r (hence of the hoop strain) makes sigma_tt continuous too, which
 gives the exact Robin condition on the Airy function Psi of the lifted disk,
-q = (X / A)^2 (physics.md section 3):
+q = (X / A)^2 (docs/derivation.md section 3):
 
     Psi'(X) = -(1 + q)/(1 - q) [S - (2 + nu) tau (1 - X/A) / 3]
               + tau [(2 + nu) - (1 + 2 nu) X / A] / 3,          S = Psi(X)/X.

@@ -1,4 +1,10 @@
-"""Continuation of the base state in delta = d / h from the small-d plate."""
+"""Continuation of the base state in delta = d / h from the small-d plate.
+
+:func:`branch` follows the loading branch through a sequence of lifts,
+:func:`solve` gives one state (by one Newton solve from ``start`` when
+given, else by continuation), :func:`solve_fixed_radius` the disk of given
+radius (Schwerin's check).  docs/derivation.md section 2.
+"""
 from __future__ import annotations
 
 import math
@@ -7,37 +13,32 @@ import numpy as np
 
 from . import chebyshev as cheb
 from .blas import single_threaded
-from .lifted import NewtonError, newton, plate_guess
+from .lifted import N_BASE_DEFAULT, NewtonError, newton, plate_guess
 from .sheet import Problem
 from .state import BaseState
 
-__all__ = ["solve", "continuation", "from_guess", "solve_fixed_radius", "DELTA_START"]
+__all__ = ["solve", "branch", "solve_fixed_radius", "DELTA_START"]
 
 #: First lift of a continuation: nearly linear plate, so the plate guess converges.
 DELTA_START = 0.05
 
 
-def _state(problem, delta, n, u, its, res, X_fixed=None) -> BaseState:
-    W, Psi = u[:n], u[n:2 * n]
+def _state(problem, delta, N, u, its, res, X_fixed=None) -> BaseState:
+    W, Psi = u[:N], u[N:2 * N]
     tail = max(cheb.tail(W), cheb.tail(Psi))
-    X = u[2 * n + 1] if X_fixed is None else X_fixed
-    return BaseState(problem=problem, delta=float(delta), N=n, X=float(X),
-                     F=float(u[2 * n]), W=W, Psi=Psi, residual=res, iterations=its, tail=tail)
+    X = u[2 * N + 1] if X_fixed is None else X_fixed
+    return BaseState(problem=problem, delta=float(delta), N=N, X=float(X),
+                     F=float(u[2 * N]), W=W, Psi=Psi, residual=res, iterations=its, tail=tail)
 
 
-def _resample(state: BaseState, n: int) -> np.ndarray:
-    if state.N == n:
-        return state.vector
-    E = cheb.interp(state.N, cheb.nodes(n))
-    return np.concatenate([E @ state.W, E @ state.Psi, [state.F, state.X]])
-
-
-def from_guess(problem: Problem, delta: float, guess, n: int = 96) -> BaseState:
-    """One Newton solve at ``delta`` from a neighbouring state or an unknown vector."""
-    _check_delta(delta)
-    u0 = _resample(guess, n) if isinstance(guess, BaseState) else np.asarray(guess, float)
-    u, its, res = newton(u0, problem, delta, n)
-    return _state(problem, delta, n, u, its, res)
+def _unknowns(start, N: int) -> np.ndarray:
+    """Newton unknowns on N points from a BaseState (resampled) or a vector."""
+    if not isinstance(start, BaseState):
+        return np.asarray(start, dtype=float)
+    if start.N == N:
+        return start.vector
+    E = cheb.interp(start.N, cheb.nodes(N))
+    return np.concatenate([E @ start.W, E @ start.Psi, [start.F, start.X]])
 
 
 def _check_delta(delta):
@@ -46,15 +47,15 @@ def _check_delta(delta):
 
 
 @single_threaded
-def continuation(problem: Problem, deltas, n: int = 96, start: BaseState | None = None,
-                 max_ratio: float = 1.3, X_fixed: float | None = None):
+def branch(problem: Problem, deltas, N: int = N_BASE_DEFAULT, start: BaseState | None = None,
+           max_ratio: float = 1.3, X_fixed: float | None = None) -> list:
     """States at each delta of the increasing sequence ``deltas``.
 
     Starts from the plate solution at min(DELTA_START, deltas[0]) (or from
-    ``start``), steps in log delta with a secant predictor, never by more than
-    the factor ``max_ratio``, and halves a step whose Newton fails.
-    Returns a list of :class:`BaseState`, one per requested delta.  With
-    ``X_fixed`` the radius is prescribed (see :func:`solve_fixed_radius`).
+    the state ``start``), steps in log delta with a secant predictor, never
+    by more than the factor ``max_ratio``, and halves a step whose Newton
+    fails.  Returns a list of :class:`BaseState`, one per requested delta.
+    With ``X_fixed`` the radius is prescribed (see :func:`solve_fixed_radius`).
     """
     deltas = [float(d) for d in np.atleast_1d(deltas)]
     for d in deltas:
@@ -63,14 +64,14 @@ def continuation(problem: Problem, deltas, n: int = 96, start: BaseState | None 
         raise ValueError("deltas must increase strictly")
     if start is None:
         d0 = min(DELTA_START, deltas[0])
-        u0 = plate_guess(problem, d0, n, X_fixed)
-        u, its, res = newton(u0, problem, d0, n, X_fixed=X_fixed)
+        u0 = plate_guess(problem, d0, N, X_fixed)
+        u, its, res = newton(u0, problem, d0, N, X_fixed=X_fixed)
         prev = [(math.log(d0), u)]
         current = d0
-        states = [_state(problem, d0, n, u, its, res, X_fixed)] if d0 == deltas[0] else []
+        states = [_state(problem, d0, N, u, its, res, X_fixed)] if d0 == deltas[0] else []
         todo = deltas[1:] if d0 == deltas[0] else deltas
     else:
-        prev = [(math.log(start.delta), _resample(start, n))]
+        prev = [(math.log(start.delta), _unknowns(start, N))]
         current = start.delta
         states, todo = [], deltas
     for target in todo:
@@ -86,7 +87,7 @@ def continuation(problem: Problem, deltas, n: int = 96, start: BaseState | None 
                 else:
                     guess = prev[-1][1]
                 try:
-                    u, its, res = newton(guess, problem, step_to, n, X_fixed=X_fixed)
+                    u, its, res = newton(guess, problem, step_to, N, X_fixed=X_fixed)
                     break
                 except NewtonError:
                     if step_to / current < 1.0 + 1e-4:
@@ -94,19 +95,27 @@ def continuation(problem: Problem, deltas, n: int = 96, start: BaseState | None 
                     step_to = current * math.sqrt(step_to / current)
             prev = (prev + [(lt, u)])[-2:]
             current = step_to
-        states.append(_state(problem, current, n, u, its, res, X_fixed))
+        states.append(_state(problem, current, N, u, its, res, X_fixed))
     return states
 
 
-def solve(problem: Problem, delta: float, n: int = 96, guess: BaseState | None = None) -> BaseState:
-    """The base state at ``delta``: by Newton from ``guess`` when given, else by
-    continuation from the small-lift plate solution."""
-    if guess is not None:
-        return from_guess(problem, delta, guess, n)
-    return continuation(problem, [delta], n)[-1]
+def solve(problem: Problem, delta: float, N: int = N_BASE_DEFAULT, start=None) -> BaseState:
+    """The base state at ``delta``.
+
+    With ``start`` (a neighbouring :class:`BaseState`, resampled to N if
+    needed, or a vector of Newton unknowns) one damped Newton solve from it;
+    raises :class:`NewtonError` if it does not converge.  Without, continuation
+    from the small-lift plate solution (:func:`branch`).
+    """
+    _check_delta(delta)
+    if start is None:
+        return branch(problem, [delta], N)[-1]
+    u, its, res = newton(_unknowns(start, N), problem, delta, N)
+    return _state(problem, delta, N, u, its, res)
 
 
-def solve_fixed_radius(problem: Problem, delta: float, X: float, n: int = 96) -> BaseState:
+def solve_fixed_radius(problem: Problem, delta: float, X: float,
+                       N: int = N_BASE_DEFAULT) -> BaseState:
     """A disk of prescribed radius X (no free boundary): W(X) = W'(X) = 0.
 
     With ``problem.gravity = 0`` and ``outer = 'clamped'`` this is the clamped
@@ -116,4 +125,4 @@ def solve_fixed_radius(problem: Problem, delta: float, X: float, n: int = 96) ->
     """
     if not X > problem.x0:
         raise ValueError(f"X = {X} must exceed x0 = {problem.x0}")
-    return continuation(problem, [delta], n, X_fixed=float(X))[-1]
+    return branch(problem, [delta], N, X_fixed=float(X))[-1]

@@ -1,6 +1,6 @@
 """Axisymmetric Foppl-von Karman state of the lifted disk x0 < x < X.
 
-Dimensionless equations (physics.md section 2; the paper's Eqs. 9 and 7 in
+Dimensionless equations (docs/derivation.md section 2; the paper's Eqs. 9 and 7 in
 the units x = r / l_g, W = w / h, Psi = psi l_g / B):
 
     x (W'' + W'/x)' - Psi W' + g x^2 / 2 = F / (2 pi)          (integrated Eq. 9)
@@ -35,9 +35,13 @@ from . import chebyshev as cheb
 from . import contact
 from .sheet import Problem
 
-__all__ = ["NewtonError", "residual", "jacobian", "newton", "plate_guess", "MIN_N"]
+__all__ = ["NewtonError", "residual", "jacobian", "newton", "plate_guess", "N_BASE_MIN",
+           "N_BASE_DEFAULT"]
 
-MIN_N = 12
+#: fewest Chebyshev points of a base state (5 + 2 boundary rows, 3rd-order W equation)
+N_BASE_MIN = 12
+#: Chebyshev points of a base state unless asked otherwise (resolves d/h <~ 40 to 1e-9)
+N_BASE_DEFAULT = 96
 
 
 class NewtonError(RuntimeError):
@@ -46,7 +50,7 @@ class NewtonError(RuntimeError):
 
 @dataclass(frozen=True, eq=False)
 class _Grid:
-    n: int
+    N: int
     s: np.ndarray
     D1: np.ndarray
     D2: np.ndarray
@@ -62,33 +66,34 @@ class _Grid:
 
 
 @lru_cache(maxsize=None)
-def _grid(n: int) -> _Grid:
-    if n < MIN_N:
-        raise ValueError(f"N = {n}: the base state needs at least {MIN_N} Chebyshev points")
-    D1, D2, D3 = cheb.diff(n, 1), cheb.diff(n, 2), cheb.diff(n, 3)
-    P3, P2 = cheb.resample(n, n - 3), cheb.resample(n, n - 2)
-    return _Grid(n, cheb.nodes(n), D1, D2, cheb.first_kind(n - 3), P3, P3 @ D1, P3 @ D2,
-                 P3 @ D3, cheb.first_kind(n - 2), P2, P2 @ D1, P2 @ D2)
+def _grid(N: int) -> _Grid:
+    if N < N_BASE_MIN:
+        raise ValueError(f"N = {N}: the base state needs at least {N_BASE_MIN} Chebyshev "
+                         "points")
+    D1, D2, D3 = cheb.diff(N, 1), cheb.diff(N, 2), cheb.diff(N, 3)
+    P3, P2 = cheb.resample(N, N - 3), cheb.resample(N, N - 2)
+    return _Grid(N, cheb.nodes(N), D1, D2, cheb.first_kind(N - 3), P3, P3 @ D1, P3 @ D2,
+                 P3 @ D3, cheb.first_kind(N - 2), P2, P2 @ D1, P2 @ D2)
 
 
-def _unpack(u, problem, n, X_fixed):
+def _unpack(u, problem, N, X_fixed):
     """Grid, fields, F, X, the map factor c = 2/(X - x0) and the collocation points."""
-    G = _grid(n)
-    W, Psi, F = u[:n], u[n:2 * n], u[2 * n]
-    X = u[2 * n + 1] if X_fixed is None else X_fixed
+    G = _grid(N)
+    W, Psi, F = u[:N], u[N:2 * N], u[2 * N]
+    X = u[2 * N + 1] if X_fixed is None else X_fixed
     x0 = problem.x0
     x3 = x0 + (X - x0) * (G.s3 + 1.0) / 2.0
     x2 = x0 + (X - x0) * (G.s2 + 1.0) / 2.0
     return G, W, Psi, F, X, 2.0 / (X - x0), x3, x2
 
 
-def residual(u, problem: Problem, delta: float, n: int, X_fixed=None):
+def residual(u, problem: Problem, delta: float, N: int, X_fixed=None):
     """Residual of the collocation system (length 2n + 2, or 2n + 1 with a fixed X).
 
     With ``X_fixed`` the radius is given (no free boundary) and the moment-free
     row W''(X) = 0 is dropped: 2n + 1 unknowns (W, Psi, F).
     """
-    G, W, Psi, F, X, c, x3, x2 = _unpack(u, problem, n, X_fixed)
+    G, W, Psi, F, X, c, x3, x2 = _unpack(u, problem, N, X_fixed)
     x0 = problem.x0
     dW3 = c * (G.P3D1 @ W)
     rW = (x3 * c ** 3 * (G.P3D3 @ W) + c ** 2 * (G.P3D2 @ W) - dW3 / x3
@@ -105,47 +110,47 @@ def residual(u, problem: Problem, delta: float, n: int, X_fixed=None):
     return np.concatenate([rW, np.array(bW), rP, np.array(bP)])
 
 
-def jacobian(u, problem: Problem, delta: float, n: int, X_fixed=None):
+def jacobian(u, problem: Problem, delta: float, N: int, X_fixed=None):
     """Exact Jacobian of :func:`residual` with respect to u."""
-    G, W, Psi, F, X, c, x3, x2 = _unpack(u, problem, n, X_fixed)
+    G, W, Psi, F, X, c, x3, x2 = _unpack(u, problem, N, X_fixed)
     free = X_fixed is None
     x0 = problem.x0
     nb = 5 if free else 4
     m = len(u)
     J = np.zeros((m, m))
-    r0, r1 = 0, n - 3
+    r0, r1 = 0, N - 3
     dW3 = c * (G.P3D1 @ W)
-    J[r0:r1, :n] = (x3[:, None] * c ** 3 * G.P3D3 + c ** 2 * G.P3D2
+    J[r0:r1, :N] = (x3[:, None] * c ** 3 * G.P3D3 + c ** 2 * G.P3D2
                     - (c / x3)[:, None] * G.P3D1 - c * (G.P3 @ Psi)[:, None] * G.P3D1)
-    J[r0:r1, n:2 * n] = -dW3[:, None] * G.P3
-    J[r0:r1, 2 * n] = -1.0 / (2.0 * math.pi)
+    J[r0:r1, N:2 * N] = -dW3[:, None] * G.P3
+    J[r0:r1, 2 * N] = -1.0 / (2.0 * math.pi)
     b = r1
     J[b, 0] = 1.0
-    J[b + 1, :n] = G.D1[0]
-    J[b + 2, n - 1] = 1.0
-    J[b + 3, :n] = G.D1[-1]
+    J[b + 1, :N] = G.D1[0]
+    J[b + 2, N - 1] = 1.0
+    J[b + 3, :N] = G.D1[-1]
     if free:
-        J[b + 4, :n] = G.D2[-1]
+        J[b + 4, :N] = G.D2[-1]
     p0 = b + nb
-    p1 = p0 + n - 2
+    p1 = p0 + N - 2
     dW2 = c * (G.P2D1 @ W)
-    J[p0:p1, :n] = problem.kappa * (dW2 * c)[:, None] * G.P2D1
-    J[p0:p1, n:2 * n] = (x2[:, None] * c ** 2 * G.P2D2 + c * G.P2D1
+    J[p0:p1, :N] = problem.kappa * (dW2 * c)[:, None] * G.P2D1
+    J[p0:p1, N:2 * N] = (x2[:, None] * c ** 2 * G.P2D2 + c * G.P2D1
                          - (1.0 / x2)[:, None] * G.P2)
     alpha, _ = contact.robin(problem, X)
-    J[p1, n:2 * n] = c * G.D1[0]
-    J[p1, n] -= 1.0 / x0
-    J[p1 + 1, n:2 * n] = c * G.D1[-1]
-    J[p1 + 1, 2 * n - 1] -= alpha
+    J[p1, N:2 * N] = c * G.D1[0]
+    J[p1, N] -= 1.0 / x0
+    J[p1 + 1, N:2 * N] = c * G.D1[-1]
+    J[p1 + 1, 2 * N - 1] -= alpha
     if free:
         h = 1e-30
         uc = u.astype(complex)
         uc[-1] += 1j * h
-        J[:, -1] = residual(uc, problem, delta, n).imag / h
+        J[:, -1] = residual(uc, problem, delta, N).imag / h
     return J
 
 
-def newton(u0, problem: Problem, delta: float, n: int, *, X_fixed=None,
+def newton(u0, problem: Problem, delta: float, N: int, *, X_fixed=None,
            tol: float = 1e-11, maxiter: int = 40):
     """Damped Newton iteration on the collocation system.
 
@@ -153,18 +158,18 @@ def newton(u0, problem: Problem, delta: float, n: int, *, X_fixed=None,
     with what was tried when it does not converge.
     """
     u = np.array(u0, dtype=float)
-    R = residual(u, problem, delta, n, X_fixed)
+    R = residual(u, problem, delta, N, X_fixed)
     norm = np.linalg.norm(R, np.inf)
     last = np.inf
     for it in range(1, maxiter + 1):
         scale = max(1.0, np.abs(u).max())
-        J = jacobian(u, problem, delta, n, X_fixed)
+        J = jacobian(u, problem, delta, N, X_fixed)
         # residual level that rounding alone produces: the best attainable
         floor = 1e2 * np.finfo(float).eps * np.linalg.norm(J, np.inf) * scale
         try:
             du = np.linalg.solve(J, -R)
         except np.linalg.LinAlgError as exc:
-            raise NewtonError(f"singular Jacobian at delta = {delta:g}, N = {n} "
+            raise NewtonError(f"singular Jacobian at delta = {delta:g}, N = {N} "
                               f"(iteration {it}): {exc}") from exc
         step = 1.0
         while True:
@@ -173,7 +178,7 @@ def newton(u0, problem: Problem, delta: float, n: int, *, X_fixed=None,
                 nt = np.inf
             else:
                 try:
-                    Rt = residual(trial, problem, delta, n, X_fixed)
+                    Rt = residual(trial, problem, delta, N, X_fixed)
                     nt = np.linalg.norm(Rt, np.inf)
                 except ValueError:        # X beyond the sheet edge: shorten the step
                     nt = np.inf
@@ -190,19 +195,19 @@ def newton(u0, problem: Problem, delta: float, n: int, *, X_fixed=None,
             return u, it, float(norm / scale)   # stagnated at the rounding floor
         last = size
     raise NewtonError(
-        f"Newton did not converge for delta = d/h = {delta:g}, N = {n}, {problem} after "
+        f"Newton did not converge for delta = d/h = {delta:g}, N = {N}, {problem} after "
         f"{maxiter} iterations (residual {norm:.2e}). Tried a damped Newton step from the "
         "given guess. Remedies: continue in d from a converged neighbour "
-        "(basestates.continuation), take smaller continuation steps, or raise N.")
+        "(basestates.branch), take smaller continuation steps, or raise N.")
 
 
-def plate_guess(problem: Problem, delta: float, n: int, X_fixed=None):
+def plate_guess(problem: Problem, delta: float, N: int, X_fixed=None):
     """Initial guess from the linear plate (Eqs. 15-17): X = x0 + 2^(3/2) delta^(1/4)."""
     X = problem.x0 + 2.0 ** 1.5 * delta ** 0.25 if X_fixed is None else X_fixed
-    x = cheb.to_interval(cheb.nodes(n), problem.x0, X)
+    x = cheb.to_interval(cheb.nodes(N), problem.x0, X)
     xi = (x - problem.x0) / (X - problem.x0)
     with np.errstate(divide="ignore", invalid="ignore"):
         W = delta * (1.0 - xi ** 4 + 4.0 * xi ** 2 * np.where(xi > 0, np.log(xi), 0.0))
-    Psi = np.zeros(n)
+    Psi = np.zeros(N)
     F = 4.0 * math.pi * math.sqrt(delta) + math.pi * problem.x0 ** 2
     return np.concatenate([W, Psi, [F, X] if X_fixed is None else [F]])

@@ -1,6 +1,6 @@
 """Parameters: a sheet in SI units and the dimensionless problem it defines.
 
-Units (physics.md section 1; paper Eqs. 2, 32):
+Units (docs/derivation.md section 1; paper Eqs. 2, 32):
 
     B   = E h^3 / (12 (1 - nu^2))        bending stiffness            [N m]
     l_g = (B / (rho g))^(1/4)             elasto-gravitational length  [m]
@@ -52,7 +52,7 @@ class Problem:
         Poisson's ratio, in (-1, 0.5].
     x0 : float
         Indenter radius over l_g, > 0 (a point indenter gives an r^2 log r
-        singularity that costs spectral accuracy; physics.md section 2).
+        singularity that costs spectral accuracy; docs/derivation.md section 2).
     A : float
         Sheet radius over l_g, ``math.inf`` allowed; must exceed x0.
     tau : float
@@ -61,7 +61,7 @@ class Problem:
         traction tau x / A vanishes pointwise, its integral does not).
     outer : {'sliding', 'clamped'}
         In-plane condition at the detachment line: 'sliding' couples to the
-        planar frictional contact region (physics.md section 3), 'clamped'
+        planar frictional contact region (docs/derivation.md section 3), 'clamped'
         is the paper's u_r(R) = 0 (Eq. 22).
     gravity : float
         Multiplier of the self-weight term (1 for the heavy sheet, 0 for a

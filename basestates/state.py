@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
@@ -10,10 +10,59 @@ from . import chebyshev as cheb
 from . import contact
 from .sheet import Problem, Sheet
 
-__all__ = ["BaseState", "TAIL_TOL"]
+__all__ = ["BaseState", "RadialProfile", "BASE_TAIL_TOL"]
 
-#: Chebyshev coefficient tail above which a state is flagged unresolved.
-TAIL_TOL = 1e-7
+#: Chebyshev coefficient tail above which a base state is flagged unresolved.
+BASE_TAIL_TOL = 1e-7
+
+
+def _frozen_array(a) -> np.ndarray:
+    a = np.array(a, dtype=float)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True, eq=False)
+class RadialProfile:
+    """The axisymmetric state from the indenter edge to the sheet edge.
+
+    Dimensionless (docs/derivation.md section 1): x = r / l_g, W = w / h,
+    slope = dW/dx, curvature = d2W/dx2, sigma_rr and sigma_tt in
+    B / (h l_g^2), u_r in h^2 / l_g; ``region`` is 0 in the lifted disk and
+    1 in the contact region.  Arrays are read-only.
+    """
+
+    x: np.ndarray
+    W: np.ndarray
+    slope: np.ndarray
+    curvature: np.ndarray
+    sigma_rr: np.ndarray
+    sigma_tt: np.ndarray
+    u_r: np.ndarray
+    region: np.ndarray
+
+    def __post_init__(self):
+        for f in fields(self):
+            v = np.array(getattr(self, f.name), dtype=int if f.name == "region" else float)
+            v.setflags(write=False)
+            object.__setattr__(self, f.name, v)
+
+    @property
+    def names(self) -> tuple:
+        return tuple(f.name for f in fields(self))
+
+    def to_dict(self) -> dict:
+        """The arrays by name (read-only views)."""
+        return {n: getattr(self, n) for n in self.names}
+
+    def to_si(self, sheet: Sheet) -> dict:
+        """r, w [m], slope [-], curvature [1/m], sigma_rr, sigma_tt [Pa], u_r [m], region."""
+        lg, h = sheet.l_g, sheet.h
+        return dict(r=self.x * lg, w=self.W * h, slope=self.slope * h / lg,
+                    curvature=self.curvature * h / lg ** 2,
+                    sigma_rr=self.sigma_rr * sheet.stress_unit,
+                    sigma_tt=self.sigma_tt * sheet.stress_unit,
+                    u_r=self.u_r * h ** 2 / lg, region=self.region)
 
 
 @dataclass(frozen=True, eq=False)
@@ -27,10 +76,14 @@ class BaseState:
     N : int                 Chebyshev points in the lifted disk
     X : float               detachment radius R / l_g
     F : float               lift force F / (rho g h l_g^2)
-    W, Psi : ndarray        values on the N Chebyshev nodes of [x0, X]
+    W, Psi : ndarray        values on the N Chebyshev nodes of [x0, X] (read-only)
     residual : float        inf-norm of the collocation residual over max(1, |u|)
     iterations : int        Newton iterations used
     tail : float            Chebyshev coefficient tail of W and Psi (relative)
+
+    A BaseState is also what the perturbation operator reads (the field
+    protocol of :mod:`stability.profile`): ``x_in``, ``x_out``, ``nu``, ``A``
+    and ``sample(x)``.
     """
 
     problem: Problem
@@ -44,15 +97,20 @@ class BaseState:
     iterations: int = 0
     tail: float = 0.0
 
+    def __post_init__(self):
+        object.__setattr__(self, "W", _frozen_array(self.W))
+        object.__setattr__(self, "Psi", _frozen_array(self.Psi))
+
     @property
     def converged(self) -> bool:
-        """Both fields resolved (tail < TAIL_TOL) and finite.
+        """Both fields resolved (tail < BASE_TAIL_TOL) and finite.
 
         Newton convergence itself is not in question: a state exists only if
         its Newton iteration converged (else NewtonError).  The residual is
         reported, not tested: its rounding floor grows like N^4 with the
         third-derivative rows, so a fixed bound would reject good states."""
-        return bool(self.tail < TAIL_TOL and math.isfinite(self.X) and math.isfinite(self.F))
+        return bool(self.tail < BASE_TAIL_TOL and math.isfinite(self.X)
+                    and math.isfinite(self.F))
 
     @property
     def x(self) -> np.ndarray:
@@ -63,6 +121,36 @@ class BaseState:
     def vector(self) -> np.ndarray:
         """Newton unknowns (W, Psi, F, X), the seed of a continuation step."""
         return np.concatenate([self.W, self.Psi, [self.F, self.X]])
+
+    # -- the field protocol read by the perturbation operator ----------------
+
+    @property
+    def x_in(self) -> float:
+        return self.problem.x0
+
+    @property
+    def x_out(self) -> float:
+        return self.X
+
+    @property
+    def nu(self) -> float:
+        return self.problem.nu
+
+    @property
+    def A(self) -> float:
+        return self.problem.A
+
+    def sample(self, x) -> dict:
+        """sigma_rr, sigma_tt, slope, curvature at x in [x0, X]; refuses an
+        unresolved state (the operator would inherit its error)."""
+        if not self.converged:
+            raise ValueError(
+                f"the base state at d/h = {self.delta:g} did not converge (residual "
+                f"{self.residual:.2e}, tail {self.tail:.2e}); raise N of the base state")
+        d = self.lifted(x)
+        return {k: d[k] for k in ("sigma_rr", "sigma_tt", "slope", "curvature")}
+
+    # ----------------------------------------------------------------------
 
     def lifted(self, x) -> dict:
         """W, W', W'', Psi, Psi', sigma_rr, sigma_tt at points x in [x0, X]."""
@@ -84,12 +172,13 @@ class BaseState:
         """Radial stress at the detachment line, Psi(X) / X."""
         return float(self.Psi[-1] / self.X)
 
-    def profile(self, n_lifted: int = 201, n_contact: int = 201, x_max: float | None = None) -> dict:
+    def profile(self, n_lifted: int = 201, n_contact: int = 201,
+                x_max: float | None = None) -> RadialProfile:
         """The radial profile from the indenter edge to the sheet edge.
 
-        Returns a dict of arrays: x, W, slope, curvature, sigma_rr, sigma_tt,
-        u_r (= u_r l_g / h^2) and ``region`` (0 lifted, 1 contact).  With
-        A = inf the contact region is drawn to ``x_max`` (default 4 X).
+        ``n_lifted`` points in the lifted disk, ``n_contact`` in the contact
+        region (none for the clamped outer condition).  With A = inf the
+        contact region is drawn to ``x_max`` (default 4 X).
         """
         p = self.problem
         xl = cheb.to_interval(np.linspace(-1.0, 1.0, n_lifted), p.x0, self.X)
@@ -106,24 +195,19 @@ class BaseState:
                 out[k] = np.concatenate([out[k], v])
             region = np.concatenate([region, np.ones(xc.size, dtype=int)])
         out["u_r"] = contact.radial_displacement(p, out["x"], out["sigma_rr"], out["sigma_tt"])
-        out["region"] = region
-        return out
+        return RadialProfile(region=region, **out)
 
     def summary(self) -> dict:
-        """Scalars of the state (dimensionless), JSON-ready."""
+        """Scalars of the state (dimensionless)."""
         return dict(delta=self.delta, R_over_lg=self.X, F_tilde=self.F, N=self.N,
-                    sigma_rr_R=self.sigma_rr_X, sigma_tt_R=float(self.lifted([self.X])["sigma_tt"][0]),
+                    sigma_rr_R=self.sigma_rr_X,
+                    sigma_tt_R=float(self.lifted([self.X])["sigma_tt"][0]),
                     residual=self.residual, tail=self.tail, iterations=self.iterations,
                     converged=self.converged, nu=self.problem.nu, x0=self.problem.x0,
                     A=self.problem.A, tau=self.problem.tau, outer=self.problem.outer)
 
     def to_si(self, sheet: Sheet) -> dict:
-        """R [m], F [N], d [m] and the SI profile (stresses in Pa, lengths in m)."""
+        """R [m], F [N], d [m] and the SI profile (:meth:`RadialProfile.to_si`)."""
         prof = self.profile(x_max=sheet.A)
-        lg, h = sheet.l_g, sheet.h
-        si = dict(r=prof["x"] * lg, w=prof["W"] * h, slope=prof["slope"] * h / lg,
-                  curvature=prof["curvature"] * h / lg ** 2,
-                  sigma_rr=prof["sigma_rr"] * sheet.stress_unit,
-                  sigma_tt=prof["sigma_tt"] * sheet.stress_unit,
-                  u_r=prof["u_r"] * h ** 2 / lg, region=prof["region"])
-        return dict(R=self.X * lg, F=self.F * sheet.force_unit, d=self.delta * h, profile=si)
+        return dict(R=self.X * sheet.l_g, F=self.F * sheet.force_unit, d=self.delta * sheet.h,
+                    profile=prof.to_si(sheet))

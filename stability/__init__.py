@@ -1,20 +1,27 @@
 """Linear stability (wrinkling) of the lifted heavy sheet.
 
-Problem / solver kept apart: :mod:`stability.operator` builds the m-mode
-pencil, :mod:`stability.eigen` solves it (dense QZ, ARPACK or SLEPc),
-:mod:`stability.threshold` finds d_w(m), m* and d_w.
+Problem / solver kept apart.  The flat numerical core: :mod:`stability.settings`
+(the one Settings object: defaults and validation), :mod:`stability.profile`
+(the base-state field protocol and user-supplied profiles),
+:mod:`stability.operator` (the m-mode pencil), :mod:`stability.eigen` (dense
+QZ, ARPACK, SLEPc), :mod:`stability.spectrum` (lambda_min with spurious-mode
+rejection), :mod:`stability.threshold` (d_w(m), m*, d_w),
+:mod:`stability.modemap` (lambda_min on a (d, m) grid), :mod:`stability.load`
+(the load multiplier), :mod:`stability.fit` (the friction law).
+Orchestration: :mod:`stability.scans` (grids, drivers, tables) and
+:mod:`stability.validate` (the README table).  Presentation:
+:mod:`stability.plot` (figures) and :mod:`stability.cli` (``python -m stability``).
 """
-from .profile import Profile
-from .operator import DEFAULT_MODEL, MODELS, Pencil, assemble
-from .eigen import BACKENDS, SlepcMissing, slepc_available
+from .settings import BACKENDS, DEFAULTS, MODELS, Settings
+from .profile import BaseFields, Profile
+from .operator import Pencil, assemble
+from .eigen import SlepcMissing, slepc_available
 from .spectrum import Eigenpair, smallest
-from .threshold import DEFAULT_MODES, ModeThreshold, ThresholdResult, lambda_min, threshold
+from .threshold import ModeThreshold, ThresholdResult, find_threshold, lambda_min
 from .load import load_multiplier
-from . import fit, plot, scan  # modules: stability.scan.scan, stability.fit.fit, stability.plot
+from . import fit, modemap, plot, scans, threshold
 
-
-
-__all__ = ["Profile", "MODELS", "BACKENDS", "DEFAULT_MODEL", "Pencil", "assemble",
-           "SlepcMissing", "slepc_available", "Eigenpair", "smallest", "ModeThreshold",
-           "ThresholdResult", "lambda_min", "threshold", "load_multiplier", "DEFAULT_MODES",
-           "fit", "plot", "scan"]
+__all__ = ["Settings", "DEFAULTS", "MODELS", "BACKENDS", "Profile", "BaseFields", "Pencil",
+           "assemble", "SlepcMissing", "slepc_available", "Eigenpair", "smallest",
+           "ModeThreshold", "ThresholdResult", "find_threshold", "lambda_min",
+           "load_multiplier", "fit", "modemap", "plot", "scans", "threshold"]

@@ -1,14 +1,14 @@
 """Generalised eigensolvers behind one interface.
 
-``solve(A, B, backend, k, target)`` returns the eigenvalues of A y = lambda B y
-nearest ``target`` (all of them for the dense backend), sorted by real part,
-with their eigenvectors.
+``solve(lhs, rhs, backend, k, target)`` returns the eigenvalues of
+lhs y = lambda rhs y nearest ``target`` (all of them for the dense backend),
+sorted by real part, with their eigenvectors.
 
 Backends
 --------
 dense  : scipy.linalg.eig (LAPACK ggev, the QZ algorithm); the default.
 sparse : ARPACK (scipy.sparse.linalg.eigs) in shift-invert mode on the
-         operator (A - sigma B)^-1 B, factorised once by SuperLU.
+         operator (lhs - sigma rhs)^-1 rhs, factorised once by SuperLU.
 slepc  : SLEPc EPS, problem type GNHEP, spectral transformation sinvert
          with target sigma, which = TARGET_REAL, KSP preonly + PC LU, on
          dense PETSc matrices (LAPACK LU with pivoting); scipy.sparse input
@@ -16,7 +16,7 @@ slepc  : SLEPc EPS, problem type GNHEP, spectral transformation sinvert
          Options can be passed through the PETSc options database, e.g.
          ``-eps_nev 8 -st_pc_factor_mat_solver_type petsc``.
 
-With a singular B (the unreduced pencil of :attr:`Pencil.full`), infinite
+With a singular rhs (the unreduced pencil of :attr:`Pencil.full`), infinite
 eigenvalues are mapped to 0 by the shift-invert transformation
 theta = 1 / (lambda - sigma) and never reach the wanted end of the spectrum.
 """
@@ -29,9 +29,10 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-__all__ = ["BACKENDS", "Spectrum", "solve", "SlepcMissing", "slepc_available", "drift"]
+from .settings import BACKENDS
 
-BACKENDS = ("dense", "sparse", "slepc")
+__all__ = ["BACKENDS", "Spectrum", "solve", "SlepcMissing", "slepc_available",
+           "require_slepc", "drift", "SLEPC_HINT"]
 
 SLEPC_HINT = ("install PETSc and SLEPc for Python: `pip install petsc petsc4py slepc "
               "slepc4py` (a source build of about 20 minutes on 2 cores; needs a C "
@@ -60,6 +61,11 @@ def slepc_available() -> bool:
         return False
 
 
+def require_slepc() -> None:
+    """Raise :class:`SlepcMissing` with the install hint unless SLEPc imports."""
+    _import_slepc()
+
+
 def _import_slepc():
     try:
         import petsc4py  # noqa: F401
@@ -77,53 +83,53 @@ def _sorted(vals, vecs, backend):
     return Spectrum(vals[order], vecs[:, order], backend)
 
 
-def _dense(A, B):
-    vals, vecs = sla.eig(A, B, check_finite=True)
+def _dense(lhs, rhs):
+    vals, vecs = sla.eig(lhs, rhs, check_finite=True)
     finite = np.isfinite(vals)
     return _sorted(vals[finite], vecs[:, finite], "dense")
 
 
-def _sparse(A, B, k, target):
-    n = A.shape[0]
+def _sparse(lhs, rhs, k, target):
+    n = lhs.shape[0]
     k = min(k, n - 2)
-    lu = spla.splu(sp.csc_matrix(A - target * B))
-    Bs = sp.csr_matrix(B)
-    op = spla.LinearOperator((n, n), matvec=lambda v: lu.solve(Bs @ v), dtype=float)
+    lu = spla.splu(sp.csc_matrix(lhs - target * rhs))
+    rhs_s = sp.csr_matrix(rhs)
+    op = spla.LinearOperator((n, n), matvec=lambda v: lu.solve(rhs_s @ v), dtype=float)
     theta, vecs = spla.eigs(op, k=k, which="LM", tol=1e-13, maxiter=20 * n)
     keep = np.abs(theta) > 1e-300
     return _sorted(target + 1.0 / theta[keep], vecs[:, keep], "sparse")
 
 
-def _slepc(A, B, k, target, options=None):
+def _slepc(lhs, rhs, k, target, options=None):
     PETSc, SLEPc = _import_slepc()
     comm = PETSc.COMM_SELF
     opts = PETSc.Options()
     options = dict(options or {})
-    if sp.issparse(A):      # PETSc's own LU does not pivot: put nonzeros on the diagonal
+    if sp.issparse(lhs):    # PETSc's own LU does not pivot: put nonzeros on the diagonal
         options.setdefault("st_pc_factor_nonzeros_along_diagonal", 1e-14)
     for key, val in options.items():
         opts[key] = val
 
-    def mat(X):
+    def mat(a):
         # Collocation matrices are dense: MATSEQDENSE factorises with LAPACK's
         # partially pivoted LU.  (PETSc's own sparse LU does not pivot and stops
         # on the zero diagonal of the boundary rows of the unreduced pencil;
         # sparse input therefore gets the nonzero-diagonal reordering.)
-        if sp.issparse(X):
-            C, n = sp.coo_matrix(X), X.shape[0]   # PETSc LU needs the diagonal stored
+        if sp.issparse(a):
+            C, n = sp.coo_matrix(a), a.shape[0]   # PETSc LU needs the diagonal stored
             diag = np.arange(n)
-            X = sp.coo_matrix((np.r_[C.data, np.zeros(n)], (np.r_[C.row, diag],
-                               np.r_[C.col, diag])), shape=X.shape).tocsr()
-            return PETSc.Mat().createAIJ(size=X.shape, csr=(X.indptr, X.indices, X.data),
+            a = sp.coo_matrix((np.r_[C.data, np.zeros(n)], (np.r_[C.row, diag],
+                               np.r_[C.col, diag])), shape=a.shape).tocsr()
+            return PETSc.Mat().createAIJ(size=a.shape, csr=(a.indptr, a.indices, a.data),
                                          comm=comm)
-        return PETSc.Mat().createDense(size=X.shape, array=np.array(X, dtype=float), comm=comm)
+        return PETSc.Mat().createDense(size=a.shape, array=np.array(a, dtype=float), comm=comm)
 
-    mA, mB = mat(A), mat(B)
+    m_lhs, m_rhs = mat(lhs), mat(rhs)
     eps = SLEPc.EPS().create(comm=comm)
     try:
-        eps.setOperators(mA, mB)
+        eps.setOperators(m_lhs, m_rhs)
         eps.setProblemType(SLEPc.EPS.ProblemType.GNHEP)
-        eps.setDimensions(nev=min(k, A.shape[0] - 1))
+        eps.setDimensions(nev=min(k, lhs.shape[0] - 1))
         eps.setTarget(target)
         eps.setWhichEigenpairs(SLEPc.EPS.Which.TARGET_REAL)
         eps.setTolerances(tol=1e-13, max_it=1000)
@@ -136,29 +142,29 @@ def _slepc(A, B, k, target, options=None):
         eps.solve()
         nconv = eps.getConverged()
         vals = np.empty(nconv, dtype=complex)
-        vecs = np.empty((A.shape[0], nconv), dtype=complex)
-        vr, vi = mA.createVecs()
+        vecs = np.empty((lhs.shape[0], nconv), dtype=complex)
+        vr, vi = m_lhs.createVecs()
         for i in range(nconv):
             vals[i] = eps.getEigenpair(i, vr, vi)
             vecs[:, i] = vr.getArray() + 1j * vi.getArray()
     finally:
         eps.destroy()
-        mA.destroy()
-        mB.destroy()
+        m_lhs.destroy()
+        m_rhs.destroy()
         for key in options:      # leave the global options database as found
             opts.delValue(key)
     return _sorted(vals, vecs, "slepc")
 
 
-def solve(A, B, backend: str = "dense", k: int = 6, target: float = 0.0,
+def solve(lhs, rhs, backend: str = "dense", k: int = 6, target: float = 0.0,
           options: dict | None = None) -> Spectrum:
-    """Eigenpairs of A y = lambda B y (see module docstring)."""
+    """Eigenpairs of lhs y = lambda rhs y (see module docstring)."""
     if backend == "dense":
-        return _dense(A, B)
+        return _dense(lhs, rhs)
     if backend == "sparse":
-        return _sparse(A, B, k, target)
+        return _sparse(lhs, rhs, k, target)
     if backend == "slepc":
-        return _slepc(A, B, k, target, options)
+        return _slepc(lhs, rhs, k, target, options)
     raise ValueError(f"backend = {backend!r}: choose one of {BACKENDS}")
 
 

@@ -12,9 +12,9 @@ paper's way": m0, d_w0 fixed, one free c) and the fit with everything free,
 for the integer m (what the paper's FES counted), for the continuous minimiser
 m_continuous and for d_w/h, and fits k of Eq. 33.
 
-Fits are scipy.optimize.least_squares (Levenberg-Marquardt); intervals are
-95 % confidence intervals from the covariance s^2 (J^T J)^-1 (s^2 the
-residual variance) and Student's t with n - p degrees of
+Fits are scipy.optimize.curve_fit (Levenberg-Marquardt); intervals are 95 %
+confidence intervals from its covariance s^2 (J^T J)^-1 (s^2 the residual
+variance, ``absolute_sigma=False``) and Student's t with n - p degrees of
 freedom.  The paper's way leaves out the tau = 0 rows: there the law is m0
 whatever c, so they carry no information on c.
 """
@@ -24,14 +24,15 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import warnings
+
 from scipy import stats
-from scipy.optimize import least_squares
+from scipy.optimize import OptimizeWarning, curve_fit
 
-__all__ = ["fit", "FitResult", "CurveFit", "PAPER_C", "PAPER_K"]
+from basestates import paper
 
-#: the paper's fitted constants: c of Eqs. 34-35 and k of Eq. 33
-PAPER_C = 0.14
-PAPER_K = 0.33
+__all__ = ["fit", "FitResult", "CurveFit"]
+
 LEVEL = 0.95
 
 
@@ -148,7 +149,7 @@ class FitResult:
                     method=self.method, level=LEVEL, tau_max=self.tau_max, n=len(self.tau),
                     tau=list(self.tau), reference=self.reference,
                     k=k.values[0], k_low=k.low[0], k_high=k.high[0],
-                    paper_c=PAPER_C, paper_k=PAPER_K, unconverged=self.unconverged,
+                    paper_c=paper.C, paper_k=paper.K, unconverged=self.unconverged,
                     fits=[f.to_dict() for f in self.fits],
                     scaling=[f.to_dict() for f in self.scaling])
 
@@ -162,7 +163,7 @@ class FitResult:
                     f" (continuous {self.m0_continuous:.4g})")
                  + f", d_w0/h = {self.d_w0_over_h:.5g}",
                  f"  c = {self.c:.4f}  [{self.c_low:.4f}, {self.c_high:.4f}]   "
-                 f"(method {self.method}); the paper fits c ~ {PAPER_C}", "",
+                 f"(method {self.method}); the paper fits c ~ {paper.C}", "",
                  f"  {'observable':<14} {'law':<34} {'method':<7} {'c':<8} "
                  f"{'95 % interval':<19} {'prefactor [95 %]':<29} rms"]
         laws = {"m": "m = m0 (1 + c tau)", "m_continuous": "m = m0 (1 + c tau)",
@@ -183,7 +184,7 @@ class FitResult:
         for f in self.scaling:
             k, lo, hi = f.param("k")
             lines.append(f"  d_w/h = k m^2 (Eq. 33) with {f.observable:<13}: k = {k:.4f} "
-                         f"[{lo:.4f}, {hi:.4f}]  rms {f.rms:.3g}   (paper: {PAPER_K})")
+                         f"[{lo:.4f}, {hi:.4f}]  rms {f.rms:.3g}   (paper: {paper.K})")
         flat = [f"{f.observable} ({f.method})" for f in self.fits if f.rms == 0.0]
         if flat:
             lines.append(f"  note: {', '.join(flat)} fit exactly (e.g. the integer m does not "
@@ -199,15 +200,14 @@ class FitResult:
 
 def _data(source) -> dict:
     """tau, m, d_w_over_h, m_continuous (or None), converged as float arrays."""
-    from .scantable import ScanTable
+    from .scans import ScanTable
     if isinstance(source, ScanTable):
         ok = source.column("error") == ""
         d = {k: source.column(k)[ok] for k in ("tau", "m", "d_w_over_h")}
         d["m_continuous"] = (source.column("m_continuous")[ok]
                              if "m_continuous" in source.columns else None)
         d["converged"] = source.column("converged")[ok]
-        return d
-    if isinstance(source, dict):
+    elif isinstance(source, dict):
         missing = [k for k in ("tau", "m", "d_w_over_h") if k not in source]
         if missing:
             raise ValueError(f"fit: the data need {', '.join(missing)}")
@@ -229,8 +229,9 @@ def _data(source) -> dict:
     if any(v.size != n for v in out.values()):
         raise ValueError("fit: tau, m, d_w_over_h (and m_continuous) differ in length")
     out.setdefault("m_continuous", None)
+    # False only where the check ran and failed (None: not checked)
     out["converged"] = (np.ones(n, bool) if d["converged"] is None
-                        else np.asarray(d["converged"], bool))
+                        else np.array([v is not False for v in d["converged"]], bool))
     return out
 
 
@@ -286,16 +287,20 @@ def _least_squares(f, x, y, p0, names, fixed, observable, equation, method) -> C
     if dof < 1:
         raise ValueError(f"fit of {observable} ({method}): {x.size} points for "
                          f"{len(p0)} parameters; need at least {len(p0) + 1}")
-    sol = least_squares(lambda p: f(x, *p) - y, np.asarray(p0, float), method="lm",
-                        xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=10000)
-    if not sol.success or not np.all(np.isfinite(sol.x)):
-        raise ValueError(f"fit of {observable} ({method}) failed: {sol.message}")
-    popt, J = sol.x, np.atleast_2d(sol.jac)
-    if np.linalg.matrix_rank(J) < len(p0):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", OptimizeWarning)
+        try:
+            popt, pcov = curve_fit(f, x, y, p0=np.asarray(p0, float), method="lm",
+                                   xtol=1e-14, ftol=1e-14, gtol=1e-14, maxfev=10000)
+        except OptimizeWarning:
+            raise ValueError(f"fit of {observable} ({method}): the data do not determine "
+                             f"{', '.join(names)} (all tau equal?)") from None
+        except RuntimeError as exc:
+            raise ValueError(f"fit of {observable} ({method}) failed: {exc}") from None
+    if not (np.all(np.isfinite(popt)) and np.all(np.isfinite(pcov))):
         raise ValueError(f"fit of {observable} ({method}): the data do not determine "
                          f"{', '.join(names)} (all tau equal?)")
-    s_sq = float(np.sum(sol.fun ** 2)) / dof   # covariance scaled by the residual variance
-    se = np.sqrt(np.clip(np.diag(np.linalg.inv(J.T @ J)) * s_sq, 0.0, None))
+    se = np.sqrt(np.clip(np.diag(pcov), 0.0, None))
     half = stats.t.ppf(0.5 + LEVEL / 2, dof) * se
     res = y - f(x, *popt)
     return CurveFit(observable=observable, equation=equation, method=method,
@@ -309,28 +314,28 @@ def _least_squares(f, x, y, p0, names, fixed, observable, equation, method) -> C
 def _fit_m(tau, m, m0, observable) -> tuple:
     """Eq. 34 the paper's way (m0 fixed, tau > 0 only) and free."""
     pos = tau > 0
-    paper = _least_squares(lambda t, c: m0 * (1 + c * t), tau[pos], m[pos], [0.1], ["c"],
+    fixed = _least_squares(lambda t, c: m0 * (1 + c * t), tau[pos], m[pos], [0.1], ["c"],
                            [("m0", m0)], observable, "Eq. 34", "paper")
     free = _least_squares(lambda t, a, c: a * (1 + c * t), tau, m,
-                          [float(np.mean(m)), paper.values[0]], ["m0", "c"], [],
+                          [float(np.mean(m)), fixed.values[0]], ["m0", "c"], [],
                           observable, "Eq. 34", "free")
-    return paper, free
+    return fixed, free
 
 
 def _fit_dw(tau, d, d0) -> tuple:
     """Eq. 35 the paper's way (d_w0 fixed, tau > 0 only) and free."""
     pos = tau > 0
-    paper = _least_squares(lambda t, c: d0 * (1 + c * t) ** 2, tau[pos], d[pos], [0.1],
+    fixed = _least_squares(lambda t, c: d0 * (1 + c * t) ** 2, tau[pos], d[pos], [0.1],
                            ["c"], [("d_w0_over_h", d0)], "d_w_over_h", "Eq. 35", "paper")
     free = _least_squares(lambda t, a, c: a * (1 + c * t) ** 2, tau, d,
-                          [float(np.min(d)), paper.values[0]], ["d_w0_over_h", "c"], [],
+                          [float(np.min(d)), fixed.values[0]], ["d_w0_over_h", "c"], [],
                           "d_w_over_h", "Eq. 35", "free")
-    return paper, free
+    return fixed, free
 
 
 def _fit_k(m, d, observable) -> CurveFit:
     """Eq. 33: d_w/h = k m^2."""
-    return _least_squares(lambda x, k: k * x ** 2, m, d, [PAPER_K], ["k"], [], observable,
+    return _least_squares(lambda x, k: k * x ** 2, m, d, [paper.K], ["k"], [], observable,
                           "Eq. 33", "free")
 
 
@@ -341,7 +346,7 @@ def fit(table_or_arrays, m0: float | None = None, d_w0: float | None = None,
     Parameters
     ----------
     table_or_arrays : ScanTable, dict or tuple
-        A :class:`~stability.scantable.ScanTable` with the columns tau, m,
+        A :class:`~stability.scans.ScanTable` with the columns tau, m,
         d_w_over_h, m_continuous (failed rows are skipped), or a dict with
         those keys, or a tuple (tau, m, d_w_over_h[, m_continuous]).
         Missing values (None / NaN) are skipped.

@@ -18,8 +18,8 @@ def load_multiplier(profile, m: int, model: str = "paper", backend: str = "dense
     radius 1 under sigma_rr = sigma_tt = -1 this is j_{m+1,1}^2.
 
     The bending operator is invertible, so the pencil is solved for
-    mu = 1 / Lambda: the stress operator may be singular (where the stress
-    vanishes), and its infinite Lambda become mu = 0, never the answer.
+    theta = 1 / Lambda: the stress operator may be singular (where the stress
+    vanishes), and its infinite Lambda become theta = 0, never the answer.
 
     Parameters
     ----------
@@ -29,11 +29,11 @@ def load_multiplier(profile, m: int, model: str = "paper", backend: str = "dense
     """
     P = assemble(profile, m, model=model, N=N, load_multiplier=True)
     if backend == "dense":
-        mu = eigen.solve(P.B, P.A, backend="dense").values
-        mu = mu[(np.abs(mu.imag) <= 1e-8 * np.abs(mu)) & (mu.real > 0)].real
-        lam = 1.0 / mu if mu.size else mu
-    else:   # shift-invert about 0 on (A, B): infinite Lambda map to theta = 0
-        lam = eigen.solve(P.A, P.B, backend=backend, k=10, target=0.0).values
+        theta = eigen.solve(P.rhs, P.lhs, backend="dense").values
+        theta = theta[(np.abs(theta.imag) <= 1e-8 * np.abs(theta)) & (theta.real > 0)].real
+        lam = 1.0 / theta if theta.size else theta
+    else:   # shift-invert about 0 on (lhs, rhs): infinite Lambda map to 0
+        lam = eigen.solve(P.lhs, P.rhs, backend=backend, k=10, target=0.0).values
         lam = lam[(np.abs(lam.imag) <= 1e-8 * np.abs(lam)) & (lam.real > 0)].real
     if lam.size == 0:
         raise ValueError(f"mode m = {m}: no positive load multiplier (the stress field is "

@@ -7,7 +7,8 @@ bracket
 
     [a, g]_m = a'' (g'/x - m^2 g/x^2) + (a'/x) g'',
 
-the two models are (physics.md section 4; dimensionless as in basestates):
+the two models are (docs/derivation.md section 4; dimensionless as in
+basestates):
 
 ``paper`` (the paper's Eq. 29, stresses only; friction enters through the hoop
 stress of the base state, Eq. 27)::
@@ -41,13 +42,20 @@ Discretisation: f (and phi) on N Chebyshev points of the second kind of
 points after the Driscoll-Hale resampling; four boundary rows per field.  The
 rows are scaled by (x / x_out)^2 (an exact row equivalence) so that a disk's
 x = 0 enters through 1/x^2 at most (x^2 scaling measured best: x^4 lets the
-polynomial x^(2-m) of m = 2 through, no scaling loses digits near x = 0).  The boundary rows and the phi block have
-no lambda: instead of leaving infinitely many infinite eigenvalues in the
-pencil they are eliminated exactly: f = Z y with Z a basis of the null space of
-the f boundary rows, and phi by the Schur complement of its (invertible) block.
-What remains is the square pencil A y = lambda B y with B invertible, every
-eigenvalue finite.  The unreduced sparse pencil (K, M) with its singular M is
-kept too (``Pencil.full``), for the shift-invert backends.
+polynomial x^(2-m) of m = 2 through, no scaling loses digits near x = 0).
+The boundary rows and the phi block have no lambda: instead of leaving
+infinitely many infinite eigenvalues in the pencil they are eliminated
+exactly: f = Z y with Z a basis of the null space of the f boundary rows, and
+phi by the Schur complement of its (invertible) block.  What remains is the
+square pencil lhs y = lambda rhs y with rhs invertible, every eigenvalue
+finite.  The unreduced pencil (K, M) with its singular M is kept too
+(``Pencil.full``), for the shift-invert backends.
+
+Three steps, one function each: :func:`discretise` (the grid of one mode on
+[x_in, x_out], or on [-x_out, x_out] for a disk), :func:`blocks` (the
+collocated operators and boundary rows) and :func:`reduce` (the elimination);
+:func:`assemble` chains them.  The :class:`Pencil` keeps its grid, so that a
+mode and its resolution test are always read on the grid it was solved on.
 """
 from __future__ import annotations
 
@@ -59,76 +67,108 @@ import numpy as np
 import scipy.linalg as sla
 
 from basestates import chebyshev as cheb
-from .profile import fields_of
+from .settings import DEFAULTS, MODELS, N_MODE_MIN
 
-__all__ = ["MODELS", "DEFAULT_MODEL", "Pencil", "assemble", "MIN_N"]
-
-MODELS = ("paper", "coupled")
-#: the model shown to be right (docs/derivation.md) and used by default
-DEFAULT_MODEL = "coupled"
-MIN_N = 10
+__all__ = ["MODELS", "Pencil", "ModeGrid", "Blocks", "discretise", "blocks", "reduce",
+           "assemble"]
 
 
 @lru_cache(maxsize=None)
 def _ops(n: int):
     D = [cheb.diff(n, k) for k in range(5)]
     P = cheb.resample(n, n - 4)
-    return D, P, [P @ d for d in D], cheb.first_kind(n - 4)
+    return D, [P @ d for d in D], cheb.first_kind(n - 4)
 
+
+@lru_cache(maxsize=None)
+def _clamped_basis(n):
+    """Orthonormal basis of {f : f = f' = 0 at both ends}; row scaling by the map
+    factor c does not change this null space, so it depends on n alone."""
+    D = _ops(n)[0]
+    return sla.null_space(np.array([D[0][-1], D[1][-1], D[0][0], D[1][0]]))
+
+
+# ----------------------------------------------------------------- grid ----
 
 @dataclass(frozen=True, eq=False)
-class Pencil:
-    """The reduced generalised eigenproblem A y = lambda B y of one mode m.
+class ModeGrid:
+    """The collocation grid of one mode.
 
     Attributes
     ----------
-    A, B : (N - 4) x (N - 4) arrays, B invertible
-    Z : N x (N - 4) array, f = Z y on the nodes ``x``
-    Phi : N x (N - 4) array or None, phi = Phi y (coupled model)
-    K, M : unreduced (2N or N square) matrices with the boundary rows (M singular),
-           None unless assembled with ``full=True``
-    m, model, N, x
+    m, N : the mode and its Chebyshev count
+    disk : the profile starts at x = 0; the grid then spans [-x_out, x_out]
+        with ``n`` = 2N points and f has the parity (-1)^m
+    n : points of the grid actually used (N, or 2N for a disk)
+    lo, x_out : its ends;  c = 2 / (x_out - lo), the map factor d/dx = c d/ds
+    D : d^k/ds^k on the n nodes, k = 0..4
+    PD : the same resampled to the collocation points
+    xp : collocation points (x > 0 only for a disk);  xn : the n nodes
+    S : n x N map from the reported unknowns (the nodes with x >= 0) to the grid
+    report : indices of the reported nodes in the grid
+    extra : 1 for a disk with m = 2 (f(0) = 0 excludes x^(2-m) = 1), else 0
     """
 
-    A: np.ndarray
-    B: np.ndarray
-    Z: np.ndarray
-    Phi: np.ndarray | None
-    K: np.ndarray
-    M: np.ndarray
     m: int
-    model: str
     N: int
-    x: np.ndarray
-
-    def mode(self, y) -> tuple[np.ndarray, np.ndarray | None]:
-        """(f, phi) on the nodes for a reduced eigenvector y, scaled to max|f| = 1."""
-        f = self.Z @ y
-        k = np.argmax(np.abs(f))
-        scale = f[k] if f[k] != 0 else 1.0
-        phi = None if self.Phi is None else (self.Phi @ y) / scale
-        return np.real_if_close(f / scale), None if phi is None else np.real_if_close(phi)
+    disk: bool
+    n: int
+    lo: float
+    x_out: float
+    c: float
+    D: list
+    PD: list
+    xp: np.ndarray
+    xn: np.ndarray
+    S: np.ndarray
+    report: np.ndarray
+    extra: int
 
     @property
-    def full(self) -> tuple[np.ndarray, np.ndarray]:
-        """The unreduced pencil (K, M); needs ``assemble(..., full=True)``."""
-        if self.K is None:
-            raise ValueError("the unreduced pencil was not built: assemble(..., full=True)")
-        return self.K, self.M
+    def x(self) -> np.ndarray:
+        """The reported nodes (x >= 0)."""
+        return self.xn[self.report]
+
+    def weights(self) -> np.ndarray:
+        """The exact row scaling (x / x_out)^2 at the collocation points."""
+        return (self.xp / self.x_out) ** 2
 
 
-def _check(m, model, n):
-    if not (isinstance(m, (int, np.integer)) and m >= 0):
-        raise ValueError(f"m = {m}: the azimuthal wavenumber must be an integer >= 0")
-    if model not in MODELS:
-        raise ValueError(f"model = {model!r}: choose one of {MODELS}")
-    if model == "coupled" and m < 2:
-        raise ValueError(f"m = {m}: the coupled model needs m >= 2 (m = 0, 1 carry rigid "
-                         "in-plane gauges of phi); use model='paper'")
-    if not (isinstance(n, (int, np.integer)) and n >= MIN_N):
-        raise ValueError(f"N = {n}: the fourth-order operator with 4 boundary rows per "
-                         f"field needs N >= {MIN_N}")
+def discretise(x_in: float, x_out: float, m: int, N: int) -> ModeGrid:
+    """The grid of mode m on [x_in, x_out] with N Chebyshev points.
 
+    A disk (x_in = 0): the mode f(x) cos(m theta) continues to x < 0 with the
+    parity (-1)^m, which is its regularity at the centre.  The grid is then
+    [-x_out, x_out] with 2N points, collocated on the positive first-kind
+    points only.  For m = 2 the singular solution x^(2 - m) = 1 is itself an
+    even polynomial: it is excluded with f(0) = 0, on one collocation point
+    fewer.
+    """
+    if x_in > 0.0:
+        D, PD, sp = _ops(N)
+        lo, S, report, extra, n = x_in, np.eye(N), np.arange(N), 0, N
+    else:
+        n = 2 * N
+        extra = 1 if m == 2 else 0
+        D = _ops(n)[0]
+        Pc = cheb.resample(n, n - 4 - 2 * extra)
+        sp = cheb.first_kind(n - 4 - 2 * extra)
+        keep = sp > 0
+        PD = [(Pc @ d)[keep] for d in D]
+        sp = sp[keep]
+        lo = -x_out
+        report = np.arange(N, n)
+        S = np.zeros((n, N))
+        S[report, np.arange(N)] = 1.0
+        S[n - 1 - report, np.arange(N)] = (-1.0) ** m
+    c = 2.0 / (x_out - lo)
+    return ModeGrid(m=int(m), N=int(N), disk=x_in <= 0.0, n=n, lo=lo, x_out=x_out, c=c, D=D,
+                    PD=PD, xp=cheb.to_interval(sp, lo, x_out),
+                    xn=cheb.to_interval(cheb.nodes(n), lo, x_out), S=S, report=report,
+                    extra=extra)
+
+
+# --------------------------------------------------------------- blocks ----
 
 def _bilaplacian(m, x, PD, c):
     """Rows of L_m^2 at the points x (PD[k] = resampled d^k/ds^k)."""
@@ -146,7 +186,7 @@ def _bracket(m, x, PD, c, a2, a1_over_x):
 
 
 def _end_rows(D, c, end):
-    """(g, g', g'', g''') rows at end = 0 (x_in) or -1 (x_out)."""
+    """Rows of g and its first three x-derivatives at end = 0 (x_in) or -1 (x_out)."""
     return np.array([c ** k * D[k][end] for k in range(4)])
 
 
@@ -156,7 +196,7 @@ def _span_rows(basis_vals):
 
 
 def _power_derivs(p, x):
-    """(g, g', g'', g''') of g = (x / x)^p at x, i.e. normalised to g(x) = 1."""
+    """g and its first three derivatives for g = (x / x)^p at x, i.e. g(x) = 1."""
     return np.array([1.0, p / x, p * (p - 1) / x ** 2, p * (p - 1) * (p - 2) / x ** 3])
 
 
@@ -168,133 +208,186 @@ def _phi_outer_rows(m, X, A):
         r = A / X
         # g(A) = 0 and g'(A) = 0 (sigma_rr = sigma_rtheta = 0 at the free edge, m >= 2)
         H = np.array([[r ** p for p in powers], [p * r ** (p - 1) for p in powers]])
-        Cmb = sla.null_space(H)
-        V = np.column_stack([_power_derivs(p, X) for p in powers]) @ Cmb
+        V = np.column_stack([_power_derivs(p, X) for p in powers]) @ sla.null_space(H)
     return _span_rows(V)
 
 
 def _phi_inner_rows(m, x0):
-    V = np.column_stack([_power_derivs(m, x0), _power_derivs(m + 2, x0)])
-    return _span_rows(V)
+    return _span_rows(np.column_stack([_power_derivs(m, x0), _power_derivs(m + 2, x0)]))
 
 
-@lru_cache(maxsize=None)
-def _clamped_basis(n):
-    """Orthonormal basis of {f : f = f' = 0 at both ends}; row scaling by the map
-    factor c does not change this null space, so it depends on n alone."""
-    D = _ops(n)[0]
-    return sla.null_space(_f_rows(0, D, 1.0, 1.0))
+@dataclass(frozen=True, eq=False)
+class Blocks:
+    """The collocated operators of one mode (rows scaled by (x / x_out)^2).
+
+    lhs_f, rhs_f : the f equation's two sides (lambda form: L_m^2 - stress and
+        the mass rows; load-multiplier form: L_m^2 and the stress rows)
+    Cf, Zf : f boundary rows and an orthonormal basis of their null space
+        (on the grid's n nodes: Zf is n x (N - 4))
+    coupled model only (else None): brW, the rows of [W0, .]_m; bend, those of
+    L_m^2 (for phi); Cp, Zp, phi's span rows at both ends and their null
+    space; kappa = 12 (1 - nu^2)
+    """
+
+    lhs_f: np.ndarray
+    rhs_f: np.ndarray
+    Cf: np.ndarray
+    Zf: np.ndarray
+    brW: np.ndarray | None = None
+    bend: np.ndarray | None = None
+    Cp: np.ndarray | None = None
+    Zp: np.ndarray | None = None
+    kappa: float | None = None
 
 
-def _f_rows(m, D, c, x_in):
-    """f = f' = 0 at the detachment line (end -1) and at the indenter (end 0)."""
-    return np.array([D[0][-1], c * D[1][-1], D[0][0], c * D[1][0]])
+def blocks(grid: ModeGrid, base, model: str, A: float, load_multiplier: bool = False) -> Blocks:
+    """Collocate the model's equations about ``base`` (a BaseFields) on ``grid``."""
+    m, c, PD, D, xp = grid.m, grid.c, grid.PD, grid.D, grid.xp
+    w = grid.weights()[:, None]
+    fld = base.sample(xp)
+    bend = w * _bilaplacian(m, xp, PD, c)
+    stress = w * (fld["sigma_rr"][:, None] * c ** 2 * PD[2]
+                  + fld["sigma_tt"][:, None] * (c * PD[1] / xp[:, None]
+                                                - (m * m / xp ** 2)[:, None] * PD[0]))
+    lhs_f, rhs_f = (bend, stress) if load_multiplier else (bend - stress, w * PD[0])
+    if grid.disk:
+        rows = [D[0][-1], c * D[1][-1]] + ([cheb.interp(grid.n, [0.0])[0]] if grid.extra else [])
+        Cf = np.array(rows)
+        Zf = grid.S @ sla.null_space(Cf @ grid.S)
+    else:
+        Cf = np.array([D[0][-1], c * D[1][-1], D[0][0], c * D[1][0]])
+        Zf = _clamped_basis(grid.N)
+    if model == "paper":
+        return Blocks(lhs_f, rhs_f, Cf, Zf)
+    if fld["slope"] is None or fld["curvature"] is None:
+        raise ValueError("the coupled model needs the base slope and curvature")
+    if base.nu is None:
+        raise ValueError("the coupled model needs nu: give Profile(..., nu=...)")
+    brW = w * _bracket(m, xp, PD, c, fld["curvature"], fld["slope"] / xp)
+    Cp = np.vstack([_phi_inner_rows(m, base.x_in) @ _end_rows(D, c, 0),
+                    _phi_outer_rows(m, base.x_out, A) @ _end_rows(D, c, -1)])
+    return Blocks(lhs_f, rhs_f, Cf, Zf, brW=brW, bend=bend, Cp=Cp, Zp=sla.null_space(Cp),
+                  kappa=12.0 * (1.0 - base.nu ** 2))
 
 
-def assemble(base, m: int, model: str = DEFAULT_MODEL, N: int = 48, A: float | None = None,
-             load_multiplier: bool = False, full: bool = False) -> Pencil:
-    """Assemble the m-mode pencil about ``base`` (a BaseState or a Profile).
+# --------------------------------------------------------------- reduce ----
+
+@dataclass(frozen=True, eq=False)
+class Pencil:
+    """The reduced generalised eigenproblem lhs y = lambda rhs y of one mode m.
+
+    Attributes
+    ----------
+    lhs, rhs : (N - 4) x (N - 4) arrays, rhs invertible
+    Z : n x (N - 4) array, f = Z y on the grid's nodes
+    Phi : N x (N - 4) array or None, phi = Phi y (coupled model)
+    K, M : unreduced matrices with the boundary rows (M singular), acting on
+        the reported unknowns; None unless assembled with ``full=True``
+    m, model, N, grid
+    """
+
+    lhs: np.ndarray
+    rhs: np.ndarray
+    Z: np.ndarray
+    Phi: np.ndarray | None
+    K: np.ndarray | None
+    M: np.ndarray | None
+    m: int
+    model: str
+    N: int
+    grid: ModeGrid
+
+    @property
+    def x(self) -> np.ndarray:
+        """The nodes on which :meth:`mode` reports f (x >= 0)."""
+        return self.grid.x
+
+    def _scaled(self, y):
+        f = self.Z @ y
+        k = np.argmax(np.abs(f))
+        scale = f[k] if f[k] != 0 else 1.0
+        return f / scale, scale
+
+    def mode(self, y) -> tuple[np.ndarray, np.ndarray | None]:
+        """(f, phi) on the reported nodes for a reduced eigenvector y, max|f| = 1."""
+        f, scale = self._scaled(y)
+        phi = None if self.Phi is None else np.real_if_close((self.Phi @ y) / scale)
+        return np.real_if_close(f[self.grid.report]), phi
+
+    def tail(self, y) -> float:
+        """Chebyshev tail of f = Z y on the whole grid it was solved on (for a
+        disk: both halves), the resolution test of :mod:`stability.spectrum`."""
+        return cheb.tail(np.real(self._scaled(y)[0]))
+
+    @property
+    def full(self) -> tuple[np.ndarray, np.ndarray]:
+        """The unreduced pencil (K, M); needs ``assemble(..., full=True)``."""
+        if self.K is None:
+            raise ValueError("the unreduced pencil was not built: assemble(..., full=True)")
+        return self.K, self.M
+
+
+def reduce(grid: ModeGrid, b: Blocks, model: str, full: bool = False) -> Pencil:
+    """Eliminate the boundary rows (f = Zf y) and phi (Schur complement)."""
+    N, n = grid.N, grid.n
+    nb = b.Cf.shape[0]
+    if model == "paper":
+        K = M = None
+        if full:
+            K = np.vstack([b.lhs_f, b.Cf]) @ grid.S
+            M = np.vstack([b.rhs_f, np.zeros((nb, n))]) @ grid.S
+        return Pencil(b.lhs_f @ b.Zf, b.rhs_f @ b.Zf, b.Zf, None, K, M, grid.m, model, N, grid)
+    G = np.linalg.solve(b.bend @ b.Zp, b.kappa * b.brW @ b.Zf)   # phi-coordinates z = -G y
+    lhs = b.lhs_f @ b.Zf - (-b.brW @ b.Zp) @ G
+    Phi = -b.Zp @ G
+    K = M = None
+    if full:
+        K = np.block([[b.lhs_f, -b.brW],
+                      [b.Cf, np.zeros((nb, N))],
+                      [b.kappa * b.brW, b.bend],
+                      [np.zeros((4, N)), b.Cp]])
+        M = np.block([[b.rhs_f, np.zeros((N - 4, N))],
+                      [np.zeros((nb + N - 4 + 4, 2 * N))]])
+    return Pencil(lhs, b.rhs_f @ b.Zf, b.Zf, Phi, K, M, grid.m, model, N, grid)
+
+
+# ------------------------------------------------------------- assemble ----
+
+def _check(m, model, N):
+    if isinstance(m, (bool, np.bool_)) or not (isinstance(m, (int, np.integer)) and m >= 0):
+        raise ValueError(f"m = {m}: the azimuthal wavenumber must be an integer >= 0")
+    if model not in MODELS:
+        raise ValueError(f"model = {model!r}: choose one of {MODELS}")
+    if model == "coupled" and m < 2:
+        raise ValueError(f"m = {m}: the coupled model needs m >= 2 (m = 0, 1 carry rigid "
+                         "in-plane gauges of phi); use model='paper'")
+    if not (isinstance(N, (int, np.integer)) and N >= N_MODE_MIN):
+        raise ValueError(f"N = {N}: the fourth-order operator with 4 boundary rows per "
+                         f"field needs N >= {N_MODE_MIN}")
+
+
+def assemble(base, m: int, model: str = DEFAULTS.model, N: int = DEFAULTS.N,
+             A: float | None = None, load_multiplier: bool = False,
+             full: bool = False) -> Pencil:
+    """Assemble the m-mode pencil about ``base``.
 
     Parameters
     ----------
-    base : basestates.BaseState or stability.Profile
+    base : :class:`stability.profile.BaseFields`
+        A basestates.BaseState or a stability.Profile.
     m : int, azimuthal wavenumber (>= 0; >= 2 for ``coupled``)
-    model : 'paper' or 'coupled'
+    model : 'paper' (Eq. 29) or 'coupled' (full linearisation)
     N : Chebyshev points for f (and phi)
     A : sheet radius over l_g for the phi outer condition (coupled model);
-        defaults to the base state's, or inf for a Profile.
+        defaults to ``base.A``.
     load_multiplier : if True assemble bending = Lambda x stress instead:
-        A is the bending (plus membrane) operator and B the stress operator.
+        lhs is the bending (plus membrane) operator and rhs the stress operator.
     full : also build the unreduced pencil (K, M) with its boundary rows
         (``Pencil.full``; for the shift-invert backends and checks).
     """
     _check(m, model, N)
-    F = fields_of(base)
-    x_in, x_out = F.x_in, F.x_out
-    if A is None:
-        A = getattr(getattr(base, "problem", None), "A", math.inf)
-    disk = x_in <= 0.0
-    if disk:
-        if model == "coupled":
-            raise ValueError("the coupled model needs x_in > 0 (an indenter)")
-        # A disk: the mode f(x) cos(m theta) continues to x < 0 with the parity
-        # (-1)^m, which is its regularity at the centre.  Work on [-x_out, x_out]
-        # with 2N points, collocate on the positive first-kind points only.
-        # For m = 2 the singular solution x^(2 - m) = 1 is itself an even
-        # polynomial: exclude it with f(0) = 0 and collocate on one point fewer.
-        n_full = 2 * N
-        extra = 1 if m == 2 else 0
-        D, _, _, _ = _ops(n_full)
-        Pc = cheb.resample(n_full, n_full - 4 - 2 * extra)
-        sp = cheb.first_kind(n_full - 4 - 2 * extra)
-        keep = sp > 0
-        PD = [(Pc @ d)[keep] for d in D]
-        sp = sp[keep]
-        lo = -x_out
-        half = np.arange(N, n_full)
-        S = np.zeros((n_full, N))
-        S[half, np.arange(N)] = 1.0
-        S[n_full - 1 - half, np.arange(N)] = (-1.0) ** m
-    else:
-        n_full = N
-        D, P, PD, sp = _ops(N)
-        lo = x_in
-        S = np.eye(N)
-    c = 2.0 / (x_out - lo)
-    xp = cheb.to_interval(sp, lo, x_out)
-    xn = cheb.to_interval(cheb.nodes(n_full), lo, x_out)
-    w = (xp / x_out) ** 2                               # exact row scaling
-    fld = F.sample(xp)
-    bend = w[:, None] * _bilaplacian(m, xp, PD, c)
-    stress = w[:, None] * (fld["sigma_rr"][:, None] * c ** 2 * PD[2]
-                           + fld["sigma_tt"][:, None] * (c * PD[1] / xp[:, None]
-                                                         - (m * m / xp ** 2)[:, None] * PD[0]))
-    mass = w[:, None] * PD[0]
-    if disk:
-        Cf = np.array([D[0][-1], c * D[1][-1]] + ([cheb.interp(n_full, [0.0])[0]] if extra else []))
-        Zf = S @ sla.null_space(Cf @ S)
-    else:
-        Cf = _f_rows(m, D, c, x_in)
-        Zf = _clamped_basis(N)
-    nb = Cf.shape[0]
-    if model == "paper":
-        lhs, rhs = (bend, stress) if load_multiplier else (bend - stress, mass)
-        Ared, Bred = lhs @ Zf, rhs @ Zf
-        K = M = None
-        if full:
-            K = np.vstack([lhs, Cf])
-            M = np.vstack([rhs, np.zeros((nb, n_full))])
-        if disk:                                        # report the half x >= 0
-            Zf, xn = Zf[half], xn[half]
-            if full:
-                K, M = K @ S, M @ S
-        return Pencil(Ared, Bred, Zf, None, K, M, int(m), model, N, xn)
-
-    if fld["slope"] is None or fld["curvature"] is None:
-        raise ValueError("the coupled model needs the base slope and curvature")
-    nu = F.nu
-    if nu is None:
-        raise ValueError("the coupled model needs nu: give Profile(..., nu=...)")
-    kappa = 12.0 * (1.0 - nu ** 2)
-    brW = w[:, None] * _bracket(m, xp, PD, c, fld["curvature"], fld["slope"] / xp)
-    Cp = np.vstack([_phi_inner_rows(m, x_in) @ _end_rows(D, c, 0),
-                    _phi_outer_rows(m, x_out, A) @ _end_rows(D, c, -1)])
-    Zp = sla.null_space(Cp)
-    Aff = (bend - stress) @ Zf if not load_multiplier else bend @ Zf
-    Afp = -brW @ Zp
-    App = bend @ Zp
-    Apf = kappa * brW @ Zf
-    G = np.linalg.solve(App, Apf)                       # phi-coordinates z = -G y
-    Ared = Aff - Afp @ G
-    Bred = (stress if load_multiplier else mass) @ Zf
-    Phi = -Zp @ G
-    if not full:
-        return Pencil(Ared, Bred, Zf, Phi, None, None, int(m), model, N, xn)
-    zero = np.zeros((N - 4, N))
-    K = np.block([[bend - stress if not load_multiplier else bend, -brW],
-                  [Cf, np.zeros((nb, N))],
-                  [kappa * brW, bend],
-                  [np.zeros((4, N)), Cp]])
-    M = np.block([[stress if load_multiplier else mass, zero],
-                  [np.zeros((nb + N - 4 + 4, 2 * N))]])
-    return Pencil(Ared, Bred, Zf, Phi, K, M, int(m), model, N, xn)
+    if model == "coupled" and base.x_in <= 0.0:
+        raise ValueError("the coupled model needs x_in > 0 (an indenter)")
+    grid = discretise(base.x_in, base.x_out, int(m), int(N))
+    b = blocks(grid, base, model, base.A if A is None else A, load_multiplier)
+    return reduce(grid, b, model, full)

@@ -8,10 +8,11 @@ the module works with any backend (Agg included); ``fig.savefig(path)`` writes
 PNG or PDF.  In Jupyter, run ``%matplotlib inline`` once so that a returned
 Figure is displayed.
 
-Units are those of the toolkit (physics.md section 1): lengths in the plane in
+Units are those of the toolkit (docs/derivation.md section 1): lengths in the plane in
 l_g, deflections in h, stresses in B / (h l_g^2).
 
-The paper's reference values drawn as dashed lines (Yoshida & Wada):
+The paper's reference values drawn as dashed lines (Yoshida & Wada;
+:mod:`basestates.paper`, imported here as ``reference``):
 
 * m0 = 7, d_w0 / h = 16.33 (Eqs. 30-31, Fig. 7),
 * m = m0 (1 + c tau), d_w / h = (d_w0 / h)(1 + c tau)^2 with c = 0.14 (Eqs. 34-35,
@@ -26,11 +27,11 @@ import math
 
 import numpy as np
 
-__all__ = ["stability_map", "friction_curves", "dw_vs_m2", "m_vs_size", "wrinkle_mode",
-           "stress_profile", "neutral_curve", "convergence", "PAPER"]
+from basestates import paper as reference
+from .modemap import neutral_curve
 
-#: The paper's constants (see module docstring).
-PAPER = dict(m0=7.0, d_w0_over_h=16.33, c=0.14, k_m2=0.33, a_over_lg_boundary=16.3)
+__all__ = ["stability_map", "friction_curves", "dw_vs_m2", "m_vs_size", "wrinkle_mode",
+           "stress_profile", "convergence"]
 
 
 # --------------------------------------------------------------------------- helpers
@@ -75,39 +76,6 @@ def _as_float(values):
                     dtype=float)
 
 
-def _edges(centres):
-    """Cell edges around increasing centres (midpoints, end cells mirrored)."""
-    c = np.asarray(centres, dtype=float)
-    if c.size == 1:
-        return np.array([c[0] - 0.5, c[0] + 0.5])
-    mid = 0.5 * (c[1:] + c[:-1])
-    return np.concatenate([[c[0] - (mid[0] - c[0])], mid, [c[-1] + (c[-1] - mid[-1])]])
-
-
-def neutral_curve(deltas, lam):
-    """d_w(m) / h of each column of ``lam`` by linear interpolation.
-
-    ``lam[i, j]`` is lambda_min(deltas[i], modes[j]); the threshold of mode j
-    is the first sign change from positive to non-positive along increasing
-    delta, interpolated linearly.  NaN where the mode stays stable on the grid
-    (or is unstable from the first point on).
-    """
-    d = np.asarray(deltas, dtype=float)
-    lam = np.asarray(lam, dtype=float)
-    if lam.ndim != 2 or lam.shape[0] != d.size:
-        raise ValueError(f"lam must have shape (len(deltas), len(modes)) = ({d.size}, ...), "
-                         f"got {lam.shape}")
-    out = np.full(lam.shape[1], np.nan)
-    for j in range(lam.shape[1]):
-        col = lam[:, j]
-        for i in range(1, d.size):
-            if col[i - 1] > 0 >= col[i]:
-                t = col[i - 1] / (col[i - 1] - col[i])
-                out[j] = d[i - 1] + t * (d[i] - d[i - 1])
-                break
-    return out
-
-
 # --------------------------------------------------------------------------- stability map
 
 def stability_map(deltas, modes, lam, ax=None, *, cmap="RdBu", colorbar=True,
@@ -118,7 +86,7 @@ def stability_map(deltas, modes, lam, ax=None, *, cmap="RdBu", colorbar=True,
     ----------
     deltas : (n,) increasing lifts d / h;  modes : (k,) azimuthal wavenumbers
     lam : (n, k) array, lambda_min(deltas[i], modes[j]) as returned by
-        :func:`stability.threshold.mode_curve`
+        :func:`stability.modemap.mode_curve`
     ax : Axes, optional
 
     Blue (lambda > 0) is stable, red (lambda < 0) unstable.  The neutral curve
@@ -142,8 +110,7 @@ def stability_map(deltas, modes, lam, ax=None, *, cmap="RdBu", colorbar=True,
     lo = min(lo, -1e-3 * span)
     hi = max(hi, 1e-3 * span)
     norm = colors.TwoSlopeNorm(vmin=lo, vcenter=0.0, vmax=hi)
-    mesh = ax.pcolormesh(_edges(modes), _edges(deltas), lam, cmap=cmap, norm=norm,
-                         shading="flat")
+    mesh = ax.pcolormesh(modes, deltas, lam, cmap=cmap, norm=norm, shading="nearest")
     mesh.set_gid("lambda_min")
     if colorbar:
         cb = fig.colorbar(mesh, ax=ax)
@@ -165,8 +132,6 @@ def stability_map(deltas, modes, lam, ax=None, *, cmap="RdBu", colorbar=True,
     ax.set_xlabel(r"azimuthal wavenumber $m$")
     ax.set_ylabel(r"lift $d/h$")
     ax.set_xticks(modes)
-    ax.set_xlim(_edges(modes)[0], _edges(modes)[-1])
-    ax.set_ylim(_edges(deltas)[0], _edges(deltas)[-1])
     ax.set_title(title or "stability map (stable $\\lambda>0$, unstable $\\lambda<0$)",
                  fontsize="medium")
     return fig
@@ -213,15 +178,15 @@ def friction_curves(tau, m, d_w_over_h, fit=None, ax=None, *, m_continuous=None,
                 label="continuous $m$", gid="data_m_continuous")
     a2.plot(tau[order], dw[order], "s", color="C3", label=f"$d_w/h$ ({label})", gid="data_dw")
     if paper:
-        P = PAPER
-        a1.plot(tt, P["m0"] * (1 + P["c"] * tt), "k--", lw=1,
-                label=rf"paper: ${P['m0']:.0f}(1 + {P['c']}\,\tau)$", gid="paper_m")
-        a2.plot(tt, P["d_w0_over_h"] * (1 + P["c"] * tt) ** 2, "k--", lw=1,
-                label=rf"paper: ${P['d_w0_over_h']}(1 + {P['c']}\,\tau)^2$", gid="paper_dw")
+        R = reference
+        a1.plot(tt, R.M0 * (1 + R.C * tt), "k--", lw=1,
+                label=rf"paper: ${R.M0:.0f}(1 + {R.C}\,\tau)$", gid="paper_m")
+        a2.plot(tt, R.D_W0_OVER_H * (1 + R.C * tt) ** 2, "k--", lw=1,
+                label=rf"paper: ${R.D_W0_OVER_H}(1 + {R.C}\,\tau)^2$", gid="paper_dw")
     if fit is not None:
         c = _fit_value(fit, "c")
-        m0 = _fit_value(fit, "m0", default=PAPER["m0"])
-        d0 = _fit_value(fit, "d_w0_over_h", "d_w0", default=PAPER["d_w0_over_h"])
+        m0 = _fit_value(fit, "m0", default=reference.M0)
+        d0 = _fit_value(fit, "d_w0_over_h", "d_w0", default=reference.D_W0_OVER_H)
         lo = _fit_value(fit, "c_low")
         hi = _fit_value(fit, "c_high")
         if c is not None and math.isfinite(c):
@@ -268,12 +233,12 @@ def dw_vs_m2(m, d_w_over_h, ax=None, *, tau=None, paper=True, fit_line=True,
     else:
         sc = ax.scatter(m[ok], dw[ok], color="C0", edgecolors="k", zorder=3, label=label)
     sc.set_gid("data")
-    lo = min(np.nanmin(m[ok]) if ok.any() else 5.0, PAPER["m0"]) * 0.9
-    hi = max(np.nanmax(m[ok]) if ok.any() else 9.0, PAPER["m0"]) * 1.1
+    lo = min(np.nanmin(m[ok]) if ok.any() else 5.0, reference.M0) * 0.9
+    hi = max(np.nanmax(m[ok]) if ok.any() else 9.0, reference.M0) * 1.1
     mm = np.linspace(lo, hi, 100)
     if paper:
-        ax.plot(mm, PAPER["k_m2"] * mm ** 2, "k--", lw=1,
-                label=rf"paper: ${PAPER['k_m2']}\,m^2$", gid="paper")
+        ax.plot(mm, reference.K * mm ** 2, "k--", lw=1,
+                label=rf"paper: ${reference.K}\,m^2$", gid="paper")
     if fit_line and ok.sum() >= 1:
         k = float(np.sum(dw[ok] * m[ok] ** 2) / np.sum(m[ok] ** 4))
         ax.plot(mm, k * mm ** 2, ":", color="C0", lw=1.5,
@@ -310,10 +275,12 @@ def m_vs_size(a_over_lg, m, ax=None, *, d_w_over_h=None, m_continuous=None, pape
         a1.plot(a[order], mc[order], "-", color="C0", alpha=0.5, lw=1,
                 label="continuous $m$", gid="data_m_continuous")
     if paper:
-        a1.axhline(PAPER["m0"], color="k", ls="--", lw=1, label=r"paper: $m_0 = 7$",
+        a1.axhline(reference.M0, color="k", ls="--", lw=1,
+                   label=rf"paper: $m_0 = {reference.M0}$",
                    gid="paper_m0")
-        a1.axvline(PAPER["a_over_lg_boundary"], color="gray", ls=":", lw=1,
-                   label=r"$a/\ell_g = 16.3$ (Eq. 38)", gid="paper_boundary")
+        a1.axvline(reference.A_TYPE_BOUNDARY, color="gray", ls=":", lw=1,
+                   label=rf"$a/\ell_g = {reference.A_TYPE_BOUNDARY}$ (Eq. 38)",
+                   gid="paper_boundary")
     a1.set_xscale("log")
     a1.set_xlabel(r"$a / \ell_g$")
     a1.set_ylabel(r"number of wrinkles $m$")
@@ -326,9 +293,9 @@ def m_vs_size(a_over_lg, m, ax=None, *, d_w_over_h=None, m_continuous=None, pape
         a2.plot(a[order], dw[order], "s", color="C3", label=f"$d_w/h$ ({label})",
                 gid="data_dw")
         if paper:
-            a2.axhline(PAPER["d_w0_over_h"], color="k", ls="--", lw=1,
-                       label=r"paper: $d_{w0}/h = 16.33$", gid="paper_dw0")
-            a2.axvline(PAPER["a_over_lg_boundary"], color="gray", ls=":", lw=1)
+            a2.axhline(reference.D_W0_OVER_H, color="k", ls="--", lw=1,
+                       label=rf"paper: $d_{{w0}}/h = {reference.D_W0_OVER_H}$", gid="paper_dw0")
+            a2.axvline(reference.A_TYPE_BOUNDARY, color="gray", ls=":", lw=1)
         a2.set_xscale("log")
         a2.set_xlabel(r"$a / \ell_g$")
         a2.set_ylabel(r"$d_w / h$")
@@ -416,12 +383,12 @@ def stress_profile(state, ax=None, *, label=None, linestyle="-", n=301, x_max=No
     """
     prof = state.profile(n_lifted=n, n_contact=n, x_max=x_max)
     X = state.X
-    xr = prof["x"] / X
+    xr = prof.x / X
     fig, (ax,) = _axes(ax, 1, figsize=(5.0, 3.8))
     pre = "" if label is None else f"{label}: "
-    (l1,) = ax.plot(xr, prof["sigma_rr"], linestyle, color="C0",
+    (l1,) = ax.plot(xr, prof.sigma_rr, linestyle, color="C0",
                     label=pre + r"$\sigma_{rr}$")
-    (l2,) = ax.plot(xr, prof["sigma_tt"], linestyle, color="C3",
+    (l2,) = ax.plot(xr, prof.sigma_tt, linestyle, color="C3",
                     label=pre + r"$\sigma_{\theta\theta}$")
     l1.set_gid("sigma_rr")
     l2.set_gid("sigma_tt")

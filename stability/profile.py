@@ -1,21 +1,45 @@
 """Base-state fields seen by the perturbation operator.
 
-The operator needs, on [x_in, x_out] (dimensionless, lengths in l_g, stresses in
-B / (h l_g^2), deflection in h): sigma_rr, sigma_tt and, for the coupled model,
-the base slope W0' and curvature W0''.  They come either from a computed
-:class:`basestates.BaseState` (evaluated spectrally) or from samples supplied by
-the user (:class:`Profile`), e.g. finite-element stresses or analytic fields.
+The operator reads a base state through one protocol, :class:`BaseFields`:
+the interval [x_in, x_out] (lengths in l_g), Poisson's ratio ``nu``, the
+sheet radius ``A`` (for the phi condition at the edge) and ``sample(x)``,
+which returns sigma_rr, sigma_tt (in B / (h l_g^2)) and, for the coupled
+model, the base slope W0' and curvature W0'' at the points x.  A computed
+:class:`basestates.BaseState` implements it (evaluated spectrally); so does
+:class:`Profile`, samples supplied by the user (finite-element stresses,
+analytic fields).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from basestates import BaseState, chebyshev as cheb
+from basestates import chebyshev as cheb
 
-__all__ = ["Profile", "Fields", "fields_of"]
+__all__ = ["Profile", "BaseFields"]
+
+
+@runtime_checkable
+class BaseFields(Protocol):
+    """What :func:`stability.operator.assemble` reads of a base state."""
+
+    @property
+    def x_in(self) -> float: ...
+
+    @property
+    def x_out(self) -> float: ...
+
+    @property
+    def nu(self) -> float | None: ...
+
+    @property
+    def A(self) -> float: ...
+
+    def sample(self, x) -> dict: ...
 
 
 @dataclass(frozen=True, eq=False)
@@ -28,6 +52,7 @@ class Profile:
     sigma_rr, sigma_tt : arrays (or scalars, for a uniform field)
     slope, curvature : optional arrays W0', W0'' (needed by the coupled model)
     nu : optional Poisson's ratio (needed by the coupled model)
+    A : sheet radius over l_g for the phi condition at the edge (default inf)
 
     Samples on the Chebyshev points of the second kind of [x[0], x[-1]] are
     interpolated spectrally (barycentric); any other samples by a not-a-knot
@@ -40,6 +65,7 @@ class Profile:
     slope: np.ndarray | None = None
     curvature: np.ndarray | None = None
     nu: float | None = None
+    A: float = math.inf
     _interp: dict = field(default=None, init=False, repr=False)
 
     def __post_init__(self):
@@ -48,6 +74,7 @@ class Profile:
             raise ValueError("Profile.x must be a 1-D strictly increasing array of >= 2 points")
         if x[0] < 0:
             raise ValueError(f"Profile.x starts at {x[0]} < 0: x = r / l_g is a radius")
+        x.setflags(write=False)
         object.__setattr__(self, "x", x)
         for name in ("sigma_rr", "sigma_tt", "slope", "curvature"):
             v = getattr(self, name)
@@ -56,6 +83,7 @@ class Profile:
             v = np.broadcast_to(np.asarray(v, dtype=float), x.shape).copy()
             if not np.all(np.isfinite(v)):
                 raise ValueError(f"Profile.{name} has non-finite values")
+            v.setflags(write=False)
             object.__setattr__(self, name, v)
         object.__setattr__(self, "_interp", {})
 
@@ -72,6 +100,7 @@ class Profile:
         return bool(np.allclose(self.x, ref, rtol=0, atol=1e-12 * max(1.0, self.x_out)))
 
     def evaluate(self, name: str, xq) -> np.ndarray:
+        """One field at the points ``xq``."""
         v = getattr(self, name)
         if v is None:
             raise ValueError(f"the coupled model needs Profile.{name} (W0' and W0''); "
@@ -85,35 +114,9 @@ class Profile:
             self._interp[name] = CubicSpline(self.x, v)
         return self._interp[name](xq)
 
-
-@dataclass(frozen=True, eq=False)
-class Fields:
-    """Base fields on the operator's own points."""
-
-    x_in: float
-    x_out: float
-    nu: float | None
-    sample: object  # callable(x) -> dict(sigma_rr, sigma_tt, slope, curvature)
-
-
-def fields_of(base) -> Fields:
-    """Wrap a BaseState or a Profile as :class:`Fields`."""
-    if isinstance(base, BaseState):
-        if not base.converged:
-            raise ValueError(
-                f"the base state at d/h = {base.delta:g} did not converge (residual "
-                f"{base.residual:.2e}, tail {base.tail:.2e}); raise N of the base state")
-
-        def sample(xq):
-            d = base.lifted(xq)
-            return dict(sigma_rr=d["sigma_rr"], sigma_tt=d["sigma_tt"],
-                        slope=d["slope"], curvature=d["curvature"])
-        return Fields(base.problem.x0, base.X, base.problem.nu, sample)
-    if isinstance(base, Profile):
-        def sample(xq, p=base):
-            out = dict(sigma_rr=p.evaluate("sigma_rr", xq), sigma_tt=p.evaluate("sigma_tt", xq))
-            for k in ("slope", "curvature"):
-                out[k] = None if getattr(p, k) is None else p.evaluate(k, xq)
-            return out
-        return Fields(base.x_in, base.x_out, base.nu, sample)
-    raise TypeError(f"expected a basestates.BaseState or stability.Profile, got {type(base).__name__}")
+    def sample(self, x) -> dict:
+        """sigma_rr, sigma_tt, slope, curvature at x (slope, curvature None if not given)."""
+        out = dict(sigma_rr=self.evaluate("sigma_rr", x), sigma_tt=self.evaluate("sigma_tt", x))
+        for k in ("slope", "curvature"):
+            out[k] = None if getattr(self, k) is None else self.evaluate(k, x)
+        return out

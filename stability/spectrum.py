@@ -1,20 +1,18 @@
-"""The smallest eigenvalue lambda_min(delta, m) and its resolution checks."""
+"""The smallest eigenvalue lambda_min(delta, m) with spurious-mode rejection."""
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
 
-from basestates import chebyshev as cheb
 from . import eigen
-from .operator import DEFAULT_MODEL, assemble
+from .operator import assemble
+from .settings import DEFAULTS
 
-__all__ = ["Eigenpair", "smallest", "TAIL_TOL", "DRIFT_TOL"]
+__all__ = ["Eigenpair", "smallest", "MODE_TAIL_TOL"]
 
-#: an eigenvector whose Chebyshev tail exceeds this is unresolved (spurious)
-TAIL_TOL = 1e-3
-#: drift ratio below which an eigenvalue is confirmed by a second resolution
-DRIFT_TOL = 1e-5
+#: an eigenfunction whose Chebyshev tail exceeds this is unresolved (spurious)
+MODE_TAIL_TOL = 1e-3
 
 
 @dataclass(frozen=True, eq=False)
@@ -33,21 +31,22 @@ class Eigenpair:
     backend: str
 
 
-def smallest(base, m: int, model: str = DEFAULT_MODEL, N: int = 48, backend: str = "dense",
-             k: int = 8, target: float = 0.0, options=None) -> Eigenpair:
+def smallest(base, m: int, model: str = DEFAULTS.model, N: int = DEFAULTS.N,
+             backend: str = DEFAULTS.backend, k: int = 8, target: float = 0.0,
+             options=None) -> Eigenpair:
     """lambda_min of the m-mode operator about ``base`` with its eigenfunction.
 
     Eigenvalues are scanned upward in real part; one whose eigenfunction f is
-    not resolved on the grid (Chebyshev tail > TAIL_TOL) is rejected as
-    spurious, and the count of rejections is reported.
+    not resolved on the grid it was solved on (Chebyshev tail > MODE_TAIL_TOL)
+    is rejected as spurious, and the count of rejections is reported.
     """
     P = assemble(base, m, model=model, N=N)
-    spec = eigen.solve(P.A, P.B, backend=backend, k=k, target=target, options=options)
+    spec = eigen.solve(P.lhs, P.rhs, backend=backend, k=k, target=target, options=options)
     rejected = 0
     for val, vec in zip(spec.values, spec.vectors.T):
-        f, phi = P.mode(vec)
-        tail = cheb.tail(np.real(f) if P.x.size == f.size else f)
-        if tail < TAIL_TOL:
+        tail = P.tail(vec)
+        if tail < MODE_TAIL_TOL:
+            f, phi = P.mode(vec)
             return Eigenpair(float(val.real), float(val.imag), P.x, np.real(f),
                              None if phi is None else np.real(phi), tail, rejected, m, N,
                              backend)

@@ -14,13 +14,11 @@ import numpy as np
 
 import basestates as bs
 from basestates import MATERIALS, Problem, Sheet
+from basestates import paper as reference
 
-from .threshold import threshold
+from .threshold import find_threshold
 
 START, END = "<!-- validation:start -->", "<!-- validation:end -->"
-
-PAPER = dict(c_b=2 ** 1.5, k_b=4 * math.pi, c_s=(32 / 9) ** 0.25, k_s=5 * math.sqrt(2) * math.pi / 3,
-             m0=7, d_w0=16.33)
 
 
 def _pct(value, ref):
@@ -36,31 +34,31 @@ def _richardson(lo, hi, d_lo, d_hi):
 def base_state_rows():
     rows = []
     d = 1e-4
-    s = bs.solve(Problem(nu=0.5, x0=0.000625), d, n=128)
-    rows.append(("R / (l_g (d/h)^(1/4)), d/h = 1e-4, r_ind = 6.25e-4 l_g", "2.828 (Eq. 16)",
-                 f"{s.X / d ** 0.25:.4f}", _pct(s.X / d ** 0.25, PAPER["c_b"])))
-    rows.append(("F / (rho g h l_g^2 (d/h)^(1/2)), same", "12.566 (Eq. 17)",
-                 f"{s.F / d ** 0.5:.4f}", _pct(s.F / d ** 0.5, PAPER["k_b"])))
+    s = bs.solve(Problem(nu=0.5, x0=0.000625), d, N=128)
+    rows.append(("R / (l_g (d/h)^(1/4)), d/h = 1e-4, r_ind = 6.25e-4 l_g", f"{reference.C_B:.3f} (Eq. 16)",
+                 f"{s.X / d ** 0.25:.4f}", _pct(s.X / d ** 0.25, reference.C_B)))
+    rows.append(("F / (rho g h l_g^2 (d/h)^(1/2)), same", f"{reference.K_B:.3f} (Eq. 17)",
+                 f"{s.F / d ** 0.5:.4f}", _pct(s.F / d ** 0.5, reference.K_B)))
     for outer in ("clamped", "sliding"):
-        lo, hi = bs.continuation(Problem(nu=1 / 3, x0=0.05, outer=outer), [40.0, 160.0], n=160)
+        lo, hi = bs.branch(Problem(nu=1 / 3, x0=0.05, outer=outer), [40.0, 160.0], N=160)
         c = _richardson(lo.X / 40 ** 0.75, hi.X / 160 ** 0.75, 40, 160)
         k = _richardson(lo.F / 40 ** 1.5, hi.F / 160 ** 1.5, 40, 160)
         rows.append((f"c_s = R / (l_g (d/h)^(3/4)), d >> h, nu = 1/3, {outer} edge",
-                     "1.373 (Eq. 23)", f"{c:.3f}", _pct(c, PAPER["c_s"])))
-        rows.append((f"k_s = F / (rho g h l_g^2 (d/h)^(3/2)), {outer} edge", "7.405 (Eq. 24)",
-                     f"{k:.3f}", _pct(k, PAPER["k_s"])))
+                     f"{reference.C_S:.3f} (Eq. 23)", f"{c:.3f}", _pct(c, reference.C_S)))
+        rows.append((f"k_s = F / (rho g h l_g^2 (d/h)^(3/2)), {outer} edge", f"{reference.K_S:.3f} (Eq. 24)",
+                     f"{k:.3f}", _pct(k, reference.K_S)))
     p = Problem(nu=1 / 3, x0=1e-3, gravity=0.0, outer="clamped")
-    s = bs.solve_fixed_radius(p, 300.0, 1.0, n=160)
+    s = bs.solve_fixed_radius(p, 300.0, 1.0, N=160)
     v = s.F / (p.kappa * 300.0 ** 3) * (1 - p.x0 ** (2 / 3)) ** 3
     rows.append(("Schwerin: F a^2 / (E h d^3), no gravity, d/h = 300, r_ind = 1e-3 a",
-                 "1.0472 = pi/3 (S6)", f"{v:.4f}", _pct(v, math.pi / 3)))
+                 f"{reference.SCHWERIN:.4f} = pi/3 (S6)", f"{v:.4f}", _pct(v, reference.SCHWERIN)))
     return rows
 
 
 def elite_rows():
     """Fig. 8: the Elite Double 8 sheet over mu = 0 .. 2.  The paper's Table II
     (an image) is not in the text; h = 0.5 mm, a = 150 mm are its Fig. 10 sheet."""
-    from .scan import scan
+    from .scans import scan
     sheet = Sheet.from_material("elite_double_8", h=0.5e-3, a=0.15, r_ind=1e-3, mu=0.0)
     out = []
     for model in ("coupled", "paper"):
@@ -78,8 +76,7 @@ def elite_rows():
 def _pair(problem, modes=range(3, 15)):
     out = {}
     for model in ("coupled", "paper"):
-        r = threshold(problem, modes=modes, model=model, check=False)
-        out[model] = r
+        out[model] = find_threshold(problem, modes=modes, model=model, check=False)
     return out
 
 
@@ -95,7 +92,7 @@ def threshold_rows():
         nu = MATERIALS[name]["nu"]
         r = _pair(Problem(nu=nu, x0=0.3))
         rows.append((f"frictionless, a/l_g = inf, x0 = 0.3, nu = {nu} ({name})",
-                     "m = 7, d_w/h = 16.33 (Eqs. 30-31)", _fmt(r["coupled"]), _fmt(r["paper"])))
+                     f"m = {reference.M0}, d_w/h = {reference.D_W0_OVER_H} (Eqs. 30-31)", _fmt(r["coupled"]), _fmt(r["paper"])))
     for x0 in (0.1, 0.5):
         r = _pair(Problem(nu=0.47, x0=x0))
         rows.append((f"frictionless, a/l_g = inf, nu = 0.47, x0 = {x0}", "(universal)",
@@ -103,7 +100,7 @@ def threshold_rows():
     for A in (20.0, 50.0, 100.0):
         r = _pair(Problem(nu=0.47, x0=0.3, A=A))
         rows.append((f"frictionless, nu = 0.47, x0 = 0.3, a/l_g = {A:g}",
-                     "m ~ 7 for a/l_g > 20 (Fig. 7a)", _fmt(r["coupled"]), _fmt(r["paper"])))
+                     f"m ~ {reference.M0} for a/l_g > 20 (Fig. 7a)", _fmt(r["coupled"]), _fmt(r["paper"])))
     for mu, paper in ((0.0, "d_w = 4.4 mm (Fig. 6a)"), (0.32, "m = 8, d_w = 4.9 mm (Figs. 2, 6b)")):
         sheet = Sheet.from_material("mold_star_15", h=0.27e-3, a=0.104, r_ind=1e-3, mu=mu)
         r = _pair(sheet.problem())
@@ -117,7 +114,7 @@ def friction_rows(taus=tuple(0.25 * k for k in range(9))):
     """The fitted c of m = m0 (1 + c tau) and d_w/h = (d_w0/h)(1 + c tau)^2 over
     tau < 2 (Eqs. 34-35), and k of d_w/h = k m^2 (Eq. 33), both models."""
     from .fit import fit
-    from .scan import scan
+    from .scans import scan
     fits = {}
     for A in (33.5, math.inf):
         for model in ("coupled", "paper"):
@@ -136,11 +133,11 @@ def friction_rows(taus=tuple(0.25 * k for k in range(9))):
     rows = []
     for A in (33.5, math.inf):
         where = f"a/l_g = {A:g}, nu = 0.47, x0 = 0.32, tau = 0..2 (9 points)"
-        for obs, law, paper in (("m", "c from integer m, m0 fixed (the paper's fit)", "c = 0.14 (Fig. 9b)"),
-                                ("m_continuous", "c from the continuous m", "c = 0.14"),
-                                ("d_w_over_h", "c from d_w/h, d_w0 fixed (Eq. 35)", "c = 0.14 (Fig. 9c)")):
+        for obs, law, paper in (("m", "c from integer m, m0 fixed (the paper's fit)", f"c = {reference.C} (Fig. 9b)"),
+                                ("m_continuous", "c from the continuous m", f"c = {reference.C}"),
+                                ("d_w_over_h", "c from d_w/h, d_w0 fixed (Eq. 35)", f"c = {reference.C} (Fig. 9c)")):
             rows.append((f"{law}; {where}", paper, c(fits[A, "coupled"], obs), c(fits[A, "paper"], obs)))
-        rows.append((f"d_w/h = k m^2 (Eq. 33); {where}", "k = 0.33 (Fig. 9a)",
+        rows.append((f"d_w/h = k m^2 (Eq. 33); {where}", f"k = {reference.K} (Fig. 9a)",
                      k(fits[A, "coupled"]), k(fits[A, "paper"])))
     return rows
 
@@ -148,7 +145,7 @@ def friction_rows(taus=tuple(0.25 * k for k in range(9))):
 def mode_curve_rows(problem=Problem(nu=0.47, x0=0.3), modes=range(4, 15)):
     out = {}
     for model in ("coupled", "paper"):
-        r = threshold(problem, modes=modes, model=model, check=False)
+        r = find_threshold(problem, modes=modes, model=model, check=False)
         out[model] = {t.m: t.d_w_over_h for t in r.modes}
     return [(str(m), *(("stable" if out[k][m] is None else f"{out[k][m]:.3f}") for k in ("coupled", "paper")))
             for m in modes]
@@ -164,11 +161,11 @@ def convergence_rows(ns=(16, 24, 32, 48, 64, 96)):
     and N_mode = 64 (eigenvalue of m = 7, coupled)."""
     from .spectrum import smallest
     p = Problem(nu=0.47, x0=0.3)
-    ref = bs.solve(p, 16.0, n=160)
+    ref = bs.solve(p, 16.0, N=160)
     lam_ref = smallest(ref, 7, N=64).value
     rows = []
     for n in ns:
-        s = bs.from_guess(p, 16.0, ref, n=n)
+        s = bs.solve(p, 16.0, N=n, start=ref)
         e = [abs(s.X / ref.X - 1), abs(s.F / ref.F - 1), abs(s.sigma_rr_X / ref.sigma_rr_X - 1)]
         try:
             lam = _err(abs(smallest(ref, 7, N=n).value / lam_ref - 1), 1e-7) if n <= 48 else "-"
@@ -183,11 +180,11 @@ def convergence_figure(path):
     from .plot import convergence
     from .spectrum import smallest
     p = Problem(nu=0.47, x0=0.3)
-    ref = bs.solve(p, 16.0, n=160)
+    ref = bs.solve(p, 16.0, N=160)
     ns = [16, 20, 24, 32, 40, 48, 64, 80, 96, 128]
     base = {"R": [], "F": [], "sigma_rr(R)": []}
     for n in ns:
-        s = bs.from_guess(p, 16.0, ref, n=n)
+        s = bs.solve(p, 16.0, N=n, start=ref)
         base["R"].append(abs(s.X / ref.X - 1))
         base["F"].append(abs(s.F / ref.F - 1))
         base["sigma_rr(R)"].append(abs(s.sigma_rr_X / ref.sigma_rr_X - 1))
@@ -200,7 +197,7 @@ def convergence_figure(path):
         errs = []
         for n in mn:
             P = assemble(ref, m, N=n)
-            errs.append(float(np.min(np.abs(eigen.solve(P.A, P.B).values - lam_ref)) / abs(lam_ref)))
+            errs.append(float(np.min(np.abs(eigen.solve(P.lhs, P.rhs).values - lam_ref)) / abs(lam_ref)))
         series[f"lambda_min, m = {m}, coupled"] = (mn, errs)
     fig = convergence(series, title="nu = 0.47, x0 = 0.3, a/l_g = inf")
     fig.savefig(path, dpi=110)
@@ -253,23 +250,3 @@ def current(path: str) -> str:
     text = open(path).read()
     m = re.search(re.escape(START) + ".*?" + re.escape(END), text, re.S)
     return m.group(0) if m else ""
-
-
-def add_parser(sub):
-    p = sub.add_parser("validate", help="recompute the README validation table",
-                       description="Recompute every row of the README's validation table "
-                                   "(paper value, computed values, difference) and print it; "
-                                   "with --write, replace the table in that file.")
-    p.add_argument("--write", metavar="README", help="replace the table in this file")
-    p.add_argument("--figure", metavar="PNG", help="also write the convergence figure here")
-    return p
-
-
-def run(args):
-    if args.figure:
-        convergence_figure(args.figure)
-    table = render()
-    if args.write:
-        text = open(args.write).read()
-        open(args.write, "w").write(splice(text, table))
-    print(table)

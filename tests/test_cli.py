@@ -1,8 +1,11 @@
 """The command lines of basestates and stability."""
+import argparse
 import json
 import math
 import subprocess
 import sys
+
+import pytest
 
 
 from basestates.cli import main as bs_main
@@ -74,3 +77,37 @@ def test_threshold_saves_result(tmp_path, capsys):
     assert data["m"] == 7 and len(data["eigenmode"]["x"]) == len(data["eigenmode"]["f"])
     assert max(abs(v) for v in data["eigenmode"]["f"]) == 1.0
     assert "nan" not in path.read_text().lower()
+
+
+def map_parser():
+    from stability.cli import map as map_cli
+    p = argparse.ArgumentParser()
+    sub = p.add_subparsers(dest="command", required=True)
+    map_cli.add_parser(sub)
+    return p
+
+
+def test_map_command_writes_png(tmp_path, capsys):
+    from stability.cli import map as map_cli
+    out = tmp_path / "map.png"
+    args = map_parser().parse_args(["map", "--d-range", "12:20:3", "--modes", "6:8",
+                                    "--N", "24", "--N-base", "64", "--out", str(out)])
+    assert map_cli.run(args) == 0
+    assert out.exists() and out.stat().st_size > 1000
+    with open(out, "rb") as fh:
+        assert fh.read(8) == b"\x89PNG\r\n\x1a\n"
+    text = capsys.readouterr().out
+    assert "stability map written" in text and any(f"m* = {m}" in text for m in (6, 7, 8))
+
+
+def test_map_command_arguments():
+    from stability.cli import map as map_cli
+    p = map_parser()
+    with pytest.raises(SystemExit):
+        p.parse_args(["map", "--d-range", "5:2:4", "--out", "x.png"])
+    with pytest.raises(SystemExit):
+        p.parse_args(["map", "--d-range", "1:2", "--out", "x.png"])
+    args = p.parse_args(["map", "--d-range", "2:4:3", "--out", "x.svg"])
+    assert args.d_range == (2.0, 4.0, 3)
+    with pytest.raises(ValueError, match="suffix"):
+        map_cli.run(args)

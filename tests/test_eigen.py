@@ -17,35 +17,35 @@ def lam_min(values):
 
 
 def test_sparse_matches_dense(pencil):
-    d = eigen.solve(pencil.A, pencil.B, "dense").values
-    s = eigen.solve(pencil.A, pencil.B, "sparse", k=6).values
+    d = eigen.solve(pencil.lhs, pencil.rhs, "dense").values
+    s = eigen.solve(pencil.lhs, pencil.rhs, "sparse", k=6).values
     assert abs(lam_min(s) - lam_min(d)) < 1e-8 * abs(lam_min(d))
 
 
 def test_sparse_on_the_unreduced_pencil(pencil):
     """The singular M of the unreduced pencil: shift-invert maps its infinite
     eigenvalues to 0 and still finds the same lambda_min."""
-    d = lam_min(eigen.solve(pencil.A, pencil.B, "dense").values)
+    d = lam_min(eigen.solve(pencil.lhs, pencil.rhs, "dense").values)
     K, M = pencil.full
     s = eigen.solve(K, M, "sparse", k=6).values
     assert abs(s.real[np.argmin(np.abs(s - d))] - d) < 1e-7 * abs(d)
 
 
 def test_slepc_matches_dense(pencil, slepc):
-    d = lam_min(eigen.solve(pencil.A, pencil.B, "dense").values)
-    s = eigen.solve(pencil.A, pencil.B, "slepc", k=6).values
+    d = lam_min(eigen.solve(pencil.lhs, pencil.rhs, "dense").values)
+    s = eigen.solve(pencil.lhs, pencil.rhs, "slepc", k=6).values
     assert abs(lam_min(s) - d) < 1e-8 * abs(d)
 
 
 def test_slepc_on_the_unreduced_pencil(pencil, slepc):
-    d = lam_min(eigen.solve(pencil.A, pencil.B, "dense").values)
+    d = lam_min(eigen.solve(pencil.lhs, pencil.rhs, "dense").values)
     K, M = pencil.full
     s = eigen.solve(K, M, "slepc", k=6).values
     assert abs(s.real[np.argmin(np.abs(s - d))] - d) < 1e-7 * abs(d)
 
 
 def test_slepc_options_database(pencil, slepc):
-    s = eigen.solve(pencil.A, pencil.B, "slepc", k=6, options={"eps_nev": 3}).values
+    s = eigen.solve(pencil.lhs, pencil.rhs, "slepc", k=6, options={"eps_nev": 3}).values
     assert s.size >= 3
 
 
@@ -87,7 +87,7 @@ def test_slepc_sparse_input(pencil, slepc):
     """scipy.sparse input goes through PETSc AIJ and its own LU (reordered for a
     nonzero diagonal)."""
     import scipy.sparse as sp
-    d = lam_min(eigen.solve(pencil.A, pencil.B, "dense").values)
+    d = lam_min(eigen.solve(pencil.lhs, pencil.rhs, "dense").values)
     K, M = pencil.full
     s = eigen.solve(sp.csr_matrix(K), sp.csr_matrix(M), "slepc", k=6).values
     assert abs(s.real[np.argmin(np.abs(s - d))] - d) < 1e-7 * abs(d)

@@ -7,8 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from stability.fit import PAPER_K, fit
-from stability.scantable import ScanTable
+from basestates.paper import K as PAPER_K
+from stability import Settings
+from stability.fit import fit
+from stability.scans import ScanTable
 
 C, M0, D0 = 0.14, 7.0, 16.33
 
@@ -88,8 +90,9 @@ def _table(tau, m, d, mc):
     rows = [(float(t), int(a), float(b), float(c), True, "") for t, a, b, c in zip(tau, m, d, mc)]
     rows.append((1.0, None, None, None, False, "NewtonError: failed"))
     return ScanTable(columns=cols, types=types, rows=tuple(rows), grid=(("tau", tuple(tau)),),
-                     fixed=(), kind="problem", model="coupled", backend="dense", N=32,
-                     N_base=64, modes=(7, 8), check=True, chain=4, version="0.1.0")
+                     fixed=(), kind="problem",
+                     settings=Settings(N=32, N_base=64, modes=(7, 8)), chain=4,
+                     version="0.1.0")
 
 
 def test_table_and_cli_json(tmp_path, capsys):

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from basestates import NewtonError, Problem, continuation, from_guess, solve, solve_fixed_radius
+from basestates import NewtonError, Problem, branch, solve, solve_fixed_radius
 from basestates import lifted
 
 
@@ -16,7 +16,7 @@ def test_small_lift_plate_limit():
     d = 1e-4
     errs = []
     for x0 in (0.02, 0.005, 0.00125, 0.000625):
-        s = solve(Problem(nu=0.5, x0=x0), d, n=128)
+        s = solve(Problem(nu=0.5, x0=x0), d, N=128)
         assert s.converged
         errs.append((s.X / (2 ** 1.5 * d ** 0.25) - 1, s.F / (4 * math.pi * d ** 0.5) - 1))
     eX, eF = np.array(errs).T
@@ -27,7 +27,7 @@ def test_small_lift_plate_limit():
 def test_plate_profile_shape():
     """W = delta (1 - xi^4 + 4 xi^2 ln xi) (Eq. 15) in the plate limit."""
     d = 1e-4
-    s = solve(Problem(nu=0.5, x0=0.000625), d, n=128)
+    s = solve(Problem(nu=0.5, x0=0.000625), d, N=128)
     x = np.linspace(0.05, 0.95, 19) * s.X
     xi = x / s.X
     W = s.lifted(x)["W"]
@@ -37,11 +37,11 @@ def test_plate_profile_shape():
 def test_spectral_convergence_in_N():
     """R, F and the stresses converge exponentially with N at fixed d/h = 16."""
     p = Problem(nu=0.47, x0=0.3)
-    ref = solve(p, 16.0, n=160)
+    ref = solve(p, 16.0, N=160)
     errs = []
     ns = np.array([24, 32, 48, 64, 96])
     for n in ns:
-        s = from_guess(p, 16.0, ref, n=n)
+        s = solve(p, 16.0, N=n, start=ref)
         srr = abs(s.sigma_rr_X - ref.sigma_rr_X) / ref.sigma_rr_X
         errs.append(max(abs(s.X - ref.X) / ref.X, abs(s.F - ref.F) / ref.F, srr))
     errs = np.array(errs)
@@ -55,7 +55,7 @@ def test_spectral_convergence_in_N():
 def test_large_lift_scaling_exponents():
     """R ~ (d/h)^(3/4), F ~ (d/h)^(3/2) for d >> h (Eqs. 1, 3), both outer conditions."""
     for outer in ("sliding", "clamped"):
-        a, b = continuation(Problem(nu=1 / 3, x0=0.05, outer=outer), [80.0, 160.0], n=160)
+        a, b = branch(Problem(nu=1 / 3, x0=0.05, outer=outer), [80.0, 160.0], N=160)
         kR = math.log(b.X / a.X) / math.log(2)
         kF = math.log(b.F / a.F) / math.log(2)
         assert abs(kR - 0.75) < 0.02 and abs(kF - 1.5) < 0.02
@@ -76,7 +76,7 @@ def test_schwerin_membrane():
     p = Problem(nu=1 / 3, x0=1e-3, gravity=0.0, outer="clamped")
     vals = []
     for d in (30.0, 100.0, 300.0):
-        s = solve_fixed_radius(p, d, 1.0, n=160)
+        s = solve_fixed_radius(p, d, 1.0, N=160)
         vals.append(s.F / (p.kappa * d ** 3) / (math.pi / 3) * (1 - p.x0 ** (2 / 3)) ** 3)
     assert vals[0] > vals[1] > vals[2]
     assert abs(vals[2] - 1) < 5e-3
@@ -86,12 +86,12 @@ def test_newton_failure_is_explained():
     p = Problem(nu=0.47, x0=0.3)
     far = solve(p, 1.0)
     with pytest.raises(NewtonError, match="continue in d"):
-        from_guess(p, 200.0, far, n=48)
+        solve(p, 200.0, N=48, start=far)
 
 
 def test_too_few_points():
     with pytest.raises(ValueError, match="at least"):
-        solve(Problem(), 1.0, n=8)
+        solve(Problem(), 1.0, N=8)
 
 
 def test_whole_sheet_lifts_off():
@@ -108,7 +108,7 @@ def test_jacobian_is_exact():
     """The analytic/complex-step Jacobian matches central differences."""
     p = Problem(nu=0.4, x0=0.3, A=40.0, tau=0.5)
     n = 16
-    s = solve(p, 3.0, n=n)
+    s = solve(p, 3.0, N=n)
     u = s.vector + 1e-3 * np.sin(np.arange(2 * n + 2))
     J = lifted.jacobian(u, p, 3.0, n)
     h = 1e-6

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from stability.scantable import ScanTable
+from stability.scans import ScanTable
 
 from scan_helpers import SMALL, csv_without, scan_cli
 

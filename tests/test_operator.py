@@ -68,8 +68,8 @@ def test_reduced_pencil_has_only_finite_eigenvalues():
     st = solve(Problem(nu=0.47, x0=0.3), 16.0)
     for model in ("paper", "coupled"):
         P = assemble(st, 7, model=model, N=32, full=True)
-        assert P.A.shape == (28, 28)
-        assert np.linalg.cond(P.B) < 1e12          # B invertible: no infinite eigenvalue
+        assert P.lhs.shape == (28, 28)
+        assert np.linalg.cond(P.rhs) < 1e12        # rhs invertible: no infinite eigenvalue
         K, M = P.full
         assert np.linalg.matrix_rank(M) == 28       # the unreduced M is singular
 
@@ -84,7 +84,7 @@ def test_finite_sheet_phi_condition_fades_like_a_power_of_X_over_A():
     for m in (2, 7):
         a = smallest(st, m, model="coupled").value
         P = assemble(st, m, model="coupled", N=48, A=np.inf)
-        b = np.linalg.eigvals(np.linalg.solve(P.B, P.A)).real.min()
+        b = np.linalg.eigvals(np.linalg.solve(P.rhs, P.lhs)).real.min()
         diffs[m] = abs(a - b) / abs(a)
     assert diffs[2] > 1e-2 and diffs[7] < 1e-3 * diffs[2]
 
@@ -102,7 +102,7 @@ def test_operator_errors(kw, match):
 
 
 def test_unconverged_base_state_is_refused():
-    st = solve(Problem(), 16.0, n=24)          # unresolved: tail ~ 1e-4
+    st = solve(Problem(), 16.0, N=24)          # unresolved: tail ~ 1e-4
     assert not st.converged
     with pytest.raises(ValueError, match="did not converge"):
         assemble(st, 7)

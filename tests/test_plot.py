@@ -29,16 +29,6 @@ def synthetic_map():
     return deltas, modes, lam
 
 
-def test_neutral_curve_interpolates_the_root():
-    deltas, modes, lam = synthetic_map()
-    dw = plot.neutral_curve(deltas, lam)
-    np.testing.assert_allclose(dw, 17.0 + (modes - 7.0) ** 2 / 4.0, rtol=0, atol=1e-12)
-    # a mode stable on the whole grid gives NaN
-    lam2 = lam.copy()
-    lam2[:, 0] = 1.0
-    assert math.isnan(plot.neutral_curve(deltas, lam2)[0])
-
-
 def test_stability_map_artists():
     deltas, modes, lam = synthetic_map()
     fig = plot.stability_map(deltas, modes, lam)
@@ -116,7 +106,7 @@ def test_dw_vs_m2_and_m_vs_size():
 
 def fake_result(m=7, N=24):
     """A ThresholdResult look-alike on a real (cheap) base state, f a bump."""
-    state = bs.solve(bs.Problem(nu=0.47, x0=0.3), 3.0, n=48)
+    state = bs.solve(bs.Problem(nu=0.47, x0=0.3), 3.0, N=48)
     x = cheb.to_interval(cheb.nodes(N), state.problem.x0, state.X)
     xi = (x - x[0]) / (x[-1] - x[0])
     f = (xi * (1 - xi)) ** 2
@@ -143,7 +133,7 @@ def test_wrinkle_mode_artists():
 
 
 def test_stress_profile_artists():
-    state = bs.solve(bs.Problem(nu=0.47, x0=0.3), 3.0, n=48)
+    state = bs.solve(bs.Problem(nu=0.47, x0=0.3), 3.0, N=48)
     fig = plot.stress_profile(state, label="sliding")
     assert isinstance(fig, Figure)
     ax = fig.axes[0]
@@ -151,7 +141,7 @@ def test_stress_profile_artists():
     srr = next(l for l in ax.lines if l.get_gid() == "sigma_rr")
     x = srr.get_xdata()
     assert x.max() > 1.0 and x.min() < 0.1                    # lifted and contact region
-    clamped = bs.solve(bs.Problem(nu=0.47, x0=0.3, outer="clamped"), 3.0, n=48)
+    clamped = bs.solve(bs.Problem(nu=0.47, x0=0.3, outer="clamped"), 3.0, N=48)
     fig2 = plot.stress_profile(clamped, ax=ax, label="clamped", linestyle="--")
     assert fig2 is fig
     assert sum(p.get_gid() == "contact" for p in ax.patches) == 1   # shaded once
@@ -164,37 +154,3 @@ def test_no_pyplot_figures_left_open():
     plot.stability_map(deltas, modes, lam)
     if "matplotlib.pyplot" in sys.modules:
         assert sys.modules["matplotlib.pyplot"].get_fignums() == []
-
-
-def map_parser():
-    from stability.map_cli import add_map_parser
-    p = argparse.ArgumentParser()
-    sub = p.add_subparsers(dest="command", required=True)
-    add_map_parser(sub)
-    return p
-
-
-def test_map_command_writes_png(tmp_path, capsys):
-    from stability.map_cli import run_map
-    out = tmp_path / "map.png"
-    args = map_parser().parse_args(["map", "--d-range", "12:20:3", "--modes", "6:8",
-                                    "--N", "24", "--N-base", "64", "--out", str(out)])
-    summary = run_map(args)
-    assert out.exists() and out.stat().st_size > 1000
-    with open(out, "rb") as fh:
-        assert fh.read(8) == b"\x89PNG\r\n\x1a\n"
-    assert summary["m"] in (6, 7, 8)
-    assert "stability map written" in capsys.readouterr().out
-
-
-def test_map_command_arguments():
-    from stability.map_cli import run_map
-    p = map_parser()
-    with pytest.raises(SystemExit):
-        p.parse_args(["map", "--d-range", "5:2:4", "--out", "x.png"])
-    with pytest.raises(SystemExit):
-        p.parse_args(["map", "--d-range", "1:2", "--out", "x.png"])
-    args = p.parse_args(["map", "--d-range", "2:4:3", "--out", "x.svg"])
-    assert args.d_range == (2.0, 4.0, 3)
-    with pytest.raises(ValueError, match="suffix"):
-        run_map(args)

@@ -14,9 +14,9 @@ def test_stresses_continuous_across_detachment():
     srr, stt = contact.stresses(p, s.X, s.sigma_rr_X, [s.X])
     assert abs(inner["sigma_rr"][0] - srr[0]) < 1e-12 * abs(srr[0])
     assert abs(inner["sigma_tt"][0] - stt[0]) < 1e-8 * abs(stt[0])   # the Robin row
-    srr_edge = prof["sigma_rr"][-1]
+    srr_edge = prof.sigma_rr[-1]
     assert abs(srr_edge) < 1e-10                     # free edge sigma_rr(a) = 0
-    assert np.all(prof["u_r"][prof["region"] == 1] < 0)   # inward slip everywhere (complete slip)
+    assert np.all(prof.u_r[prof.region == 1] < 0)   # inward slip everywhere (complete slip)
 
 
 def test_frictionless_hoop_compression_at_contact_line():

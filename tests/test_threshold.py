@@ -3,25 +3,24 @@ import numpy as np
 import pytest
 
 from basestates import MATERIALS, Problem, solve
-from stability import DEFAULT_MODEL, smallest, threshold
-
-PAPER_M0, PAPER_DW0 = 7, 16.33      # Eqs. 30-31 (finite-element simulations)
+from basestates.paper import D_W0_OVER_H as PAPER_DW0
+from stability import DEFAULTS, find_threshold, smallest
 
 
 @pytest.fixture(scope="module")
 def frictionless():
-    return threshold(Problem(nu=0.47, x0=0.3))
+    return find_threshold(Problem(nu=0.47, x0=0.3))
 
 
 def test_default_model_is_coupled():
-    assert DEFAULT_MODEL == "coupled"
+    assert DEFAULTS.model == "coupled"
 
 
 @pytest.mark.parametrize("material", ["htv4000", "mold_star_15", "elite_double_8", "ecoflex_00_20"])
 def test_frictionless_universal_threshold(material):
     """m in {7, 8} and d_w/h within 1.0 of 16.33 for every Table I material's nu."""
     nu = MATERIALS[material]["nu"]
-    res = threshold(Problem(nu=nu, x0=0.3), modes=range(4, 12), check=False)
+    res = find_threshold(Problem(nu=nu, x0=0.3), modes=range(4, 12), check=False)
     assert res.m in (7, 8)
     assert abs(res.d_w_over_h - PAPER_DW0) < 1.0
 
@@ -49,7 +48,7 @@ def test_threshold_converged_in_N(frictionless):
 
 
 def test_eigenvalue_error_falls_exponentially():
-    st = solve(Problem(nu=0.47, x0=0.3), 16.8, n=128)
+    st = solve(Problem(nu=0.47, x0=0.3), 16.8, N=128)
     ref = smallest(st, 7, N=40).value
     ns = np.array([16, 18, 20])        # beyond N ~ 24 the rounding floor (~1e-8) is reached
     errs = np.array([abs(smallest(st, 7, N=n).value - ref) for n in ns])
@@ -58,24 +57,24 @@ def test_eigenvalue_error_falls_exponentially():
 
 
 def test_paper_model_is_reported_too():
-    r = threshold(Problem(nu=0.47, x0=0.3), modes=range(4, 10), model="paper", check=False)
+    r = find_threshold(Problem(nu=0.47, x0=0.3), modes=range(4, 10), model="paper", check=False)
     assert r.model == "paper" and 4 <= r.m <= 9
 
 
-def test_hint_continuation_gives_the_same_threshold(frictionless):
+def test_continued_start_gives_the_same_threshold(frictionless):
     p = Problem(nu=0.47, x0=0.3, tau=0.3)
-    cold = threshold(p, modes=range(5, 11), check=False)
-    warm = threshold(p, modes=range(5, 11), check=False, hint=frictionless)
+    cold = find_threshold(p, modes=range(5, 11), check=False)
+    warm = find_threshold(p, modes=range(5, 11), check=False, start=frictionless.base_state)
     assert warm.m == cold.m and abs(warm.d_w_over_h - cold.d_w_over_h) < 1e-8 * cold.d_w_over_h
 
 
 def test_friction_delays_wrinkling(frictionless):
-    r = threshold(Problem(nu=0.47, x0=0.3, tau=1.0), modes=range(5, 12), check=False)
+    r = find_threshold(Problem(nu=0.47, x0=0.3, tau=1.0), modes=range(5, 12), check=False)
     assert r.d_w_over_h > frictionless.d_w_over_h and r.m >= frictionless.m
 
 
 def test_errors():
     with pytest.raises(ValueError, match="m = -1"):
-        threshold(Problem(), modes=[-1, 5])
+        find_threshold(Problem(), modes=[-1, 5])
     with pytest.raises(ValueError, match="empty"):
-        threshold(Problem(), modes=[])
+        find_threshold(Problem(), modes=[])

@@ -1,59 +1,31 @@
-"""The ``map`` subcommand: the stability map lambda_min(d/h, m) as a figure.
+"""``python -m stability map``: the stability map lambda_min(d/h, m) as a figure.
 
     python -m stability map --d-range 8:26:19 --modes 4:11 --out map.png
 
 computes lambda_min(d, m) on the grid of lifts (one continued base state per
-d, :func:`stability.threshold.mode_curve`) and draws it with
+d, :func:`stability.modemap.mode_curve`) and draws it with
 :func:`stability.plot.stability_map`: the diverging colour map centred at 0,
 the neutral curve lambda = 0 and the first unstable mode m*.  The figure
 format follows the suffix of ``--out`` (.png or .pdf).
-
-Register it in the ``stability`` command line with::
-
-    from .map_cli import add_map_parser, run_map
-    add_map_parser(sub)                     # in _parser()
-    ...
-    elif args.command == "map":
-        run_map(args)
 """
 from __future__ import annotations
 
-import argparse
 import math
 import os
 
 import numpy as np
 
-from basestates.cli import add_problem_arguments, problem_from_args
+from ..modemap import mode_curve, neutral_curve
+from .options import add_problem_arguments, add_solver_arguments, problem_from_args, \
+    range_type, settings_from_args
 
-__all__ = ["add_map_parser", "run_map", "parse_range", "FORMATS"]
+__all__ = ["add_parser", "run", "FORMATS"]
 
 FORMATS = (".png", ".pdf")
 
 
-def parse_range(text: str) -> tuple[float, float, int]:
-    """'start:stop:count' -> (start, stop, count), 0 < start < stop, count >= 2."""
-    parts = text.split(":")
-    try:
-        if len(parts) != 3:
-            raise ValueError
-        start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"--d-range {text!r}: give start:stop:count, e.g. 8:26:19 (d/h from 8 to 26, "
-            "19 points)")
-    if not (math.isfinite(start) and math.isfinite(stop) and 0 < start < stop):
-        raise argparse.ArgumentTypeError(
-            f"--d-range {text!r}: need 0 < start < stop (lifts d/h are positive)")
-    if count < 2:
-        raise argparse.ArgumentTypeError(f"--d-range {text!r}: count must be >= 2")
-    return start, stop, count
-
-
-def add_map_parser(sub):
+def add_parser(sub):
     """Add the ``map`` subcommand to an argparse subparsers object; returns its parser."""
-    from .cli import add_solver_arguments          # lazy: cli.py may import this module
-
     p = sub.add_parser(
         "map", help="stability map lambda_min(d/h, m) as a PNG or PDF figure",
         description="Stability map: the smallest eigenvalue lambda_min(d/h, m) of each "
@@ -61,8 +33,8 @@ def add_map_parser(sub):
                     "0 (stable > 0), with the neutral curve lambda = 0 and the first "
                     "unstable mode m* marked.")
     add_problem_arguments(p)
-    add_solver_arguments(p)
-    p.add_argument("--d-range", type=parse_range, default=(8.0, 26.0, 19),
+    add_solver_arguments(p, check=False)
+    p.add_argument("--d-range", type=range_type("--d-range", "span"), default=(8.0, 26.0, 19),
                    metavar="START:STOP:COUNT",
                    help="grid of lifts d/h (default 8:26:19)")
     p.add_argument("--d-spacing", choices=("linear", "log"), default="linear",
@@ -72,7 +44,7 @@ def add_map_parser(sub):
     p.add_argument("--dpi", type=int, default=150, help="resolution of a PNG (default 150)")
     p.add_argument("--data", metavar="NPZ",
                    help="also save deltas, modes and lam to this .npz file")
-    p.set_defaults(run=run_map)
+    p.set_defaults(run=run)
     return p
 
 
@@ -83,31 +55,29 @@ def _grid(d_range, spacing):
     return np.linspace(start, stop, count)
 
 
-def run_map(args) -> dict:
+def run(args) -> int:
     """Compute and write the stability map of parsed ``map`` arguments.
 
-    Returns a summary dict (out path, m*, interpolated d_w/h, per-mode d_w/h).
-    Raises ValueError for a bad output suffix or an unconverged base state.
+    Prints a summary (m*, interpolated d_w/h); raises ValueError for a bad
+    output suffix or an unconverged base state.
     """
     suffix = os.path.splitext(args.out)[1].lower()
     if suffix not in FORMATS:
         raise ValueError(f"--out {args.out!r}: the suffix must be one of {FORMATS} "
                          "(it sets the figure format)")
     problem, sheet = problem_from_args(args)
+    settings = settings_from_args(args)
     deltas = _grid(args.d_range, getattr(args, "d_spacing", "linear"))
-    modes = tuple(args.modes)
-
-    from .threshold import mode_curve
+    modes = settings.modes
     try:
-        deltas, _, lam = mode_curve(problem, modes=modes, deltas=deltas, model=args.model,
-                                    N=args.N, N_base=args.N_base, backend=args.backend)
+        deltas, _, lam = mode_curve(problem, deltas, settings)
     except ValueError as exc:
         if "did not converge" in str(exc):
             raise ValueError(f"{exc} (--N-base is {args.N_base}; the top of --d-range, "
                              f"d/h = {deltas[-1]:g}, needs the most)") from exc
         raise
 
-    from . import plot
+    from .. import plot
     A = "inf" if math.isinf(problem.A) else f"{problem.A:.3g}"
     title = (f"{args.model} model, nu = {problem.nu:g}, x0 = {problem.x0:.3g}, "
              f"a/l_g = {A}, tau = {problem.tau:.3g}, {problem.outer}")
@@ -120,16 +90,12 @@ def run_map(args) -> dict:
     fig.savefig(args.out, dpi=args.dpi)
     if getattr(args, "data", None):
         np.savez(args.data, deltas=deltas, modes=np.array(modes), lam=lam)
-    dw = plot.neutral_curve(deltas, lam)
-    summary = dict(out=args.out, modes=list(modes),
-                   d_w_over_h=[None if not np.isfinite(v) else float(v) for v in dw])
+    dw = neutral_curve(deltas, lam)
     if np.isfinite(dw).any():
         j = int(np.nanargmin(dw))
-        summary.update(m=int(modes[j]), d_w_over_h_star=float(dw[j]))
         print(f"stability map written to {args.out}: m* = {modes[j]}, d_w/h ~ {dw[j]:.4g} "
               f"(linear interpolation on the grid; 'threshold' gives the exact root)")
     else:
-        summary.update(m=None, d_w_over_h_star=None)
         print(f"stability map written to {args.out}: no mode crosses lambda = 0 on "
               f"d/h in [{deltas[0]:g}, {deltas[-1]:g}]")
-    return summary
+    return 0

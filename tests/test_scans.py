@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from basestates import Problem, Sheet
-from stability.scan import DEFAULT_CHAIN, grid_points, scan
-from stability.scantable import FILL, ScanTable
+from stability import Settings
+from stability.scans import DEFAULT_CHAIN, FILL, ScanTable, grid_points, scan
 
 from scan_helpers import SMALL, csv_without, run, scan_cli
 
@@ -21,7 +21,7 @@ FAST = dict(modes=range(5, 10), N=32, N_base=64)
 JOB = """
 import sys
 from basestates import Problem
-from stability.scan import scan
+from stability.scans import scan
 out, stop, resume = sys.argv[1], int(sys.argv[2]), sys.argv[3] == "1"
 computed = []
 def progress(done, total, row):
@@ -119,8 +119,8 @@ def _table(kind="problem") -> ScanTable:
                      grid=(("tau", (0.0, 0.5)),),
                      fixed=(("nu", 0.47), ("x0", 0.3), ("A", math.inf),
                             ("outer", "sliding"), ("gravity", 1.0)),
-                     kind=kind, model="coupled", backend="dense", N=32, N_base=64,
-                     modes=(6, 7), check=True, chain=4, version="0.1.0")
+                     kind=kind, settings=Settings(N=32, N_base=64, modes=(6, 7)), chain=4,
+                     version="0.1.0")
 
 
 @pytest.mark.parametrize("name", ["t.csv", "t.h5"])

@@ -1,10 +1,6 @@
-"""Command line of parameter scans and of the friction fit (paper Eqs. 32-35).
+"""``python -m stability scan``: thresholds over a grid of parameters.
 
-``add_scan_parser(sub)`` / ``run_scan(args)`` and ``add_fit_parser(sub)`` /
-``run_fit(args)`` plug into the subparsers of ``python -m stability``;
-(registered in :mod:`stability.cli`).
-
-Scanned parameters take ``start:stop:count`` (count values, both ends
+Scanned parameters take ``start:stop:count`` (count >= 2 values, both ends
 included), a comma list, or one number (then it is fixed).  The last scanned
 option on the command line varies fastest.  Under ``mpiexec -n K`` (with
 mpi4py importable and K > 1) the points are shared among the K ranks and
@@ -14,18 +10,15 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 
-import numpy as np
+from basestates.jsonable import jsonable
+from ..eigen import SlepcMissing
+from ..scans import DEFAULT_CHAIN, ScanTable, file_format, scan
+from .options import add_problem_arguments, add_solver_arguments, fail, problem_from_args, \
+    range_type, settings_from_args
 
-from basestates.cli import add_problem_arguments, fail, parse_float, problem_from_args
-from .eigen import SlepcMissing
-from .scan import DEFAULT_CHAIN, scan
-from .scantable import ScanTable, file_format
-
-__all__ = ["add_scan_parser", "run_scan", "add_fit_parser", "run_fit", "parse_values",
-           "scan_arguments", "mpi_world"]
+__all__ = ["add_parser", "run", "scan_arguments", "mpi_world"]
 
 #: option dest -> (grid key, 'problem' | 'sheet' | 'both', help with its default)
 SCANNED = {
@@ -47,42 +40,6 @@ def _flag(dest: str) -> str:
     return "--" + dest.replace("_", "-")
 
 
-def parse_values(text: str, option: str = "value") -> tuple:
-    """'start:stop:count' (count values, both ends included), 'a,b,c' or one
-    number ('inf' allowed in lists); raises argparse.ArgumentTypeError."""
-    def bad(why="give a number, start:stop:count (count values, both ends included) "
-                "or a comma list"):
-        return argparse.ArgumentTypeError(f"{option} {text!r}: {why}")
-
-    parts = text.split(":")
-    if len(parts) not in (1, 3):
-        raise bad()
-    try:
-        if len(parts) == 3:
-            start, stop = parse_float(parts[0]), parse_float(parts[1])
-            count = int(parts[2])
-        else:
-            values = tuple(parse_float(t) for t in text.split(","))
-    except (ValueError, argparse.ArgumentTypeError):
-        raise bad() from None
-    if len(parts) == 3:
-        if count < 1:
-            raise bad(f"the count {count} must be >= 1")
-        if not (math.isfinite(start) and math.isfinite(stop)):
-            raise bad("a range needs finite ends")
-        values = tuple(float(v) for v in np.linspace(start, stop, count))
-    if any(math.isnan(v) for v in values):
-        raise bad("NaN is not a value")
-    return values
-
-
-def _values_type(flag: str):
-    def convert(text: str) -> tuple:
-        return parse_values(text, flag)
-    convert.__name__ = "values"          # argparse names the type in some messages
-    return convert
-
-
 class _Ordered(argparse.Action):
     """Store the values and remember the command-line order of the options."""
 
@@ -102,12 +59,12 @@ def _add_scanned(p) -> None:
         "(--material or --E ...) whose SI parameters are scanned instead.")
     for dest, (key, kind, text) in SCANNED.items():
         where = {"problem": "dimensionless", "sheet": "SI", "both": "either"}[kind]
-        g.add_argument(_flag(dest), dest=dest, action=_Ordered, type=_values_type(_flag(dest)),
+        g.add_argument(_flag(dest), dest=dest, action=_Ordered, type=range_type(_flag(dest)),
                        default=defaults[dest], metavar="VALUES", help=f"[{where}] {text}")
     p.set_defaults(scan_order=None)
 
 
-def add_scan_parser(sub) -> argparse.ArgumentParser:
+def add_parser(sub) -> argparse.ArgumentParser:
     """The ``scan`` subcommand."""
     p = sub.add_parser(
         "scan", help="wrinkling thresholds over a grid of parameters (CSV / HDF5)",
@@ -125,9 +82,8 @@ def add_scan_parser(sub) -> argparse.ArgumentParser:
                "continues it.\nResults do not depend on interruptions or the number of "
                "ranks (except the seconds column)\nif every run uses the same BLAS "
                "thread count (OPENBLAS_NUM_THREADS=1 recommended under MPI).")
-    from .cli import add_solver_arguments   # late: stability.cli may import this module
     add_problem_arguments(p, outer=False)
-    add_solver_arguments(p)               # --model --backend --N --N-base --modes (parse_modes)
+    add_solver_arguments(p)
     _add_scanned(p)
     o = p.add_argument_group("output")
     o.add_argument("--out", metavar="FILE", help="write the table to FILE (*.csv or *.h5), "
@@ -141,27 +97,7 @@ def add_scan_parser(sub) -> argparse.ArgumentParser:
     o.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     o.add_argument("--json", action="store_true",
                    help="print the table as JSON (metadata and rows)")
-    return p
-
-
-def add_fit_parser(sub) -> argparse.ArgumentParser:
-    """The ``fit`` subcommand."""
-    p = sub.add_parser(
-        "fit", help="fit m = m0 (1 + c tau) and d_w/h = (d_w0/h)(1 + c tau)^2 to a scan",
-        description="Fit the friction law of the paper (Eqs. 34-35) to a tau scan: "
-                    "(a) m0, d_w0 fixed to the frictionless threshold, c free (the "
-                    "paper's way); (b) all free. Integer m and the continuous m side by "
-                    "side; and d_w/h = k m^2 (Eq. 33).")
-    p.add_argument("file", metavar="FILE", help="a scan table (*.csv or *.h5)")
-    p.add_argument("--tau-max", type=parse_float, default=2.0,
-                   help="fit the points with tau < TAU_MAX (default 2, as the paper)")
-    p.add_argument("--m0", type=parse_float, default=None,
-                   help="frictionless m0 (default: the tau = 0 row)")
-    p.add_argument("--d-w0", type=parse_float, default=None, metavar="D_W0_OVER_H",
-                   help="frictionless d_w0 / h (default: the tau = 0 row)")
-    p.add_argument("--json", action="store_true",
-                   help="print one JSON object (c, c_low, c_high, m0, d_w0_over_h, "
-                        "method, fits)")
+    p.set_defaults(run=run)
     return p
 
 
@@ -210,10 +146,9 @@ def scan_arguments(args) -> dict:
     if args.out:
         file_format(args.out)
     return dict(base=problem, grid={SCANNED[d][0]: v for d, v in grid.items()},
-                sheet=sheet, model=args.model, backend=args.backend, N=args.N,
-                N_base=args.N_base, modes=args.modes, check=not args.no_check,
-                chain=args.chain, out=args.out, resume=args.resume,
-                overwrite=args.overwrite, progress=not args.no_progress)
+                sheet=sheet, settings=settings_from_args(args), chain=args.chain,
+                out=args.out, resume=args.resume, overwrite=args.overwrite,
+                progress=not args.no_progress)
 
 
 def mpi_world():
@@ -224,12 +159,6 @@ def mpi_world():
         return None
     comm = MPI.COMM_WORLD
     return comm if comm.Get_size() > 1 else None
-
-
-def _json_value(v):
-    if isinstance(v, float) and not math.isfinite(v):
-        return None
-    return v
 
 
 def _print_table(table: ScanTable, out) -> None:
@@ -243,12 +172,12 @@ def _print_table(table: ScanTable, out) -> None:
             print(f"{par}  failed: {r['error']}", file=out)
             continue
         mm = f" {r['d_w'] * 1e3:9.4f}" if si else ""
+        conv = {True: "yes", False: "NO", None: "-"}[r["converged"]]
         print(f"{par} {r['m']:4d} {r['d_w_over_h']:9.4f}{mm} {r['m_continuous']:8.3f} "
-              f"{'yes' if r['converged'] else 'NO':>5} {'yes' if r['continued'] else '-':>5}",
-              file=out)
+              f"{conv:>5} {'yes' if r['continued'] else '-':>5}", file=out)
 
 
-def run_scan(args) -> int:
+def run(args) -> int:
     """Run ``scan`` for parsed arguments; returns the exit status.
 
     Under MPI every rank runs this; only rank 0 prints (errors included)."""
@@ -274,8 +203,7 @@ def run_scan(args) -> int:
         return 0
     failed = sum(1 for r in table.records() if r["error"])
     if args.json:
-        print(json.dumps(dict(meta=table.meta(), rows=[
-            {k: _json_value(v) for k, v in r.items()} for r in table.records()])))
+        print(json.dumps(dict(meta=table.meta(), rows=jsonable(table.records()))))
     else:
         _print_table(table, sys.stdout)
         if args.out:
@@ -284,23 +212,4 @@ def run_scan(args) -> int:
     if failed:
         print(f"warning: {failed} of {len(table)} points failed (column error)",
               file=sys.stderr)
-    return 0
-
-
-# ------------------------------------------------------------------- fit ----
-
-def run_fit(args) -> int:
-    """Run ``fit`` for parsed arguments; returns the exit status."""
-    from .fit import fit
-    try:
-        table = ScanTable.read(args.file)
-        res = fit(table, m0=args.m0, d_w0=args.d_w0, tau_max=args.tau_max)
-    except FileNotFoundError:
-        fail(f"{args.file}: no such file")
-    except (ValueError, KeyError, ImportError, OSError) as exc:
-        fail(f"{args.file}: {exc}" if not isinstance(exc, ValueError) else str(exc))
-    if args.json:
-        print(json.dumps(res.to_dict()))
-    else:
-        print(res.report())
     return 0

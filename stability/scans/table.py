@@ -1,6 +1,6 @@
 """The labelled result table of a parameter scan, stored as CSV or HDF5.
 
-One row per scanned point (see :func:`stability.scan.scan`), one column per
+One row per scanned point (see :func:`stability.scans.scan`), one column per
 quantity.  Columns and units:
 
 ==================  =====================================================
@@ -15,9 +15,11 @@ d_w                 (sheet scans) the threshold in metres
 m_continuous        minimiser of d_w(m) over real m (parabola, see threshold)
 R_over_lg           detachment radius R / l_g of the base state at d_w
 d_w_m{m}            d_w(m) / h of every scanned mode m
-converged           the threshold passed its resolution checks
-drift               drift ratio of lambda_min(m*) between N and 3N/2
-resolution_change   |d_w(3N/2) - d_w(N)| / d_w(N)
+converged           the threshold passed its resolution checks (empty: not
+                    checked, the scan ran with check=False)
+drift               drift ratio of lambda_min(m*) between N and 3N/2 (empty:
+                    not checked)
+resolution_change   |d_w(3N/2) - d_w(N)| / d_w(N) (empty: not checked)
 continued           the point was started from its neighbour's threshold
 error               empty, or why the point failed (then results are empty)
 backend, model,     the solver settings of the row
@@ -27,15 +29,18 @@ seconds             wall time of the point [s]; the only run-dependent column
 
 Missing values are never written as NaN.  A missing value means, in a
 ``d_w_m{m}`` column, that mode m is still stable in the searched range of d;
-in a result column of a failed point (``error`` not empty), that nothing was
-computed.  In CSV a missing value is an empty cell.  In HDF5 every numeric
+in ``converged``, ``drift`` and ``resolution_change``, that the check was not
+run; in a result column of a failed point (``error`` not empty), that nothing
+was computed.  In CSV a missing value is an empty cell.  In HDF5 every numeric
 column ``/table/<name>`` holds the fill value ``FILL`` (-1, attribute
-``fill_value``) there and ``/mask/<name>`` is True; in addition the boolean
+``fill_value``) there (a boolean column: False) and ``/mask/<name>`` is True;
+in addition the boolean
 dataset ``/stable`` [row, mode] (modes in ``/modes``) is True exactly where
 a mode is stable in range, and ``/grid/<key>`` holds the scanned values.
 Both formats carry the same JSON metadata (CSV: the ``# meta:`` comment
 line; HDF5: the root attribute ``meta``) with the grid, the fixed parameters,
-the solver settings and the toolkit version; nothing in them depends on the
+the solver :class:`~stability.settings.Settings` and the toolkit version
+(infinity as "inf", :mod:`basestates.jsonable`); nothing in them depends on the
 time or the machine except the ``seconds`` column (:data:`TIMING_COLUMNS`),
 which :meth:`ScanTable.same_as` ignores.
 """
@@ -52,10 +57,13 @@ from pathlib import Path
 
 import numpy as np
 
+from basestates.jsonable import jsonable, unjson_float
+from ..settings import Settings
+
 __all__ = ["ScanTable", "TIMING_COLUMNS", "FILL", "FORMAT", "FORMAT_VERSION", "file_format"]
 
 FORMAT = "sheet-stability scan"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 #: columns that legitimately differ between two runs of the same scan
 TIMING_COLUMNS = ("seconds",)
 #: the HDF5 fill value of a missing numeric entry (all stored quantities are >= 0)
@@ -94,8 +102,6 @@ def _parse_cell(text: str, kind: str, name: str):
     if kind == "str":
         return text
     if text == "":
-        if kind == "bool":
-            raise ValueError(f"column {name!r}: empty boolean cell")
         return None
     try:
         if kind == "float":
@@ -107,19 +113,6 @@ def _parse_cell(text: str, kind: str, name: str):
     if text not in ("True", "False"):
         raise ValueError(f"column {name!r}: {text!r} is not True / False")
     return text == "True"
-
-
-def _json_float(v):
-    """inf as the string 'inf' so that the metadata is standard JSON."""
-    if isinstance(v, float) and not math.isfinite(v):
-        if math.isnan(v):
-            raise ValueError("NaN in the scan metadata")
-        return "inf" if v > 0 else "-inf"
-    return v
-
-
-def _unjson_float(v):
-    return float(v) if v in ("inf", "-inf") else v
 
 
 def _atomic_write(path: Path, write) -> None:
@@ -154,8 +147,7 @@ class ScanTable:
         (the last one varies fastest)
     fixed : tuple of (name, value)  the parameters held fixed
     kind : 'problem' (dimensionless grid) or 'sheet' (SI grid)
-    model, backend : str; N, N_base : int; modes : tuple of int
-    check : bool               the 3N/2 resolution check was run
+    settings : Settings        how every threshold was computed
     chain : int                longest continuation run (see :func:`scan`)
     version : str              toolkit version that started the scan
     """
@@ -166,14 +158,29 @@ class ScanTable:
     grid: tuple
     fixed: tuple
     kind: str
-    model: str
-    backend: str
-    N: int
-    N_base: int
-    modes: tuple
-    check: bool
+    settings: Settings
     chain: int
     version: str
+
+    @property
+    def model(self) -> str:
+        return self.settings.model
+
+    @property
+    def backend(self) -> str:
+        return self.settings.backend
+
+    @property
+    def N(self) -> int:
+        return self.settings.N
+
+    @property
+    def N_base(self) -> int:
+        return self.settings.N_base
+
+    @property
+    def modes(self) -> tuple:
+        return self.settings.modes
 
     def __post_init__(self):
         if len(self.columns) != len(self.types):
@@ -224,17 +231,20 @@ class ScanTable:
         Float columns are float64 with NaN where a value is missing (a stable
         mode or a failed point); an int column with missing values becomes
         float64 with NaN too.  ``masked=True`` returns a numpy.ma array of the
-        column's own type instead.  Bool columns are bool, str columns object.
+        column's own type instead.  Bool columns are bool, or object (True,
+        False, None) where a value is missing (a check not run); str columns
+        object.
         """
         j = self.index(name)
         kind = self.types[j]
         vals = [r[j] for r in self.rows]
-        if kind in ("bool", "str"):
-            return np.array(vals, dtype=bool if kind == "bool" else object)
         missing = np.array([v is None for v in vals], dtype=bool)
-        dtype = np.float64 if kind == "float" else np.int64
+        if kind == "str" or (kind == "bool" and not masked):
+            return np.array(vals, dtype=object if kind == "str" or missing.any() else bool)
+        dtype = {"float": np.float64, "int": np.int64, "bool": bool}[kind]
         if masked:
-            data = np.array([FILL if v is None else v for v in vals], dtype=dtype)
+            fill = False if kind == "bool" else FILL
+            data = np.array([fill if v is None else v for v in vals], dtype=dtype)
             return np.ma.MaskedArray(data, mask=missing)
         if kind == "int" and not missing.any():
             return np.array(vals, dtype=np.int64)
@@ -271,9 +281,11 @@ class ScanTable:
         return not self.differences(other, ignore)
 
     def _meta_pairs(self, other):
-        for name in ("types", "grid", "fixed", "kind", "model", "backend", "N", "N_base",
-                     "modes", "check", "chain", "version"):
+        for name in ("types", "grid", "fixed", "kind", "chain", "version"):
             yield name, getattr(self, name), getattr(other, name)
+        mine, theirs = self.settings.to_dict(), other.settings.to_dict()
+        for name in mine:
+            yield name, mine[name], theirs[name]
 
     def with_rows(self, rows) -> "ScanTable":
         return replace(self, rows=tuple(tuple(r) for r in rows))
@@ -288,23 +300,22 @@ class ScanTable:
                           for k, v in self.fixed)
         modes = _span_int(self.modes)
         return (f"Wrinkling thresholds of a heavy sheet lifted from a frictional plane "
-                f"(m*, d_w/h and d_w(m)/h per mode; physics.md sec. 4, paper Eqs. 30-35). "
-                f"Scanned ({self.kind}): {scanned}. Fixed: {fixed}. Model {self.model}, "
-                f"backend {self.backend}, N = {self.N}, N_base = {self.N_base}, "
-                f"modes {modes}, resolution check {'on' if self.check else 'off'}, "
+                f"(m*, d_w/h and d_w(m)/h per mode; docs/derivation.md sec. 4, paper Eqs. "
+                f"30-35). Scanned ({self.kind}): {scanned}. Fixed: {fixed}. Model "
+                f"{self.model}, backend {self.backend}, N = {self.N}, N_base = {self.N_base}, "
+                f"modes {modes}, resolution check {'on' if self.settings.check else 'off'}, "
                 f"continuation runs of <= {self.chain} points. sheet-stability "
                 f"{self.version}. Missing value: mode stable in range (d_w_m*) or "
                 f"failed point (see column error); never NaN.")
 
     def meta(self) -> dict:
         """The JSON-able metadata shared by the CSV and HDF5 files."""
-        return dict(format=FORMAT, format_version=FORMAT_VERSION, kind=self.kind,
-                    grid=[[k, [_json_float(float(x)) for x in v]] for k, v in self.grid],
-                    fixed=[[k, _json_float(v)] for k, v in self.fixed],
-                    model=self.model, backend=self.backend, N=self.N, N_base=self.N_base,
-                    modes=list(self.modes), check=self.check, chain=self.chain,
-                    toolkit_version=self.version, columns=list(self.columns),
-                    types=list(self.types), description=self.description)
+        return jsonable(dict(format=FORMAT, format_version=FORMAT_VERSION, kind=self.kind,
+                             grid=[[k, [float(x) for x in v]] for k, v in self.grid],
+                             fixed=[[k, v] for k, v in self.fixed],
+                             settings=self.settings.to_dict(), chain=self.chain,
+                             toolkit_version=self.version, columns=list(self.columns),
+                             types=list(self.types), description=self.description))
 
     @classmethod
     def empty(cls, meta: dict) -> "ScanTable":
@@ -315,12 +326,10 @@ class ScanTable:
             raise ValueError(f"scan file format {meta.get('format_version')} is not "
                              f"{FORMAT_VERSION}: written by another toolkit version")
         return cls(columns=tuple(meta["columns"]), types=tuple(meta["types"]), rows=(),
-                   grid=tuple((k, tuple(float(_unjson_float(x)) for x in v))
+                   grid=tuple((k, tuple(float(unjson_float(x)) for x in v))
                               for k, v in meta["grid"]),
-                   fixed=tuple((k, _unjson_float(v)) for k, v in meta["fixed"]),
-                   kind=meta["kind"], model=meta["model"], backend=meta["backend"],
-                   N=int(meta["N"]), N_base=int(meta["N_base"]),
-                   modes=tuple(int(m) for m in meta["modes"]), check=bool(meta["check"]),
+                   fixed=tuple((k, unjson_float(v)) for k, v in meta["fixed"]),
+                   kind=meta["kind"], settings=Settings.from_dict(meta["settings"]),
                    chain=int(meta["chain"]), version=meta["toolkit_version"])
 
     # -- CSV --------------------------------------------------------------
@@ -414,12 +423,11 @@ class ScanTable:
                 if kind == "str":
                     ds = t.create_dataset(name, data=np.array(vals, dtype=object),
                                           dtype=h5py.string_dtype("utf-8"))
-                elif kind == "bool":
-                    ds = t.create_dataset(name, data=np.array(vals, dtype=bool))
                 else:
                     col = self.column(name, masked=True)
-                    ds = t.create_dataset(name, data=col.filled(FILL))
-                    ds.attrs["fill_value"] = FILL
+                    fill = False if kind == "bool" else FILL
+                    ds = t.create_dataset(name, data=col.filled(fill))
+                    ds.attrs["fill_value"] = fill
                     m.create_dataset(name, data=np.ma.getmaskarray(col))
                 ds.attrs["type"] = kind
             st = f.create_dataset("stable", data=self.stable())
@@ -436,11 +444,9 @@ class ScanTable:
                 ds = f["table"][name]
                 if kind == "str":
                     cols.append([str(s) for s in ds.asstr()[()]])
-                elif kind == "bool":
-                    cols.append([bool(v) for v in ds[()]])
                 else:
                     miss = f["mask"][name][()]
-                    cast = float if kind == "float" else int
+                    cast = {"float": float, "int": int, "bool": bool}[kind]
                     cols.append([None if mk else cast(v) for v, mk in zip(ds[()], miss)])
         return table.with_rows(zip(*cols) if cols and cols[0] else [])
 

@@ -1,0 +1,77 @@
+"""``python -m stability threshold``: one wrinkling threshold."""
+from __future__ import annotations
+
+import json
+import math
+
+from basestates.jsonable import jsonable
+from ..threshold import find_threshold
+from .options import add_problem_arguments, add_solver_arguments, problem_from_args, \
+    settings_from_args
+
+__all__ = ["add_parser", "run"]
+
+
+def add_parser(sub):
+    p = sub.add_parser("threshold", help="wrinkling threshold m*, d_w of one sheet",
+                       description="Wrinkling threshold: the first mode m* to go unstable "
+                                   "as the lift d grows, d_w / h, and the per-mode d_w(m).")
+    add_problem_arguments(p, outer=False)
+    add_solver_arguments(p)
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--out", metavar="FILE.json",
+                   help="also save the result (the JSON object plus the eigenmode f(x), "
+                        "phi(x) and the base-state profile at threshold) to this file")
+    p.set_defaults(run=run)
+    return p
+
+
+def _save(path, out, res):
+    pair, prof = res.eigenpair, res.base_state.profile()
+    data = dict(out, eigenmode=dict(x=pair.x, f=pair.f, phi=pair.phi, lambda_=pair.value),
+                base_state=prof.to_dict(),
+                units="x = r/l_g, W = w/h, stresses in B/(h l_g^2), u_r in h^2/l_g; "
+                      "d_w and lengths without _over_ in metres")
+    with open(path, "w") as fh:
+        json.dump(jsonable(data), fh)
+
+
+def _checks(res) -> str:
+    if not res.checked:
+        return (f"  checks: not checked (--no-check); base state resolved: "
+                f"{res.base_state.converged}")
+    return (f"  checks: drift ratio {res.drift:.1e}, d_w change N -> 3N/2 "
+            f"{res.resolution_change:.1e}, converged: {res.converged}")
+
+
+def run(args) -> int:
+    problem, sheet = problem_from_args(args)
+    res = find_threshold(problem, settings_from_args(args))
+    out = res.to_dict()
+    if sheet is not None:
+        out.update(d_w=res.d_w_over_h * sheet.h, h=sheet.h, l_g=sheet.l_g, mu=sheet.mu,
+                   R=res.base_state.X * sheet.l_g)
+        for row in out["modes"]:
+            row["d_w"] = None if row["d_w_over_h"] is None else row["d_w_over_h"] * sheet.h
+    if args.out:
+        _save(args.out, out, res)
+    if args.json:
+        print(json.dumps(out))
+        return 0
+    A = "inf" if math.isinf(problem.A) else f"{problem.A:.4g}"
+    print(f"wrinkling threshold, model {res.model}, backend {res.backend}, N = {res.N} "
+          f"(base {res.N_base})")
+    print(f"  nu = {problem.nu:g}, x0 = r_ind/l_g = {problem.x0:.4g}, a/l_g = {A}, "
+          f"tau = {problem.tau:.4g}")
+    print(f"  m* = {res.m}   d_w / h = {res.d_w_over_h:.6f}   R / l_g = {res.base_state.X:.5f}"
+          f"   (continuous m = {res.m_continuous:.3f})")
+    if sheet is not None:
+        print(f"  d_w = {out['d_w'] * 1e3:.4f} mm  (h = {sheet.h * 1e3:g} mm, "
+              f"l_g = {sheet.l_g * 1e3:.4g} mm, mu = {sheet.mu:g})")
+    print(_checks(res))
+    print("     m   d_w/h")
+    for t in res.modes:
+        mark = "  <- m*" if t.m == res.m else ""
+        val = "   stable" if t.d_w_over_h is None else f"{t.d_w_over_h:9.4f}"
+        print(f"  {t.m:4d} {val}{mark}")
+    return 0

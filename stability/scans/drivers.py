@@ -1,0 +1,376 @@
+"""Scans of the wrinkling threshold over the problem's parameters.
+
+``scan(base, {'tau': [0, 0.5, 1]})`` computes :func:`stability.find_threshold` at
+every point of a cartesian grid of dimensionless groups (tau = mu a h / l_g^2,
+Eq. 32; A = a / l_g; nu; x0 = r_ind / l_g) or, with ``sheet=``, of SI sheet
+parameters, and returns a :class:`~stability.scans.table.ScanTable`.
+
+Reproducibility.  The table a scan writes depends only on its arguments:
+not on interruptions, resumption or the number of MPI ranks.  Three rules
+make it so:
+
+* Points are ordered as ``itertools.product`` of the grid values, the last
+  key varying fastest.
+* Continuation (``start=`` of :func:`stability.find_threshold`) follows the
+  fastest-varying axis in runs ("chains") of at most ``chain`` points
+  (:mod:`stability.scans.grid`).  A run's first point starts afresh, the
+  others from their predecessor.  Runs, not points, are what MPI ranks share
+  out.
+* The start is rebuilt from the predecessor's stored row (a base state
+  recomputed at its d_w by continuation from the small-lift plate), never
+  taken from memory, so a resumed scan continues exactly as an
+  uninterrupted one.
+
+Identity is bit for bit in every column except ``seconds`` (wall time per
+point, :data:`~stability.scans.table.TIMING_COLUMNS`), which
+:meth:`ScanTable.same_as` ignores.  It needs the same BLAS thread count in
+every run: OpenBLAS with 1 and 2 threads gives d_w differing by up to
+~1e-12 relative (measured), so run MPI ranks and the serial reference with
+``OPENBLAS_NUM_THREADS=1`` (which is also the fast choice on a small
+machine).
+"""
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+import basestates as bs
+from basestates import Problem, Sheet
+from basestates.blas import single_threaded
+from ..settings import Settings
+from ..threshold import find_threshold
+from . import schema
+from .grid import DEFAULT_CHAIN, Point, grid_points, grid_values
+from .table import ScanTable, file_format
+
+__all__ = ["scan", "solve_point"]
+
+#: failures of one point that are recorded in its row instead of ending the scan
+POINT_ERRORS = (ValueError, RuntimeError, ArithmeticError, np.linalg.LinAlgError)
+_TAG = 41
+
+
+# ----------------------------------------------------------------- point ----
+
+def _start_state(prev: Point, row: dict | None, settings: Settings):
+    """The predecessor's base state at its threshold, rebuilt from its row by
+    continuation from the small-lift plate (deterministic); None if unusable."""
+    if row is None or row["error"] or row["d_w_over_h"] is None:
+        return None
+    try:
+        return bs.branch(prev.problem, [row["d_w_over_h"]], N=settings.N_base)[-1]
+    except bs.NewtonError:
+        return None
+
+
+def _message(exc: BaseException) -> str:
+    text = f"{type(exc).__name__}: {exc}".replace("\r", " ").replace("\n", " ")
+    return text[:500]
+
+
+def _threshold(point: Point, start, settings: Settings):
+    """(result or None, continued, error message)."""
+    try:
+        return find_threshold(point.problem, settings, start=start), start is not None, ""
+    except POINT_ERRORS as exc:
+        if start is None:
+            return None, False, _message(exc)
+    try:                                     # the continued start failed: start afresh
+        return find_threshold(point.problem, settings), False, ""
+    except POINT_ERRORS as exc:
+        return None, False, _message(exc)
+
+
+def solve_point(point: Point, previous_row: dict | None, points, settings: Settings) -> dict:
+    """The row of one point, continued from its predecessor's row if any."""
+    t0 = time.perf_counter()
+    start = None
+    if point.previous is not None:
+        start = _start_state(points[point.previous], previous_row, settings)
+    res, continued, error = _threshold(point, start, settings)
+    return schema.row(point, res, continued, error, settings, time.perf_counter() - t0)
+
+
+# ---------------------------------------------------------------- output ----
+
+class _Sink:
+    """Where finished rows go: nowhere, appended to a CSV, or a rewritten HDF5."""
+
+    def __init__(self, path, template: ScanTable, rows: list):
+        self.path = None if path is None else Path(path)
+        self.template = template
+        self.rows = list(rows)
+        self.fh = None
+        if self.path is None:
+            return
+        if file_format(self.path) == "csv":
+            template.with_rows(self.rows).to_csv(self.path)
+            self.fh = open(self.path, "a")
+        else:
+            template.with_rows(self.rows).to_hdf5(self.path)
+
+    def add(self, row: dict) -> None:
+        values = tuple(row[c] for c in self.template.columns)
+        self.rows.append(values)
+        if self.fh is not None:
+            self.fh.write(self.template.csv_line(values))
+            self.fh.flush()
+        elif self.path is not None:
+            self.template.with_rows(self.rows).to_hdf5(self.path)
+
+    def close(self, table: ScanTable | None = None) -> None:
+        if self.fh is not None:
+            self.fh.close()
+            self.fh = None
+        if table is not None and self.path is not None:
+            table.write(self.path)      # canonical row order, atomically
+
+
+def _existing(path, template: ScanTable, points, resume: bool, overwrite: bool) -> dict:
+    """Rows already in ``path`` (resume), by point index."""
+    if path is None:
+        if resume:
+            raise ValueError("resume=True needs out= (the file to continue)")
+        return {}
+    path = Path(path)
+    file_format(path)
+    if not path.exists():
+        return {}
+    if not resume:
+        if overwrite:
+            return {}
+        raise FileExistsError(f"{path} exists: resume=True (--resume) continues it, "
+                              "overwrite=True (--overwrite) replaces it")
+    old = ScanTable.read(path)
+    for name, a, b in template._meta_pairs(old):
+        if name != "grid" and a != b:
+            raise ValueError(f"cannot resume {path}: its {name} is {b!r}, this scan's is "
+                             f"{a!r} (use the same settings, or another file)")
+    if old.keys != template.keys or old.columns != template.columns:
+        raise ValueError(f"cannot resume {path}: it scans {old.keys}, this scan "
+                         f"{template.keys}")
+    where = {p.key: p.index for p in points}
+    done = {}
+    for r in old.records():
+        key = old.key_of(r)
+        if key not in where:
+            at = ", ".join(f"{k} = {v!r}" for k, v in zip(old.keys, key))
+            raise ValueError(f"cannot resume {path}: it holds the point {at}, which is "
+                             "not on this grid (extend the grid or use another file)")
+        if where[key] in done:
+            raise ValueError(f"cannot resume {path}: the point {key} appears twice")
+        done[where[key]] = r
+    return done
+
+
+# ---------------------------------------------------------------- drivers ----
+
+class _Bar:
+    """The progress of a scan on stderr (tqdm): points done, failed, time left."""
+
+    def __init__(self, done: int, total: int):
+        self.failed = 0
+        self.bar = tqdm(total=total, initial=done, unit="point", desc="scan",
+                        file=sys.stderr, dynamic_ncols=True)
+
+    def __call__(self, done: int, total: int, row: dict | None = None) -> None:
+        if row is not None and row.get("error"):
+            self.failed += 1
+            self.bar.set_postfix(failed=self.failed, refresh=False)
+        self.bar.update(done - self.bar.n)
+
+    def close(self) -> None:
+        self.bar.close()
+
+
+def _run_serial(points, rows: dict, settings, sink, report):
+    total = len(points)
+    for p in points:
+        if p.index in rows:
+            continue
+        prev = rows.get(p.previous) if p.previous is not None else None
+        rows[p.index] = solve_point(p, prev, points, settings)
+        sink.add(rows[p.index])
+        if report:
+            report(len(rows), total, rows[p.index])
+
+
+def _assign(points, rows: dict, size: int) -> list:
+    """Indices to compute per rank: whole continuation runs, longest first,
+    each to the least loaded rank (deterministic)."""
+    runs = {}
+    for p in points:
+        if p.index not in rows:
+            runs.setdefault(p.chain, []).append(p.index)
+    load = [0] * size
+    work = [[] for _ in range(size)]
+    for _, idx in sorted(runs.items(), key=lambda kv: (-len(kv[1]), kv[0])):
+        r = min(range(size), key=lambda k: (load[k], k))
+        work[r].extend(idx)
+        load[r] += len(idx)
+    return [sorted(w) for w in work]
+
+
+def _run_mpi(comm, points, rows: dict, settings, sink, report):
+    """Every rank computes its runs (:func:`_assign`); workers send each row
+    to rank 0 at once, rank 0 writes them as they come (between its own
+    points) and waits for every worker's 'done'.  Messages are
+    (kind, sender rank, payload) with kind 'row', 'done' or 'fail'."""
+    from mpi4py import MPI
+    rank, size = comm.Get_rank(), comm.Get_size()
+    mine = _assign(points, rows, size)[rank]
+    total = len(points)
+    if rank != 0:
+        try:
+            for i in mine:
+                p = points[i]
+                rows[i] = solve_point(p, rows.get(p.previous), points, settings)
+                comm.send(("row", rank, (i, rows[i])), dest=0, tag=_TAG)
+        except BaseException as exc:
+            comm.send(("fail", rank, _message(exc)), dest=0, tag=_TAG)
+            raise
+        comm.send(("done", rank, None), dest=0, tag=_TAG)
+        return
+    finished = 0
+
+    def receive(block: bool) -> None:
+        """Take the workers' messages: all pending ones, or (block) until every
+        worker has reported that it is done."""
+        nonlocal finished
+        while finished < size - 1:
+            if not block and not comm.Iprobe(source=MPI.ANY_SOURCE, tag=_TAG):
+                return
+            what, who, payload = comm.recv(source=MPI.ANY_SOURCE, tag=_TAG)
+            if what == "row":
+                i, row = payload
+                rows[i] = row
+                sink.add(row)
+                if report:
+                    report(len(rows), total, row)
+            elif what == "done":
+                finished += 1
+            else:
+                raise RuntimeError(f"MPI rank {who} failed: {payload}")
+
+    for i in mine:
+        p = points[i]
+        rows[i] = solve_point(p, rows.get(p.previous), points, settings)
+        sink.add(rows[i])
+        if report:
+            report(len(rows), total, rows[i])
+        receive(block=False)
+    receive(block=True)
+
+
+def _on_root(comm, fn):
+    """fn() on rank 0, its result (or exception) shared with every rank."""
+    if comm is None or comm.Get_size() == 1:
+        return fn()
+    outcome = None
+    if comm.Get_rank() == 0:
+        try:
+            outcome = ("ok", fn())
+        except Exception as exc:            # noqa: BLE001  re-raised on every rank
+            outcome = ("error", exc)
+    outcome = comm.bcast(outcome, root=0)
+    if outcome[0] == "error":
+        raise outcome[1]
+    return outcome[1]
+
+
+@single_threaded
+def scan(base: Problem | None, grid: dict, *, sheet: Sheet | None = None,
+         settings: Settings | None = None, chain: int = DEFAULT_CHAIN, out=None,
+         resume: bool = False, overwrite: bool = False, progress=True, comm=None,
+         **overrides) -> ScanTable:
+    """Wrinkling thresholds (m*, d_w/h, d_w(m)/h) on a grid of parameters.
+
+    Parameters
+    ----------
+    base : Problem
+        The fixed dimensionless groups (Eq. 32: tau = mu a h / l_g^2,
+        A = a / l_g, nu, x0 = r_ind / l_g).  With ``sheet`` only its ``outer``
+        and ``gravity`` are used (None: the defaults).
+    grid : dict
+        Maps any of 'tau', 'A', 'nu', 'x0' (or, with ``sheet``, the SI
+        fields of :class:`basestates.Sheet`: 'mu', 'a', 'h', 'E', ... in SI
+        units) to a sequence of values.  The cartesian product is scanned,
+        the last key varying fastest.  An empty dict scans the single point
+        ``base`` (or ``sheet``).
+    sheet : basestates.Sheet, optional
+        Scan a sheet in SI units: each point's problem is
+        ``dataclasses.replace(sheet, **point).problem()``; the table then has
+        the columns ``l_g`` and ``d_w`` [m] too.
+    settings : Settings, optional
+        How every threshold is computed (:class:`stability.Settings`);
+        ``**overrides`` replace some of its fields (e.g. ``N_base=64``).
+    chain : int
+        Longest continuation run along the last key
+        (:mod:`stability.scans.grid`): 1 disables continuation; runs are the
+        unit of MPI work.
+    out : str or Path, optional
+        ``*.csv`` or ``*.h5``.  Each finished row is written at once (CSV:
+        appended and flushed; HDF5: the file rewritten atomically), so an
+        interruption leaves a valid partial file; the finished file is
+        rewritten in scan order.
+    resume : bool
+        Continue ``out``: points already in it (identified by their scanned
+        parameter values; failed points included) are not recomputed.  The
+        result equals that of an uninterrupted scan in every column except
+        ``seconds`` (compare with :meth:`ScanTable.same_as`).
+    overwrite : bool
+        Replace an existing ``out`` (otherwise it is an error unless resume).
+    progress : bool or callable
+        True: a progress bar on stderr (tqdm); a callable is called as
+        ``progress(done, total, row)`` after each row is written (raising
+        KeyboardInterrupt there interrupts the scan cleanly).
+    comm : mpi4py communicator, optional
+        With size > 1 the continuation runs are shared among the ranks; rank
+        0 gathers the rows and writes the file, identical to a serial run
+        (modulo ``seconds``).  Every rank returns the full table.
+
+    Returns
+    -------
+    ScanTable
+        One row per point in scan order (see :mod:`stability.scans.table`).
+        A point whose threshold fails (Newton, an unresolved base state, no
+        unstable mode...) is recorded with its ``error`` and empty results;
+        bad input raises ValueError before anything is computed.
+    """
+    settings = Settings.make(settings, **overrides)
+    settings.require_backend()
+    points = grid_points(base, grid, sheet, chain)
+    base = Problem() if base is None else base
+    template = schema.template(base, sheet, grid_values(grid, sheet), settings, chain)
+    size = 1 if comm is None else comm.Get_size()
+    root = comm is None or comm.Get_rank() == 0
+    done = _on_root(comm, lambda: _existing(out, template, points, resume, overwrite))
+    rows = {i: done[i] for i in done}
+    sink = _Sink(out if root else None, template,
+                 [tuple(rows[i][c] for c in template.columns) for i in sorted(rows)])
+    report = None
+    if root and progress is True:
+        report = _Bar(len(rows), len(points))
+    elif root and callable(progress):
+        report = progress
+    try:
+        if size > 1:
+            _run_mpi(comm, points, rows, settings, sink, report)
+        else:
+            _run_serial(points, rows, settings, sink, report)
+    finally:
+        if isinstance(report, _Bar):
+            report.close()
+        sink.close()
+    table = None
+    if root:
+        table = template.with_rows(tuple(rows[i][c] for c in template.columns)
+                                   for i in sorted(rows))
+        sink.close(table)
+    if size > 1:
+        table = comm.bcast(table, root=0)
+    return table

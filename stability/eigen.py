@@ -32,7 +32,7 @@ import scipy.sparse.linalg as spla
 from .settings import BACKENDS
 
 __all__ = ["BACKENDS", "Spectrum", "solve", "SlepcMissing", "slepc_available",
-           "require_slepc", "drift", "SLEPC_HINT"]
+           "require_backend", "drift", "SLEPC_HINT"]
 
 SLEPC_HINT = ("install PETSc and SLEPc for Python: `pip install petsc petsc4py slepc "
               "slepc4py` (a source build of about 20 minutes on 2 cores; needs a C "
@@ -61,9 +61,11 @@ def slepc_available() -> bool:
         return False
 
 
-def require_slepc() -> None:
-    """Raise :class:`SlepcMissing` with the install hint unless SLEPc imports."""
-    _import_slepc()
+def require_backend(backend: str) -> None:
+    """Raise :class:`SlepcMissing` (with the install hint) if ``backend`` is
+    'slepc' and SLEPc cannot be imported here."""
+    if backend == "slepc":
+        _import_slepc()
 
 
 def _import_slepc():

@@ -12,6 +12,7 @@ import numpy as np
 
 import basestates as bs
 from basestates.blas import single_threaded
+from . import eigen
 from .settings import Settings
 from .threshold import lambda_min
 
@@ -26,7 +27,7 @@ def mode_curve(problem, deltas=None, settings: Settings | None = None, **overrid
     and solver are ``settings.modes`` etc. (``overrides`` replace fields).
     """
     s = Settings.make(settings, **overrides)
-    s.require_backend()
+    eigen.require_backend(s.backend)
     if deltas is None:
         deltas = np.geomspace(2.0, 40.0, 23)
     states = bs.branch(problem, deltas, N=s.N_base)

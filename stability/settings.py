@@ -160,13 +160,6 @@ class Settings:
         """The settings of the resolution check: N and N_base times 3/2."""
         return replace(self, N=(3 * self.N) // 2, N_base=(3 * self.N_base) // 2)
 
-    def require_backend(self) -> None:
-        """Raise :class:`stability.eigen.SlepcMissing` (with the install hint)
-        if the backend cannot run here."""
-        if self.backend == "slepc":
-            from .eigen import require_slepc
-            require_slepc()
-
     def to_dict(self) -> dict:
         d = asdict(self)
         d["modes"] = list(self.modes)

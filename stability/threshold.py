@@ -243,7 +243,7 @@ def find_threshold(problem: Problem, settings: Settings | None = None, *,
         ``find_threshold(problem, modes=range(4, 12), check=False)``.
     """
     s = Settings.make(settings, **overrides)
-    s.require_backend()
+    eigen.require_backend(s.backend)
     first, deltas, continued, prev_lam = _first_state(problem, s, start)
     pending = set(s.modes)
     prev_state = first

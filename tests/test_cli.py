@@ -111,3 +111,27 @@ def test_map_command_arguments():
     assert args.d_range == (2.0, 4.0, 3)
     with pytest.raises(ValueError, match="suffix"):
         map_cli.run(args)
+
+
+def test_json_writes_infinity_as_the_string_inf(capsys):
+    """One convention everywhere (basestates.jsonable): a/l_g = inf is "inf"."""
+    assert bs_main(["--d-over-h", "4", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["A"] == "inf"
+    st_main(["threshold", "--modes", "6:8", "--no-check", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert out["A"] == "inf" and out["drift"] is None and out["converged"] is None
+
+
+def test_unchecked_threshold_prints_not_checked(capsys):
+    st_main(["threshold", "--modes", "6:8", "--no-check"])
+    text = capsys.readouterr().out
+    assert "not checked" in text and "converged: True" not in text
+
+
+def test_help_shows_the_settings_defaults(capsys):
+    from stability import DEFAULTS
+    with pytest.raises(SystemExit):
+        st_main(["threshold", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert f"(default {DEFAULTS.N})" in text and f"(default {DEFAULTS.N_base})" in text
+    assert "(default 2:14)" in text

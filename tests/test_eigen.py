@@ -45,8 +45,16 @@ def test_slepc_on_the_unreduced_pencil(pencil, slepc):
 
 
 def test_slepc_options_database(pencil, slepc):
-    s = eigen.solve(pencil.lhs, pencil.rhs, "slepc", k=6, options={"eps_nev": 3}).values
-    assert s.size >= 3
+    """An option moves the target away from 0: SLEPc then returns the eigenvalue
+    nearest that target and not lambda_min.  The option is removed afterwards:
+    the next solve finds lambda_min again."""
+    dense = np.sort(eigen.solve(pencil.lhs, pencil.rhs, "dense").values.real)
+    far = dense[6]
+    s = eigen.solve(pencil.lhs, pencil.rhs, "slepc", k=1, options={"eps_target": far}).values
+    assert abs(s.real[np.argmin(np.abs(s - far))] - far) < 1e-8 * abs(far)
+    assert s.real.min() > dense[0] + 1e-6 * abs(dense[0])
+    again = eigen.solve(pencil.lhs, pencil.rhs, "slepc", k=1).values
+    assert abs(again.real.min() - dense[0]) < 1e-8 * abs(dense[0])
 
 
 def test_smallest_through_slepc(slepc):
@@ -68,6 +76,34 @@ def test_missing_slepc_is_explained(monkeypatch):
     monkeypatch.setattr(builtins, "__import__", fake)
     with pytest.raises(eigen.SlepcMissing, match="pip install petsc petsc4py slepc slepc4py"):
         eigen.solve(np.eye(3), np.eye(3), "slepc")
+
+
+@pytest.mark.parametrize("run", ["threshold", "scan", "cli"])
+def test_missing_slepc_stops_every_driver_before_computing(monkeypatch, run, capsys):
+    import builtins
+    from basestates import Problem
+    from stability import find_threshold
+    from stability.scans import scan
+    from stability.cli import main
+    real = builtins.__import__
+
+    def fake(name, *a, **k):
+        if name.startswith(("slepc4py", "petsc4py")):
+            raise ImportError(f"No module named {name!r}")
+        return real(name, *a, **k)
+
+    monkeypatch.setattr(builtins, "__import__", fake)
+    if run == "cli":
+        with pytest.raises(SystemExit) as exc:
+            main(["threshold", "--backend", "slepc"])
+        assert exc.value.code == 2
+        assert "pip install petsc petsc4py slepc slepc4py" in capsys.readouterr().err
+        return
+    with pytest.raises(eigen.SlepcMissing, match="pip install petsc petsc4py slepc slepc4py"):
+        if run == "threshold":
+            find_threshold(Problem(), backend="slepc")
+        else:
+            scan(Problem(), {"tau": [0.0, 0.5]}, backend="slepc", progress=False)
 
 
 def test_unknown_backend():

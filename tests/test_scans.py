@@ -84,6 +84,7 @@ def test_bad_grid_names_the_parameter(grid, sheet, words):
     (dict(model="nope"), "model"), (dict(backend="qz"), "backend"),
     (dict(modes=[1, 2, 3]), "modes"), (dict(N=4), "N = 4"), (dict(chain=0), "chain"),
     (dict(resume=True), "out="), (dict(out="table.txt"), "*.csv"),
+    (dict(N_base=11), "N_base = 11"),
 ])
 def test_bad_settings_are_rejected_before_computing(kw, word, tmp_path):
     args = dict(FAST, progress=False)
@@ -254,3 +255,24 @@ def test_cli_help_is_complete(capsys):
     for opt in ("--tau", "--a-over-lg", "--nu", "--x0", "--mu", "--out", "--resume",
                 "--chain", "--modes", "--N-base", "--tau-max", "--json", "mpiexec"):
         assert opt in text, opt
+
+
+def test_unchecked_scan_rows_leave_the_checks_empty(tmp_path):
+    """check=False: converged, drift and resolution_change are empty cells (None),
+    and stay so through the file."""
+    out = tmp_path / "t.csv"
+    t = scan(BASE, {"tau": [0.0]}, out=out, progress=False, check=False, **FAST)
+    r = t.row(0)
+    assert r["error"] == "" and r["m"] in (6, 7, 8)
+    assert r["converged"] is None and r["drift"] is None and r["resolution_change"] is None
+    assert ScanTable.read(out).rows == t.rows
+    assert ScanTable.read(out).settings == t.settings and t.settings.check is False
+    line = [x for x in out.read_text().splitlines() if not x.startswith("#")][1]
+    assert ",,,False," in line           # converged, drift, resolution_change empty; continued
+
+
+def test_scan_metadata_writes_infinity_as_inf(tmp_path):
+    out = tmp_path / "t.csv"
+    _table().to_csv(out)
+    meta = [x for x in out.read_text().splitlines() if x.startswith("# meta: ")][0]
+    assert '["A", "inf"]' in meta

@@ -35,3 +35,24 @@ def test_si_conversion_fig4_case():
     # the lift force is a fraction of the sheet's weight (Fig. 2: F / Mg < 1)
     weight = 1127 * 9.81 * 0.27e-3 * math.pi * 0.104 ** 2
     assert 0 < si["F"] < weight
+
+
+def test_profile_and_state_are_read_only():
+    import pytest
+    s = solve(Problem(nu=0.47, x0=0.3), 4.0)
+    prof = s.profile()
+    for arr in (s.W, s.Psi, prof.x, prof.sigma_tt, prof.region):
+        with pytest.raises(ValueError):
+            arr[0] = 1.0
+    d = prof.to_dict()
+    assert set(d) == {"x", "W", "slope", "curvature", "sigma_rr", "sigma_tt", "u_r", "region"}
+
+
+def test_base_state_is_base_fields():
+    """BaseState and stability.Profile share one field protocol."""
+    from stability import BaseFields, Profile
+    s = solve(Problem(nu=0.47, x0=0.3, A=40.0), 4.0)
+    assert isinstance(s, BaseFields) and isinstance(Profile([0.3, 1.0], 1.0, -1.0), BaseFields)
+    assert (s.x_in, s.x_out, s.nu, s.A) == (0.3, s.X, 0.47, 40.0)
+    f = s.sample(s.x)
+    np.testing.assert_allclose(f["sigma_rr"], s.lifted(s.x)["sigma_rr"])

@@ -78,3 +78,27 @@ def test_errors():
         find_threshold(Problem(), modes=[-1, 5])
     with pytest.raises(ValueError, match="empty"):
         find_threshold(Problem(), modes=[])
+
+
+def test_result_carries_its_settings(frictionless):
+    assert frictionless.settings == DEFAULTS
+    assert frictionless.checked and isinstance(frictionless.drift, float)
+    assert frictionless.converged is True
+
+
+def test_unchecked_result_says_so():
+    """check=False: no drift ratio, no resolution change, converged unknown
+    (None), never the passing numbers of a check that did not run."""
+    r = find_threshold(Problem(nu=0.47, x0=0.3), modes=range(6, 9), check=False)
+    assert r.drift is None and r.resolution_change is None
+    assert r.checked is False and r.converged is None
+    d = r.to_dict()
+    assert d["drift"] is None and d["resolution_change"] is None
+    assert d["converged"] is None and d["checked"] is False
+    assert r.settings.check is False and r.settings.modes == (6, 7, 8)
+
+
+def test_unsorted_modes_give_the_same_threshold():
+    a = find_threshold(Problem(nu=0.47, x0=0.3), modes=[8, 6, 7], check=False)
+    b = find_threshold(Problem(nu=0.47, x0=0.3), modes=[6, 7, 8], check=False)
+    assert a.m_continuous == b.m_continuous and [t.m for t in a.modes] == [6, 7, 8]

@@ -41,6 +41,7 @@ from tqdm import tqdm
 import basestates as bs
 from basestates import Problem, Sheet
 from basestates.blas import single_threaded
+from .. import eigen
 from ..settings import Settings
 from ..threshold import find_threshold
 from . import schema
@@ -342,7 +343,7 @@ def scan(base: Problem | None, grid: dict, *, sheet: Sheet | None = None,
         bad input raises ValueError before anything is computed.
     """
     settings = Settings.make(settings, **overrides)
-    settings.require_backend()
+    eigen.require_backend(settings.backend)
     points = grid_points(base, grid, sheet, chain)
     base = Problem() if base is None else base
     template = schema.template(base, sheet, grid_values(grid, sheet), settings, chain)

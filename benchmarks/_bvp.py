@@ -175,7 +175,7 @@ def continuation(problem: Problem, deltas, tol: float, jac: bool = True, start=N
                  guess_nodes: int | None = GUESS_NODES):
     """Natural-parameter continuation, each solve from the previous solution.
 
-    Steps are at most ``max_ratio`` in delta (as in basestates.continuation);
+    Steps are at most ``max_ratio`` in delta (as in basestates.branch);
     returns the states at the requested deltas.
     """
     deltas = [float(d) for d in np.atleast_1d(deltas)]

@@ -51,15 +51,15 @@ def main():
 
     # ---- reference N = 160 on every delta used below
     ref_deltas = sorted(set(PATH.tolist()) | {1.0, 15.5, 16.0})
-    ref = {round(s.delta, 12): s for s in bs.continuation(PROBLEM, ref_deltas, n=N_REF)}
+    ref = {round(s.delta, 12): s for s in bs.branch(PROBLEM, ref_deltas, N=N_REF)}
     R = lambda d: ref[round(float(d), 12)]  # noqa: E731
 
     # ---- (a) one Newton solve from the neighbour
-    s155 = bs.continuation(PROBLEM, [15.5], n=N)[0]
-    st16 = bs.from_guess(PROBLEM, 16.0, s155, n=N)
-    ta = C.timeit(lambda: bs.from_guess(PROBLEM, 16.0, s155, n=N), repeat=rep, warmup=2)
-    prof_a = C.profile_top(lambda: [bs.from_guess(PROBLEM, 16.0, s155, n=N) for _ in range(20)],
-                           10, "tottime")
+    s155 = bs.branch(PROBLEM, [15.5], N=N)[0]
+    st16 = bs.solve(PROBLEM, 16.0, N=N, start=s155)
+    ta = C.timeit(lambda: bs.solve(PROBLEM, 16.0, N=N, start=s155), repeat=rep, warmup=2)
+    prof_a = C.profile_top(
+        lambda: [bs.solve(PROBLEM, 16.0, N=N, start=s155) for _ in range(20)], 10, "tottime")
     e16 = errors(st16.X, st16.F, R(16.0))
     out["newton"] = dict(delta=16.0, from_delta=15.5, N=N, time=ta, iterations=st16.iterations,
                          X=st16.X, F=st16.F, tail=st16.tail, converged=st16.converged,
@@ -68,8 +68,8 @@ def main():
                          verdict=C.verdict(1e3 * ta["median"], TARGETS["newton_ms"]))
 
     # ---- (b) continuation 0.1 .. 40
-    states = bs.continuation(PROBLEM, PATH, n=N)
-    tb = C.timeit(lambda: bs.continuation(PROBLEM, PATH, n=N), repeat=rep_slow)
+    states = bs.branch(PROBLEM, PATH, N=N)
+    tb = C.timeit(lambda: bs.branch(PROBLEM, PATH, N=N), repeat=rep_slow)
     e_path = [errors(s.X, s.F, R(s.delta)) for s in states]
     unresolved = [s.delta for s in states if not s.converged]
     out["continuation"] = dict(
@@ -79,7 +79,7 @@ def main():
         rel_error_vs_N160=e_path, target_s=TARGETS["continuation_s"],
         verdict=C.verdict(tb["median"], TARGETS["continuation_s"]))
     # the same path at N = 96 (what the threshold code uses), for scale
-    tb96 = C.timeit(lambda: bs.continuation(PROBLEM, PATH, n=96), repeat=rep_slow)
+    tb96 = C.timeit(lambda: bs.branch(PROBLEM, PATH, N=96), repeat=rep_slow)
     out["continuation"]["time_N96"] = tb96
 
     # ---- spectral convergence table
@@ -87,7 +87,7 @@ def main():
     for n in CONV_N:
         row = dict(N=n)
         try:
-            sts = bs.continuation(PROBLEM, CONV_DELTAS, n=n)
+            sts = bs.branch(PROBLEM, CONV_DELTAS, N=n)
             for s in sts:
                 r = R(s.delta)
                 row[f"{s.delta:g}"] = dict(X=rel(s.X, r.X), F=rel(s.F, r.F), tail=s.tail,

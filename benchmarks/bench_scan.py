@@ -34,7 +34,7 @@ sys.path.insert(0, str(ROOT))
 import numpy as np  # noqa: E402
 
 from basestates import Problem  # noqa: E402
-from stability.scan import scan  # noqa: E402
+from stability.scans import scan  # noqa: E402
 
 
 def timed(fn):

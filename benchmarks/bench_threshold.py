@@ -3,20 +3,19 @@
     .venv/bin/python benchmarks/bench_threshold.py [--quick] [--threads N] [--skip-bvp]
 
 (a) one eigen-solve at N = 64, dense, coupled model, m = 7 (assembly vs QZ);
-(b) one d_w(m) root for m = 7 (Brent on lambda_min) and threshold(modes=[7]);
+(b) one d_w(m) root for m = 7 (Brent on lambda_min) and find_threshold(modes=[7]);
 (c) the frictionless threshold over m = 3..14, check=False and check=True;
-(d) SLEPc against dense (and ARPACK) as N grows, on the reduced pencil (A, B)
+(d) SLEPc against dense (and ARPACK) as N grows, on the reduced pencil (lhs, rhs)
     and on the unreduced sparse pencil (K, M);
 (e) the threshold the classical way: solve_bvp base states + dense QZ on the
     same operator, at matched accuracy, as a ratio measured in the same run;
-(f) threshold() with other public settings (N_base, xtol, ratio, N): time and error.
+(f) find_threshold() with other public settings (N_base, xtol, ratio, N): time and error.
 Writes benchmarks/results/bench_threshold.json.  No timing is asserted.
 """
 from __future__ import annotations
 
 import _common as C  # first: pins BLAS threads before numpy is imported
 
-import sys
 import time
 
 import numpy as np
@@ -26,17 +25,19 @@ from scipy.optimize import brentq
 
 import basestates as bs
 from stability import eigen
+from stability import threshold as T
 from stability.operator import assemble
+from stability.settings import Settings
 from stability.spectrum import smallest
 import _bvp
-
-T = sys.modules["stability.threshold"]   # `stability.threshold` is the function
 
 NAME = "bench_threshold"
 PROBLEM = bs.Problem(nu=0.47, x0=0.3)
 MODES = tuple(range(3, 15))
 MODEL = "coupled"
-N_OP, N_BASE = 48, 96            # threshold() defaults
+N_OP, N_BASE = 48, 96            # find_threshold() defaults
+#: the settings of the internals timed in (b): lambda_min, _root (dense, xtol 1e-10)
+SETTINGS_B = Settings.make(model=MODEL, N=N_OP, N_base=N_BASE, backend="dense", xtol=1e-10)
 SCALING_N = (32, 64, 128, 256, 384)
 TOLS = (1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7)
 TARGETS = dict(eig_ms=10.0, root_ms=100.0, threshold_s=0.5, bvp_ratio=100.0)
@@ -44,7 +45,7 @@ TARGETS = dict(eig_ms=10.0, root_ms=100.0, threshold_s=0.5, bvp_ratio=100.0)
 
 def split_eig(P):
     """Time the pieces of spectrum.smallest: assembly is timed by the caller."""
-    return eigen.solve(P.A, P.B, backend="dense")
+    return eigen.solve(P.lhs, P.rhs, backend="dense")
 
 
 def profile_parts(prof_rows_all):
@@ -87,13 +88,13 @@ def part_a(state, rep):
     t_all = C.timeit(lambda: smallest(state, m, model=MODEL, N=N), repeat=rep, warmup=2)
     t_asm = C.timeit(lambda: assemble(state, m, model=MODEL, N=N), repeat=rep, warmup=1)
     P = assemble(state, m, model=MODEL, N=N)
-    t_qz = C.timeit(lambda: eigen.solve(P.A, P.B, backend="dense"), repeat=rep, warmup=1)
-    t_qz_vals = C.timeit(lambda: sla.eig(P.A, P.B, right=False), repeat=rep, warmup=1)
-    t_std = C.timeit(lambda: sla.eigvals(np.linalg.solve(P.B, P.A)), repeat=rep, warmup=1)
+    t_qz = C.timeit(lambda: eigen.solve(P.lhs, P.rhs, backend="dense"), repeat=rep, warmup=1)
+    t_qz_vals = C.timeit(lambda: sla.eig(P.lhs, P.rhs, right=False), repeat=rep, warmup=1)
+    t_std = C.timeit(lambda: sla.eigvals(np.linalg.solve(P.rhs, P.lhs)), repeat=rep, warmup=1)
     pair = smallest(state, m, model=MODEL, N=N)
     total, rows = full_profile(lambda: [smallest(state, m, model=MODEL, N=N) for _ in range(20)])
     return dict(m=m, N=N, model=MODEL, delta=state.delta, N_base=state.N,
-                lambda_min=pair.value, rejected=pair.rejected, size=P.A.shape[0],
+                lambda_min=pair.value, rejected=pair.rejected, size=P.lhs.shape[0],
                 time_smallest=t_all, time_assemble=t_asm, time_qz_with_vectors=t_qz,
                 time_qz_values_only=t_qz_vals, time_standard_eig_B_inv_A=t_std,
                 time_rest=t_all["median"] - t_asm["median"] - t_qz["median"],
@@ -103,13 +104,13 @@ def part_a(state, rep):
 
 # ---------------------------------------------------------------- (b)
 def bracket_for(m):
-    """The grid bracket of threshold() for mode m alone: ((lo, lam_lo), (hi, lam_hi))."""
+    """The grid bracket of find_threshold() for mode m alone: ((lo, lam_lo), (hi, lam_hi))."""
     grid = T._grid(2.0, 60.0, 1.15)
-    prev = bs.continuation(PROBLEM, [grid[0]], n=N_BASE)[0]
-    lam_prev = T.lambda_min(prev, m, MODEL, N_OP)
+    prev = bs.branch(PROBLEM, [grid[0]], N=N_BASE)[0]
+    lam_prev = T.lambda_min(prev, m, SETTINGS_B)
     for d in grid[1:]:
-        st = bs.from_guess(PROBLEM, d, prev, n=N_BASE)
-        lam = T.lambda_min(st, m, MODEL, N_OP)
+        st = bs.solve(PROBLEM, d, N=N_BASE, start=prev)
+        lam = T.lambda_min(st, m, SETTINGS_B)
         if lam <= 0:
             return (prev, lam_prev), (st, lam)
         prev, lam_prev = st, lam
@@ -121,7 +122,7 @@ def part_b(rep):
     bracket = bracket_for(m)
     (lo, _), (hi, _) = bracket
     a, b = lo.delta, hi.delta
-    args = (PROBLEM, m, bracket, MODEL, N_OP, N_BASE, "dense", 1e-10)
+    args = (PROBLEM, m, bracket, SETTINGS_B)
     try:
         root, cache = T._root(*args)
     except TypeError as exc:   # stability.threshold._root is internal: its signature may move
@@ -129,13 +130,13 @@ def part_b(rep):
                            "update part_b of benchmarks/bench_threshold.py") from exc
     t_root = C.timeit(lambda: T._root(*args), repeat=rep, warmup=1)
     total, rows = full_profile(lambda: T._root(*args))
-    t_thr = C.timeit(lambda: T.threshold(PROBLEM, modes=[m], check=False),
+    t_thr = C.timeit(lambda: T.find_threshold(PROBLEM, modes=[m], check=False),
                      repeat=max(3, rep // 2), warmup=1)
-    total2, rows2 = full_profile(lambda: T.threshold(PROBLEM, modes=[m], check=False))
+    total2, rows2 = full_profile(lambda: T.find_threshold(PROBLEM, modes=[m], check=False))
     # one lambda_min evaluation inside the root: base-state Newton + eigen-solve
-    st = bs.from_guess(PROBLEM, root, lo, n=N_BASE)
-    t_newton = C.timeit(lambda: bs.from_guess(PROBLEM, root, lo, n=N_BASE), repeat=rep)
-    t_lam = C.timeit(lambda: T.lambda_min(st, m, MODEL, N_OP), repeat=rep)
+    st = bs.solve(PROBLEM, root, N=N_BASE, start=lo)
+    t_newton = C.timeit(lambda: bs.solve(PROBLEM, root, N=N_BASE, start=lo), repeat=rep)
+    t_lam = C.timeit(lambda: T.lambda_min(st, m, SETTINGS_B), repeat=rep)
     return dict(m=m, bracket=[a, b], d_w=root, evaluations=len(cache) - 2, N=N_OP, N_base=N_BASE,
                 newton_iterations_at_root=st.iterations,
                 time_root=t_root, time_one_newton_N96=t_newton, time_one_lambda_N48=t_lam,
@@ -149,21 +150,21 @@ def part_b(rep):
 
 # ---------------------------------------------------------------- (c)
 def part_c(rep):
-    r0 = T.threshold(PROBLEM, modes=MODES, check=False)
-    t0 = C.timeit(lambda: T.threshold(PROBLEM, modes=MODES, check=False), repeat=rep, warmup=0)
-    r1 = T.threshold(PROBLEM, modes=MODES, check=True)
-    t1 = C.timeit(lambda: T.threshold(PROBLEM, modes=MODES, check=True), repeat=rep, warmup=0)
+    r0 = T.find_threshold(PROBLEM, modes=MODES, check=False)
+    t0 = C.timeit(lambda: T.find_threshold(PROBLEM, modes=MODES, check=False), repeat=rep, warmup=0)
+    r1 = T.find_threshold(PROBLEM, modes=MODES, check=True)
+    t1 = C.timeit(lambda: T.find_threshold(PROBLEM, modes=MODES, check=True), repeat=rep, warmup=0)
     backends = {}
     for be in ("sparse", "slepc"):
         if be == "slepc" and not eigen.slepc_available():
             backends[be] = "skipped: SLEPc not installed"
             continue
-        rb = T.threshold(PROBLEM, modes=MODES, check=False, backend=be)
-        tb = C.timeit(lambda: T.threshold(PROBLEM, modes=MODES, check=False, backend=be),
+        rb = T.find_threshold(PROBLEM, modes=MODES, check=False, backend=be)
+        tb = C.timeit(lambda: T.find_threshold(PROBLEM, modes=MODES, check=False, backend=be),
                       repeat=rep, warmup=0)
         backends[be] = dict(time=tb, m=rb.m, d_w=rb.d_w_over_h,
                             rel_diff_vs_dense=abs(rb.d_w_over_h - r0.d_w_over_h) / r0.d_w_over_h)
-    total, rows = full_profile(lambda: T.threshold(PROBLEM, modes=MODES, check=False))
+    total, rows = full_profile(lambda: T.find_threshold(PROBLEM, modes=MODES, check=False))
     ncalls = {k: sum(r["ncalls"] for r in rows if r["function"].endswith(k))
               for k in ("(newton)", "(assemble)", "(_dense)")}
     return dict(modes=list(MODES), result=r1.to_dict(), m=r0.m, d_w=r0.d_w_over_h,
@@ -226,14 +227,15 @@ def part_d(state, quick):
                                         repeat=reps, warmup=0)["median"]
         P = assemble(state, 7, model=MODEL, N=N, full=True)
         K, M = P.full
-        row["size_reduced"], row["size_full"] = P.A.shape[0], K.shape[0]
+        row["size_reduced"], row["size_full"] = P.lhs.shape[0], K.shape[0]
         row["nnz_full_fraction"] = float(np.count_nonzero(K)) / K.size
         ref = smallest(state, 7, model=MODEL, N=N)
         row["lambda_min_dense"] = ref.value
         row["time_smallest_dense"] = C.timeit(lambda: smallest(state, 7, model=MODEL, N=N),
                                               repeat=reps, warmup=0)["median"]
-        cases = [("reduced_dense", "dense", P.A, P.B, None), ("reduced_sparse", "sparse", P.A, P.B, None),
-                 ("reduced_slepc", "slepc", P.A, P.B, None), ("full_dense", "dense", K, M, None),
+        cases = [("reduced_dense", "dense", P.lhs, P.rhs, None),
+                 ("reduced_sparse", "sparse", P.lhs, P.rhs, None),
+                 ("reduced_slepc", "slepc", P.lhs, P.rhs, None), ("full_dense", "dense", K, M, None),
                  ("full_sparse", "sparse", K, M, None)]
         for key, (opts, diag) in SLEPC_VARIANTS.items():
             cases.append((key, "slepc", sp.csr_matrix(K) if diag else K,
@@ -274,7 +276,7 @@ def bvp_lambda(st, m, N=N_OP, nprof=N_BASE):
 
 def bvp_threshold(problem, modes, tol, N=N_OP, delta_lo=2.0, delta_max=60.0, ratio=1.15,
                   xtol=1e-10, span=2.0):
-    """threshold() re-done with solve_bvp base states (same grid, same Brent)."""
+    """find_threshold() re-done with solve_bvp base states (same grid, same Brent)."""
     first = _bvp.continuation(problem, [delta_lo], tol)[0]
     if any(bvp_lambda(first, m, N) <= 0 for m in modes):
         raise ValueError("unstable at delta_lo")
@@ -306,7 +308,7 @@ def part_e(spec_result, t_spec_check_false, quick):
     # reference: the spectral threshold at high resolution
     t0 = time.perf_counter()
     Nr, Nbr = (64, 128) if quick else (96, 160)
-    ref = T.threshold(PROBLEM, modes=MODES, N=Nr, N_base=Nbr, check=False)
+    ref = T.find_threshold(PROBLEM, modes=MODES, N=Nr, N_base=Nbr, check=False)
     t_ref = time.perf_counter() - t0
     ref_d = {t.m: t.d_w_over_h for t in ref.modes}
     spec_d = {t.m: t.d_w_over_h for t in spec_result.modes}
@@ -317,9 +319,9 @@ def part_e(spec_result, t_spec_check_false, quick):
     # sanity: the Profile path reproduces the BaseState path (at d/h = 16, lambda ~ 0.09)
     m = spec_result.m
     dw = spec_result.d_w_over_h
-    st_dw = bs.from_guess(PROBLEM, dw, spec_result.base_state, n=N_BASE)
+    st_dw = bs.solve(PROBLEM, dw, N=N_BASE, start=spec_result.base_state)
     from stability import Profile
-    st16 = bs.from_guess(PROBLEM, 16.0, spec_result.base_state, n=N_BASE)
+    st16 = bs.solve(PROBLEM, 16.0, N=N_BASE, start=spec_result.base_state)
     L = st16.lifted(st16.x)
     prof = Profile(x=st16.x, sigma_rr=L["sigma_rr"], sigma_tt=L["sigma_tt"], slope=L["slope"],
                    curvature=L["curvature"], nu=PROBLEM.nu)
@@ -328,8 +330,10 @@ def part_e(spec_result, t_spec_check_false, quick):
     lam_state = smallest(st_dw, m, model=MODEL, N=N_OP).value
     # d lambda / d delta at the threshold (to turn a lambda error into a d_w error)
     h = 1e-3 * dw
-    lam_p = smallest(bs.from_guess(PROBLEM, dw + h, st_dw, n=N_BASE), m, model=MODEL, N=N_OP).value
-    lam_m = smallest(bs.from_guess(PROBLEM, dw - h, st_dw, n=N_BASE), m, model=MODEL, N=N_OP).value
+    lam_p = smallest(bs.solve(PROBLEM, dw + h, N=N_BASE, start=st_dw), m, model=MODEL,
+                     N=N_OP).value
+    lam_m = smallest(bs.solve(PROBLEM, dw - h, N=N_BASE, start=st_dw), m, model=MODEL,
+                     N=N_OP).value
     slope = (lam_p - lam_m) / (2 * h)
 
     # tolerance search: the base-state part of the d_w error must stay within the
@@ -355,7 +359,7 @@ def part_e(spec_result, t_spec_check_false, quick):
     t_b = time.perf_counter()
     res = bvp_threshold(PROBLEM, MODES, tol)
     t_bvp = time.perf_counter() - t_b
-    t_s = C.timeit(lambda: T.threshold(PROBLEM, modes=MODES, check=False), repeat=3, warmup=0)
+    t_s = C.timeit(lambda: T.find_threshold(PROBLEM, modes=MODES, check=False), repeat=3, warmup=0)
     bvp_err = {m2: abs(res["modes_d_w"][m2] - ref_d[m2]) / ref_d[m2]
                for m2 in res["modes_d_w"] if ref_d.get(m2)}
     base_part = {m2: abs(res["modes_d_w"][m2] - spec_d[m2]) / spec_d[m2]
@@ -385,7 +389,7 @@ def part_e(spec_result, t_spec_check_false, quick):
 
 
 # ---------------------------------------------------------------- (f)
-#: threshold() settings tried (its public parameters only): do they reach 0.5 s?
+#: find_threshold() settings tried (its public parameters only): do they reach 0.5 s?
 SETTINGS = ({}, dict(N_base=64), dict(N_base=80), dict(xtol=1e-8), dict(ratio=1.3),
             dict(N_base=80, xtol=1e-8, ratio=1.3), dict(N_base=80, xtol=1e-8, ratio=1.3, N=40))
 
@@ -395,8 +399,8 @@ def part_f(ref_d_w, rep):
     for kw in SETTINGS:
         row = dict(settings=kw)
         try:
-            r = T.threshold(PROBLEM, modes=MODES, check=False, **kw)
-            t = C.timeit(lambda: T.threshold(PROBLEM, modes=MODES, check=False, **kw),
+            r = T.find_threshold(PROBLEM, modes=MODES, check=False, **kw)
+            t = C.timeit(lambda: T.find_threshold(PROBLEM, modes=MODES, check=False, **kw),
                          repeat=rep, warmup=0)
             row.update(time=t, m=r.m, d_w=r.d_w_over_h,
                        rel_error_vs_reference=abs(r.d_w_over_h - ref_d_w) / ref_d_w)
@@ -419,7 +423,7 @@ def main():
           flush=True)
     out = dict(environment=env, problem=dict(nu=PROBLEM.nu, x0=PROBLEM.x0, A="inf", tau=0.0),
                targets=TARGETS)
-    state16 = bs.continuation(PROBLEM, [16.0], n=N_BASE)[0]
+    state16 = bs.branch(PROBLEM, [16.0], N=N_BASE)[0]
     if "a" in args.only:
         out["a_eigensolve"] = part_a(state16, rep)
         print("  (a) done", flush=True)
@@ -440,7 +444,7 @@ def main():
         if "e_bvp_reference" in out:
             ref_d_w = out["e_bvp_reference"]["reference"]["d_w"]
         else:
-            ref_d_w = T.threshold(PROBLEM, modes=MODES, N=96, N_base=160, check=False).d_w_over_h
+            ref_d_w = T.find_threshold(PROBLEM, modes=MODES, N=96, N_base=160, check=False).d_w_over_h
         out["f_settings"] = part_f(ref_d_w, rep_c)
         print("  (f) done", flush=True)
     C.write_json(NAME, out, args.out)

@@ -18,7 +18,7 @@ import numpy as np
 
 from basestates import N_BASE_DEFAULT, N_BASE_MIN
 
-__all__ = ["Settings", "DEFAULTS", "MODELS", "BACKENDS", "N_MODE_MIN"]
+__all__ = ["Settings", "DEFAULTS", "MODELS", "BACKENDS", "N_MODE_MIN", "SettingsView"]
 
 #: the two linearisations (docs/derivation.md sections 4 and 6): the paper's
 #: Eq. 29 and the fully coupled one, which is the default
@@ -174,3 +174,25 @@ class Settings:
 
 #: the defaults, for the numerical core's keyword arguments
 DEFAULTS = Settings()
+
+
+class SettingsView:
+    """Read-through properties of a result that carries ``settings``."""
+
+    settings: Settings
+
+    @property
+    def model(self) -> str:
+        return self.settings.model
+
+    @property
+    def backend(self) -> str:
+        return self.settings.backend
+
+    @property
+    def N(self) -> int:
+        return self.settings.N
+
+    @property
+    def N_base(self) -> int:
+        return self.settings.N_base

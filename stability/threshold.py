@@ -27,7 +27,7 @@ from basestates.contact import LiftOff
 from basestates.jsonable import jsonable
 from . import eigen
 from .operator import assemble
-from .settings import Settings
+from .settings import Settings, SettingsView
 from .spectrum import Eigenpair, smallest
 
 __all__ = ["ModeThreshold", "ThresholdResult", "lambda_min", "find_threshold"]
@@ -42,7 +42,7 @@ class ModeThreshold:
 
 
 @dataclass(frozen=True, eq=False)
-class ThresholdResult:
+class ThresholdResult(SettingsView):
     """The wrinkling threshold of one problem.
 
     Attributes
@@ -76,22 +76,6 @@ class ThresholdResult:
     m_continuous: float = 0.0
     delta_searched: float = 0.0
     continued: bool = False
-
-    @property
-    def model(self) -> str:
-        return self.settings.model
-
-    @property
-    def backend(self) -> str:
-        return self.settings.backend
-
-    @property
-    def N(self) -> int:
-        return self.settings.N
-
-    @property
-    def N_base(self) -> int:
-        return self.settings.N_base
 
     @property
     def checked(self) -> bool:

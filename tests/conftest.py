@@ -25,3 +25,14 @@ def slepc():
             pytest.fail("SHEET_REQUIRE_SLEPC=1 but slepc4py is not importable: " + SLEPC_HINT)
         pytest.skip("slepc4py not installed: " + SLEPC_HINT)
     return True
+
+
+@pytest.fixture
+def synthetic_map():
+    """A stability map lambda(d, m) = (m - 7)^2 / 4 + 17 - d, whose neutral curve
+    is d = 17 + (m - 7)^2 / 4: (deltas, modes, lam)."""
+    import numpy as np
+    deltas = np.linspace(10.0, 24.0, 15)
+    modes = np.arange(4, 12)
+    lam = (modes[None, :] - 7.0) ** 2 / 4.0 + 17.0 - deltas[:, None]
+    return deltas, modes, lam

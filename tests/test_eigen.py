@@ -64,7 +64,9 @@ def test_smallest_through_slepc(slepc):
     assert abs(a - b) < 1e-8 * abs(a)
 
 
-def test_missing_slepc_is_explained(monkeypatch):
+@pytest.fixture
+def no_slepc(monkeypatch):
+    """Make petsc4py and slepc4py unimportable, as on a machine without them."""
     import builtins
     real = builtins.__import__
 
@@ -74,25 +76,19 @@ def test_missing_slepc_is_explained(monkeypatch):
         return real(name, *a, **k)
 
     monkeypatch.setattr(builtins, "__import__", fake)
+
+
+def test_missing_slepc_is_explained(no_slepc):
     with pytest.raises(eigen.SlepcMissing, match="pip install petsc petsc4py slepc slepc4py"):
         eigen.solve(np.eye(3), np.eye(3), "slepc")
 
 
 @pytest.mark.parametrize("run", ["threshold", "scan", "cli"])
-def test_missing_slepc_stops_every_driver_before_computing(monkeypatch, run, capsys):
-    import builtins
+def test_missing_slepc_stops_every_driver_before_computing(no_slepc, run, capsys):
     from basestates import Problem
     from stability import find_threshold
     from stability.scans import scan
     from stability.cli import main
-    real = builtins.__import__
-
-    def fake(name, *a, **k):
-        if name.startswith(("slepc4py", "petsc4py")):
-            raise ImportError(f"No module named {name!r}")
-        return real(name, *a, **k)
-
-    monkeypatch.setattr(builtins, "__import__", fake)
     if run == "cli":
         with pytest.raises(SystemExit) as exc:
             main(["threshold", "--backend", "slepc"])

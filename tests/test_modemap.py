@@ -7,16 +7,8 @@ from basestates import Problem
 from stability.modemap import mode_curve, neutral_curve
 
 
-def synthetic_map():
-    """lambda(d, m) = (m - 7)^2 / 4 + 17 - d: neutral curve d = 17 + (m - 7)^2 / 4."""
-    deltas = np.linspace(10.0, 24.0, 15)
-    modes = np.arange(4, 12)
-    lam = (modes[None, :] - 7.0) ** 2 / 4.0 + 17.0 - deltas[:, None]
-    return deltas, modes, lam
-
-
-def test_neutral_curve_interpolates_the_root():
-    deltas, modes, lam = synthetic_map()
+def test_neutral_curve_interpolates_the_root(synthetic_map):
+    deltas, modes, lam = synthetic_map
     dw = neutral_curve(deltas, lam)
     np.testing.assert_allclose(dw, 17.0 + (modes - 7.0) ** 2 / 4.0, rtol=0, atol=1e-12)
     # a mode stable on the whole grid gives NaN

@@ -21,16 +21,8 @@ def gids(ax):
     return {a.get_gid() for a in ax.get_children() if a.get_gid()}
 
 
-def synthetic_map():
-    """lambda(d, m) = (m - 7)^2 / 4 + 17 - d: neutral curve d = 17 + (m - 7)^2 / 4."""
-    deltas = np.linspace(10.0, 24.0, 15)
-    modes = np.arange(4, 12)
-    lam = (modes[None, :] - 7.0) ** 2 / 4.0 + 17.0 - deltas[:, None]
-    return deltas, modes, lam
-
-
-def test_stability_map_artists():
-    deltas, modes, lam = synthetic_map()
+def test_stability_map_artists(synthetic_map):
+    deltas, modes, lam = synthetic_map
     fig = plot.stability_map(deltas, modes, lam)
     assert isinstance(fig, Figure)
     ax = fig.axes[0]
@@ -148,9 +140,9 @@ def test_stress_profile_artists():
     assert len([l for l in ax.lines if l.get_gid() == "sigma_tt"]) == 2
 
 
-def test_no_pyplot_figures_left_open():
+def test_no_pyplot_figures_left_open(synthetic_map):
     import sys
-    deltas, modes, lam = synthetic_map()
+    deltas, modes, lam = synthetic_map
     plot.stability_map(deltas, modes, lam)
     if "matplotlib.pyplot" in sys.modules:
         assert sys.modules["matplotlib.pyplot"].get_fignums() == []

@@ -58,7 +58,7 @@ from pathlib import Path
 import numpy as np
 
 from basestates.jsonable import jsonable, unjson_float
-from ..settings import Settings
+from ..settings import Settings, SettingsView
 
 __all__ = ["ScanTable", "TIMING_COLUMNS", "FILL", "FORMAT", "FORMAT_VERSION", "file_format"]
 
@@ -135,7 +135,7 @@ def _atomic_write(path: Path, write) -> None:
 # ---------------------------------------------------------------- table ----
 
 @dataclass(frozen=True)
-class ScanTable:
+class ScanTable(SettingsView):
     """Labelled scan results (one row per point) and the scan's metadata.
 
     Attributes
@@ -163,23 +163,8 @@ class ScanTable:
     version: str
 
     @property
-    def model(self) -> str:
-        return self.settings.model
-
-    @property
-    def backend(self) -> str:
-        return self.settings.backend
-
-    @property
-    def N(self) -> int:
-        return self.settings.N
-
-    @property
-    def N_base(self) -> int:
-        return self.settings.N_base
-
-    @property
     def modes(self) -> tuple:
+        """The modes of the ``d_w_m{m}`` columns (``settings.modes``)."""
         return self.settings.modes
 
     def __post_init__(self):

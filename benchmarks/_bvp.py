@@ -1,6 +1,6 @@
 """The base state by scipy.integrate.solve_bvp: the classical reference.
 
-The same ODE system as :mod:`basestates.lifted` (physics.md section 2), as a
+The same ODE system as :mod:`basestates.lifted` (docs/derivation.md section 2), as a
 first-order system for y = (W, W', W'', Psi, Psi') with the unknown parameters
 p = (F, X), the lifted disk [x0, X] mapped to s in [0, 1], x = x0 + (X - x0) s:
 

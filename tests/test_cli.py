@@ -8,6 +8,7 @@ import sys
 import pytest
 
 
+from basestates import paper
 from basestates.cli import main as bs_main
 from stability.cli import main as st_main
 
@@ -52,7 +53,7 @@ def test_threshold_json(capsys):
         assert key in out
     assert out["model"] == "coupled" and out["backend"] == "dense"
     assert [row["m"] for row in out["modes"]] == [5, 6, 7, 8, 9]
-    assert out["m"] == 7 and abs(out["d_w_over_h"] - 16.33) < 1.0
+    assert out["m"] == paper.M0 and abs(out["d_w_over_h"] - paper.D_W0_OVER_H) < 1.0
 
 
 def test_threshold_si_gives_metres(capsys):

@@ -7,12 +7,13 @@ import math
 import numpy as np
 import pytest
 
+from basestates import paper
 from basestates.paper import K as PAPER_K
 from stability import Settings
 from stability.fit import fit
 from stability.scans import ScanTable
 
-C, M0, D0 = 0.14, 7.0, 16.33
+C, M0, D0 = paper.C, float(paper.M0), paper.D_W0_OVER_H
 
 
 def synthetic(c=C, n=8, noise=0.0, seed=3, tau_hi=1.9):

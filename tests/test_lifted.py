@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from basestates import NewtonError, Problem, branch, solve, solve_fixed_radius
-from basestates import lifted
+from basestates import lifted, paper
 
 
 def test_small_lift_plate_limit():
@@ -18,7 +18,7 @@ def test_small_lift_plate_limit():
     for x0 in (0.02, 0.005, 0.00125, 0.000625):
         s = solve(Problem(nu=0.5, x0=x0), d, N=128)
         assert s.converged
-        errs.append((s.X / (2 ** 1.5 * d ** 0.25) - 1, s.F / (4 * math.pi * d ** 0.5) - 1))
+        errs.append((s.X / (paper.C_B * d ** 0.25) - 1, s.F / (paper.K_B * d ** 0.5) - 1))
     eX, eF = np.array(errs).T
     assert np.all(np.diff(eX) < 0) and np.all(np.diff(eF) < 0) and np.all(eX > 0)
     assert eX[-1] < 1e-3 and eF[-1] < 1e-3

@@ -13,6 +13,7 @@ from matplotlib.collections import QuadMesh  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 import basestates as bs  # noqa: E402
+from basestates import paper as reference  # noqa: E402
 from basestates import chebyshev as cheb  # noqa: E402
 from stability import plot  # noqa: E402
 
@@ -59,10 +60,10 @@ def test_friction_curves_artists():
     assert {"data_dw", "paper_dw"} <= gids(a2)
     paper_m = next(l for l in a1.lines if l.get_gid() == "paper_m")
     x, y = paper_m.get_data()
-    np.testing.assert_allclose(y, 7.0 * (1 + 0.14 * x))
+    np.testing.assert_allclose(y, reference.M0 * (1 + reference.C * x))
     paper_dw = next(l for l in a2.lines if l.get_gid() == "paper_dw")
     x, y = paper_dw.get_data()
-    np.testing.assert_allclose(y, 16.33 * (1 + 0.14 * x) ** 2)
+    np.testing.assert_allclose(y, reference.D_W0_OVER_H * (1 + reference.C * x) ** 2)
     fit = SimpleNamespace(c=0.1, c_low=0.08, c_high=0.12, m0=7.2, d_w0_over_h=16.8)
     fig = plot.friction_curves(tau, m, dw, fit=fit, m_continuous=m + 0.2)
     a1, a2 = fig.axes
@@ -84,7 +85,7 @@ def test_dw_vs_m2_and_m_vs_size():
     assert {"data", "paper", "fit"} <= gids(ax)
     paper = next(l for l in ax.lines if l.get_gid() == "paper")
     x, y = paper.get_data()
-    np.testing.assert_allclose(y, 0.33 * x ** 2)
+    np.testing.assert_allclose(y, reference.K * x ** 2)
     assert "0.340" in next(l for l in ax.lines if l.get_gid() == "fit").get_label()
 
     fig = plot.m_vs_size([10, 20, 50, 100], [5, 6, 7, 7])

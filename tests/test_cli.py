@@ -98,7 +98,7 @@ def test_map_command_writes_png(tmp_path, capsys):
     with open(out, "rb") as fh:
         assert fh.read(8) == b"\x89PNG\r\n\x1a\n"
     text = capsys.readouterr().out
-    assert "stability map written" in text and any(f"m* = {m}" in text for m in (6, 7, 8))
+    assert "stability map written" in text and "m* = 7" in text   # the paper model gives 6
 
 
 def test_map_command_arguments():

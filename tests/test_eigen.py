@@ -28,7 +28,7 @@ def test_sparse_on_the_unreduced_pencil(pencil):
     d = lam_min(eigen.solve(pencil.lhs, pencil.rhs, "dense").values)
     K, M = pencil.full
     s = eigen.solve(K, M, "sparse", k=6).values
-    assert abs(s.real[np.argmin(np.abs(s - d))] - d) < 1e-7 * abs(d)
+    assert abs(lam_min(s) - d) < 1e-7 * abs(d)          # nothing spurious below it
 
 
 def test_slepc_matches_dense(pencil, slepc):
@@ -41,7 +41,7 @@ def test_slepc_on_the_unreduced_pencil(pencil, slepc):
     d = lam_min(eigen.solve(pencil.lhs, pencil.rhs, "dense").values)
     K, M = pencil.full
     s = eigen.solve(K, M, "slepc", k=6).values
-    assert abs(s.real[np.argmin(np.abs(s - d))] - d) < 1e-7 * abs(d)
+    assert abs(lam_min(s) - d) < 1e-7 * abs(d)          # nothing spurious below it
 
 
 def test_slepc_options_database(pencil, slepc):
@@ -84,8 +84,15 @@ def test_missing_slepc_is_explained(no_slepc):
 
 
 @pytest.mark.parametrize("run", ["threshold", "scan", "cli"])
-def test_missing_slepc_stops_every_driver_before_computing(no_slepc, run, capsys):
+def test_missing_slepc_stops_every_driver_before_computing(no_slepc, run, capsys,
+                                                           monkeypatch):
+    import basestates
     from basestates import Problem
+
+    def computed(*a, **k):
+        raise AssertionError("a base state was computed before the backend was checked")
+    monkeypatch.setattr(basestates, "branch", computed)
+    monkeypatch.setattr(basestates, "solve", computed)
     from stability import find_threshold
     from stability.scans import scan
     from stability.cli import main
@@ -112,7 +119,12 @@ def test_drift_ratio_separates_spurious():
     high = np.array([1.0 + 1e-12, 2.0 + 1e-12, 3.0 - 1e-12, 57.0])
     assert np.all(eigen.drift(good, high) < 1e-10)
     bad = np.array([1.0, 2.0, -40.0])
-    assert eigen.drift(bad, high)[2] > 0.1
+    # -40 is 41 from its nearest high value 1 and 41 from its one neighbour 1 in
+    # the sorted low set: drift exactly 1 (a spurious eigenvalue)
+    assert eigen.drift(bad, high)[2] == pytest.approx(1.0, rel=1e-12)
+    unsorted = np.array([3.0, 1.0, 2.0])
+    assert np.all(eigen.drift(unsorted, high) < 1e-10)
+    assert eigen.drift(np.array([2.0, 1.0, -40.0]), high)[2] == pytest.approx(1.0, rel=1e-12)
 
 
 def test_slepc_sparse_input(pencil, slepc):

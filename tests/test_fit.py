@@ -33,7 +33,7 @@ def test_exact_data_give_c_back_every_way():
         assert math.isclose(f.param("c")[0], C, rel_tol=1e-9), (f.observable, f.method)
     assert math.isclose(res.c, C, rel_tol=1e-9)
     assert res.m0 == M0 and res.d_w0_over_h == D0
-    assert math.isclose(res.scaling[0].values[0], D0 / M0 ** 2, rel_tol=0.02)
+    assert math.isclose(res.scaling[0].values[0], D0 / M0 ** 2, rel_tol=1e-9)   # exact: d ~ m^2
 
 
 @pytest.mark.parametrize("seed", [1, 2, 3])
@@ -50,7 +50,7 @@ def test_noisy_data_interval_contains_c(seed):
     assert lo < M0 < hi and free.dof == len(tau) - 2
     assert res.get("m", "paper").dof == len(tau) - 2   # tau = 0 left out, one parameter
     k, klo, khi = res.scaling[0].param("k")
-    assert klo < k < khi and abs(k - PAPER_K) < 0.01
+    assert klo < D0 / M0 ** 2 < khi and abs(k - PAPER_K) < 0.01
 
 
 def test_tau_max_and_missing_values_select_points():
@@ -89,7 +89,8 @@ def _table(tau, m, d, mc):
     cols = ("tau", "m", "d_w_over_h", "m_continuous", "converged", "error")
     types = ("float", "int", "float", "float", "bool", "str")
     rows = [(float(t), int(a), float(b), float(c), True, "") for t, a, b, c in zip(tau, m, d, mc)]
-    rows.append((1.0, None, None, None, False, "NewtonError: failed"))
+    # a failed point with finite (bogus) values: only its error marks it as failed
+    rows.append((1.0, 99, 1e3, 99.0, False, "NewtonError: failed"))
     return ScanTable(columns=cols, types=types, rows=tuple(rows), grid=(("tau", tuple(tau)),),
                      fixed=(), kind="problem",
                      settings=Settings(N=32, N_base=64, modes=(7, 8)), chain=4,
@@ -110,7 +111,8 @@ def test_table_and_cli_json(tmp_path, capsys):
     out = json.loads(capsys.readouterr().out)
     for key in ("c", "c_low", "c_high", "m0", "d_w0_over_h", "method"):
         assert key in out
-    assert out["c_low"] <= out["c"] <= out["c_high"] and out["m0"] == 7
+    assert out["c"] == pytest.approx(res.c, rel=1e-12) and out["m0"] == 7
+    assert out["c_low"] == pytest.approx(res.c_low, rel=1e-12) and out["n"] == len(res.tau)
     assert main(["fit", str(path)]) == 0
     text = capsys.readouterr().out
     assert "m_continuous" in text and "Eq. 33" in text and "95 %" in text

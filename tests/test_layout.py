@@ -21,7 +21,8 @@ def _modules():
 
 
 def _imports(name, path, modules):
-    """Project modules imported anywhere in ``path`` (module or function level)."""
+    """Project modules imported anywhere in ``path`` (module or function level);
+    ``from pkg import sub`` counts as an import of the submodule pkg.sub only."""
     is_pkg = path.name == "__init__.py"
     here = name if is_pkg else name.rsplit(".", 1)[0]
     found = set()
@@ -33,7 +34,10 @@ def _imports(name, path, modules):
             if node.level:
                 up = here.split(".")[: len(here.split(".")) - node.level + 1]
                 base = ".".join(up + ([base] if base else []))
-            targets = [base] + [f"{base}.{a.name}" for a in node.names]
+            subs = [f"{base}.{a.name}" for a in node.names]
+            targets = [t for t in subs if t in modules]
+            if len(targets) < len(subs):
+                targets.append(base)             # names defined in the module base itself
         else:
             continue
         for t in targets:
@@ -47,12 +51,6 @@ def _imports(name, path, modules):
 def test_no_import_cycles():
     modules = _modules()
     graph = {n: _imports(n, p, modules) for n, p in modules.items()}
-    # a package importing its own submodules (to export them) is not a cycle
-    # as long as no submodule imports a module that imports it back
-    for n in graph:
-        graph[n] = {m for m in graph[n] if not (n in PACKAGES or n.endswith(".cli")
-                                                or n.endswith(".scans"))
-                    or not m.startswith(n + ".")}
     state, stack = {}, []
 
     def visit(n):

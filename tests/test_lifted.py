@@ -114,4 +114,5 @@ def test_jacobian_is_exact():
     h = 1e-6
     Jfd = np.column_stack([(lifted.residual(u + h * e, p, 3.0, n) - lifted.residual(u - h * e, p, 3.0, n)) / (2 * h)
                            for e in np.eye(2 * n + 2)])
-    assert np.abs(J - Jfd).max() < 1e-5 * np.abs(J).max()
+    # column by column: a wrong small entry (a Robin coefficient ~0.2) must show
+    assert np.all(np.abs(J - Jfd).max(axis=0) <= 1e-6 * np.maximum(np.abs(J).max(axis=0), 1.0))

@@ -34,8 +34,8 @@ def test_thin_annulus_approaches_the_disk(m):
 
 def test_disk_converges_with_N():
     exact = jn_zeros(3, 1)[0] ** 2
-    errs = [abs(load_multiplier(disk(), 2, N=n) / exact - 1) for n in (4 + 6, 11)]
-    assert errs[1] < errs[0]
+    errs = [abs(load_multiplier(disk(), 2, N=n) / exact - 1) for n in (10, 11, 12)]
+    assert errs[1] < 0.1 * errs[0] and errs[2] < 0.1 * errs[1] and errs[2] < 1e-10
 
 
 def test_bring_your_own_profile_matches_base_state():

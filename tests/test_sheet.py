@@ -47,7 +47,7 @@ def test_bad_nu(nu):
 def test_non_positive_si(name):
     args = dict(E=1e5, nu=0.4, rho=1e3, h=1e-3, a=0.1)
     args[name] = 0.0
-    with pytest.raises(ValueError, match=name):
+    with pytest.raises(ValueError, match=rf"^{name} = 0\.0: must be a positive"):
         Sheet(**args)
 
 

@@ -2,6 +2,7 @@
 import math
 
 import numpy as np
+import pytest
 
 from basestates import Problem, Sheet, contact, solve
 
@@ -31,7 +32,7 @@ def test_si_conversion_fig4_case():
     si = s.to_si(sheet)
     assert math.isclose(si["R"], s.X * sheet.l_g) and math.isclose(si["d"], 4.66e-3)
     assert math.isclose(si["F"], s.F * 1127 * 9.81 * 0.27e-3 * sheet.l_g ** 2)
-    assert si["profile"]["r"][-1] <= 0.104 + 1e-12
+    assert si["profile"]["r"][-1] == pytest.approx(0.104, rel=1e-12)   # to the sheet edge
     # the lift force is a fraction of the sheet's weight (Fig. 2: F / Mg < 1)
     weight = 1127 * 9.81 * 0.27e-3 * math.pi * 0.104 ** 2
     assert 0 < si["F"] < weight

@@ -23,14 +23,20 @@ def test_frictionless_universal_threshold(material):
     res = find_threshold(Problem(nu=nu, x0=0.3), modes=range(4, 12), check=False)
     assert res.m in (7, 8)
     assert abs(res.d_w_over_h - PAPER_DW0) < 1.0
+    # and pinned to the model's own values (README table), 1e-3 relative
+    computed = {"htv4000": 15.80, "mold_star_15": 16.84, "elite_double_8": 17.06,
+                "ecoflex_00_20": 16.46}[material]
+    assert res.d_w_over_h == pytest.approx(computed, rel=1e-3)
 
 
 def test_threshold_result_is_consistent(frictionless):
     r = frictionless
     assert r.converged and r.model == "coupled" and r.backend == "dense"
-    finite = [t for t in r.modes if t.d_w_over_h is not None]
-    assert min(finite, key=lambda t: t.d_w_over_h).m == r.m
-    assert r.d_w_over_h == min(t.d_w_over_h for t in finite)
+    per_mode = {t.m: t.d_w_over_h for t in r.modes}
+    # the per-mode thresholds of the README table (computed independently there)
+    for m, d in ((6, 17.462), (7, 16.843), (8, 17.010), (10, 18.212)):
+        assert per_mode[m] == pytest.approx(d, abs=1e-3)
+    assert r.m == 7 and r.d_w_over_h == per_mode[7]
     # the eigenvalue of m* vanishes at threshold, other modes are stable there
     assert abs(r.eigenpair.value) < 1e-6
     for m in (r.m - 2, r.m + 3):
@@ -58,13 +64,15 @@ def test_eigenvalue_error_falls_exponentially():
 
 def test_paper_model_is_reported_too():
     r = find_threshold(Problem(nu=0.47, x0=0.3), modes=range(4, 10), model="paper", check=False)
-    assert r.model == "paper" and 4 <= r.m <= 9
+    assert r.model == "paper" and r.m == 6
+    assert r.d_w_over_h == pytest.approx(13.789, rel=1e-4)      # README: Eq. 29 wrinkles early
 
 
 def test_continued_start_gives_the_same_threshold(frictionless):
     p = Problem(nu=0.47, x0=0.3, tau=0.3)
     cold = find_threshold(p, modes=range(5, 11), check=False)
     warm = find_threshold(p, modes=range(5, 11), check=False, start=frictionless.base_state)
+    assert warm.continued and not cold.continued          # the start was really used
     assert warm.m == cold.m and abs(warm.d_w_over_h - cold.d_w_over_h) < 1e-8 * cold.d_w_over_h
 
 

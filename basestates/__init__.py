@@ -5,14 +5,15 @@ Dimensionless core (:class:`Problem`), SI edge (:class:`Sheet`).  Modules:
 system of the lifted disk and its Newton solve), ``contact`` (the frictional
 contact region and the Robin condition), ``continuation`` (the loading
 branch), ``state`` (the result), ``paper`` (the paper's reference numbers),
-``jsonable`` (the JSON convention), ``cli`` (``python -m basestates``).
+``jsonable`` (the JSON convention), ``files`` (result files), ``cli``
+(``python -m basestates``).
 """
 from .sheet import MATERIALS, Problem, Sheet
-from .lifted import N_BASE_DEFAULT, N_BASE_MIN, NewtonError
+from .lifted import N_BASE_DEFAULT, N_BASE_MAX, N_BASE_MIN, NewtonError
 from .state import BaseState, RadialProfile
 from .continuation import branch, solve, solve_fixed_radius
 
 __version__ = "0.1.0"
 __all__ = ["Sheet", "Problem", "MATERIALS", "BaseState", "RadialProfile", "NewtonError",
-           "solve", "branch", "solve_fixed_radius", "N_BASE_DEFAULT", "N_BASE_MIN",
+           "solve", "branch", "solve_fixed_radius", "N_BASE_DEFAULT", "N_BASE_MIN", "N_BASE_MAX",
            "__version__"]

@@ -36,12 +36,14 @@ from . import contact
 from .sheet import Problem
 
 __all__ = ["NewtonError", "residual", "jacobian", "newton", "plate_guess", "N_BASE_MIN",
-           "N_BASE_DEFAULT"]
+           "N_BASE_DEFAULT", "N_BASE_MAX"]
 
 #: fewest Chebyshev points of a base state (5 + 2 boundary rows, 3rd-order W equation)
 N_BASE_MIN = 12
 #: Chebyshev points of a base state unless asked otherwise (resolves d/h <~ 40 to 1e-9)
 N_BASE_DEFAULT = 96
+#: most Chebyshev points of a base state: the dense Newton Jacobian is (2N + 2)^2
+N_BASE_MAX = 1024
 
 
 class NewtonError(RuntimeError):
@@ -70,6 +72,12 @@ def _grid(N: int) -> _Grid:
     if N < N_BASE_MIN:
         raise ValueError(f"N = {N}: the base state needs at least {N_BASE_MIN} Chebyshev "
                          "points")
+    if N > N_BASE_MAX:
+        raise ValueError(
+            f"N = {N}: at most {N_BASE_MAX} Chebyshev points for a base state. The dense "
+            f"Newton Jacobian has (2N + 2)^2 entries ({(2 * N + 2) ** 2 * 8 / 1e6:.0f} MB "
+            "here, O(N^3) time per step) and rounding grows like N^4, while the state is "
+            "resolved to 1e-10 by N ~ 96-256 for d/h up to a few hundred")
     D1, D2, D3 = cheb.diff(N, 1), cheb.diff(N, 2), cheb.diff(N, 3)
     P3, P2 = cheb.resample(N, N - 3), cheb.resample(N, N - 2)
     return _Grid(N, cheb.nodes(N), D1, D2, cheb.first_kind(N - 3), P3, P3 @ D1, P3 @ D2,

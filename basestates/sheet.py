@@ -30,7 +30,13 @@ MATERIALS = {
 }
 
 
+def _number(name: str, value) -> None:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or math.isnan(value):
+        raise ValueError(f"{name} = {value!r}: must be a number")
+
+
 def _check_nu(nu: float) -> None:
+    _number("nu", nu)
     if not (-1.0 < nu <= 0.5):
         raise ValueError(
             f"nu = {nu}: Poisson's ratio must lie in (-1, 0.5] for an "
@@ -38,7 +44,8 @@ def _check_nu(nu: float) -> None:
 
 
 def _positive(name: str, value: float, hint: str = "") -> None:
-    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+    _number(name, value)
+    if not (math.isfinite(value) and value > 0):
         raise ValueError(f"{name} = {value}: must be a positive finite number{hint}")
 
 
@@ -79,16 +86,20 @@ class Problem:
     def __post_init__(self):
         _check_nu(self.nu)
         _positive("x0 (r_ind / l_g)", self.x0,
-                  "; use a small indenter radius such as 1e-3 for a point load")
+                  "; for a near-point load use a small indenter such as x0 = 0.1 (below "
+                  "~0.05 the r^2 log r layer at the indenter needs N_base > 96)")
+        _number("A (a / l_g)", self.A)
         if not (self.A > self.x0):
             raise ValueError(
                 f"A = a / l_g = {self.A} must exceed x0 = r_ind / l_g = {self.x0}: "
                 "the indenter (lifted region) is wider than the sheet")
+        _number("tau", self.tau)
         if not (math.isfinite(self.tau) and self.tau >= 0):
-            raise ValueError(f"tau = {self.tau}: the frictional stress must be >= 0 "
-                             "(mu >= 0)")
+            raise ValueError(f"tau = {self.tau}: the frictional stress mu a h / l_g^2 must "
+                             "be finite and >= 0 (mu >= 0)")
         if self.outer not in OUTER_CONDITIONS:
             raise ValueError(f"outer = {self.outer!r}: choose one of {OUTER_CONDITIONS}")
+        _number("gravity", self.gravity)
         if not self.gravity >= 0:
             raise ValueError(f"gravity = {self.gravity}: must be >= 0")
 
@@ -126,8 +137,10 @@ class Sheet:
         _check_nu(self.nu)
         for name in ("E", "rho", "h", "a", "r_ind", "g"):
             _positive(name, getattr(self, name), " (SI units)")
+        _number("mu", self.mu)
         if not (math.isfinite(self.mu) and self.mu >= 0):
-            raise ValueError(f"mu = {self.mu}: the friction coefficient must be >= 0")
+            raise ValueError(f"mu = {self.mu}: the friction coefficient must be finite and "
+                             ">= 0")
         if self.r_ind >= self.a:
             raise ValueError(f"r_ind = {self.r_ind} m must be smaller than the sheet "
                              f"radius a = {self.a} m")

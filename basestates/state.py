@@ -10,10 +10,14 @@ from . import chebyshev as cheb
 from . import contact
 from .sheet import Problem, Sheet
 
-__all__ = ["BaseState", "RadialProfile", "BASE_TAIL_TOL"]
+__all__ = ["BaseState", "RadialProfile", "BASE_TAIL_TOL", "Unresolved"]
 
 #: Chebyshev coefficient tail above which a base state is flagged unresolved.
 BASE_TAIL_TOL = 1e-7
+
+
+class Unresolved(ValueError):
+    """A base state that is not resolved on its grid was asked for its fields."""
 
 
 def _frozen_array(a) -> np.ndarray:
@@ -144,7 +148,7 @@ class BaseState:
         """sigma_rr, sigma_tt, slope, curvature at x in [x0, X]; refuses an
         unresolved state (the operator would inherit its error)."""
         if not self.converged:
-            raise ValueError(
+            raise Unresolved(
                 f"the base state at d/h = {self.delta:g} did not converge (residual "
                 f"{self.residual:.2e}, tail {self.tail:.2e}); raise N of the base state")
         d = self.lifted(x)

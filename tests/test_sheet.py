@@ -65,6 +65,8 @@ def test_negative_friction():
         Problem(tau=-1.0)
 
 
-def test_point_indenter_refused_with_remedy():
-    with pytest.raises(ValueError, match="small indenter radius"):
+def test_point_indenter_refused_with_a_remedy_that_works():
+    with pytest.raises(ValueError, match="small indenter such as x0 = 0.1"):
         Problem(x0=0.0)
+    from basestates import solve
+    assert solve(Problem(x0=0.1), 16.0).converged        # the suggestion converges

@@ -11,7 +11,9 @@ from __future__ import annotations
 import argparse
 import sys
 
+from basestates.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, parse_args
 from basestates.lifted import NewtonError
+from basestates.state import Unresolved
 from ..eigen import SlepcMissing
 from . import fit, map, scan, threshold, validate
 from .options import fail
@@ -19,12 +21,16 @@ from .options import fail
 __all__ = ["main"]
 
 SUBCOMMANDS = (threshold, scan, fit, map, validate)
+EXIT_CODES = ("exit codes: 0 done, 1 computed but not converged (or some scan points "
+              "failed, see the error column), 2 bad input (refused before computing), 3 a "
+              "result file could not be written (the result is printed instead), 130 "
+              "interrupted")
 
 
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m stability",
                                 description="Wrinkling of a heavy elastic sheet lifted "
-                                            "from a frictional plane.")
+                                            "from a frictional plane.", epilog=EXIT_CODES)
     sub = p.add_subparsers(dest="command", required=True)
     for module in SUBCOMMANDS:
         module.add_parser(sub)
@@ -32,13 +38,15 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    args = _parser().parse_args(argv)
+    args = parse_args(_parser(), argv)
     try:
         return args.run(args) or 0
     except SlepcMissing as exc:
         fail(str(exc))
-    except (ValueError, RuntimeError, NewtonError) as exc:
-        fail(str(exc))
+    except (Unresolved, NewtonError, RuntimeError) as exc:   # computed, did not converge
+        fail(str(exc), EXIT_NOT_CONVERGED)
+    except ValueError as exc:
+        fail(str(exc), EXIT_BAD_INPUT)
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED

@@ -15,6 +15,8 @@ import os
 
 import numpy as np
 
+from basestates.files import check_output, save
+from basestates.state import Unresolved
 from ..modemap import mode_curve, neutral_curve
 from .options import add_problem_arguments, add_solver_arguments, problem_from_args, \
     range_type, settings_from_args
@@ -44,6 +46,8 @@ def add_parser(sub):
     p.add_argument("--dpi", type=int, default=150, help="resolution of a PNG (default 150)")
     p.add_argument("--data", metavar="NPZ",
                    help="also save deltas, modes and lam to this .npz file")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace existing --out / --data files")
     p.set_defaults(run=run)
     return p
 
@@ -58,24 +62,23 @@ def _grid(d_range, spacing):
 def run(args) -> int:
     """Compute and write the stability map of parsed ``map`` arguments.
 
-    Prints a summary (m*, interpolated d_w/h); raises ValueError for a bad
-    output suffix or an unconverged base state.
+    Both files are checked before anything is computed (suffix, directory,
+    an existing file without --overwrite); prints a summary (m*,
+    interpolated d_w/h).  An unresolved base state raises
+    :class:`basestates.state.Unresolved` with the --N-base hint.
     """
-    suffix = os.path.splitext(args.out)[1].lower()
-    if suffix not in FORMATS:
-        raise ValueError(f"--out {args.out!r}: the suffix must be one of {FORMATS} "
-                         "(it sets the figure format)")
+    check_output(args.out, "--out", overwrite=args.overwrite, suffixes=FORMATS)
+    if args.data:
+        check_output(args.data, "--data", overwrite=args.overwrite, suffixes=(".npz",))
     problem, sheet = problem_from_args(args)
     settings = settings_from_args(args)
     deltas = _grid(args.d_range, getattr(args, "d_spacing", "linear"))
     modes = settings.modes
     try:
         deltas, _, lam = mode_curve(problem, deltas, settings)
-    except ValueError as exc:
-        if "did not converge" in str(exc):
-            raise ValueError(f"{exc} (--N-base is {args.N_base}; the top of --d-range, "
-                             f"d/h = {deltas[-1]:g}, needs the most)") from exc
-        raise
+    except Unresolved as exc:
+        raise Unresolved(f"{exc} (--N-base is {args.N_base}; the top of --d-range, "
+                         f"d/h = {deltas[-1]:g}, needs the most)") from exc
 
     from .. import plot
     A = "inf" if math.isinf(problem.A) else f"{problem.A:.3g}"
@@ -85,11 +88,18 @@ def run(args) -> int:
         title += f"\nh = {sheet.h * 1e3:g} mm, l_g = {sheet.l_g * 1e3:.3g} mm"
     fig = plot.stability_map(deltas, modes, lam, title=title)
     fig.axes[0].title.set_fontsize("small")
-    directory = os.path.dirname(os.path.abspath(args.out))
-    os.makedirs(directory, exist_ok=True)
-    fig.savefig(args.out, dpi=args.dpi)
-    if getattr(args, "data", None):
-        np.savez(args.data, deltas=deltas, modes=np.array(modes), lam=lam)
+    fmt = os.path.splitext(args.out)[1].lower()[1:]
+    code = save(args.out, lambda p: fig.savefig(p, dpi=args.dpi, format=fmt),
+                f"(the figure is lost; its data:)\ndeltas = {deltas.tolist()}\n"
+                f"modes = {list(modes)}\nlambda_min = {lam.tolist()}")
+    if args.data and not code:
+        def write_npz(p):
+            with open(p, "wb") as fh:
+                np.savez(fh, deltas=deltas, modes=np.array(modes), lam=lam)
+        code = save(args.data, write_npz, f"deltas = {deltas.tolist()}\nmodes = "
+                    f"{list(modes)}\nlambda_min = {lam.tolist()}", "--data")
+    if code:
+        return code
     dw = neutral_curve(deltas, lam)
     if np.isfinite(dw).any():
         j = int(np.nanargmin(dw))

@@ -12,6 +12,8 @@ import argparse
 import json
 import sys
 
+from basestates import Problem
+from basestates.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK
 from basestates.jsonable import jsonable
 from ..eigen import SlepcMissing
 from ..scans import DEFAULT_CHAIN, ScanTable, file_format, scan
@@ -21,11 +23,14 @@ from .options import add_problem_arguments, add_solver_arguments, fail, problem_
 __all__ = ["add_parser", "run", "scan_arguments", "mpi_world"]
 
 #: option dest -> (grid key, 'problem' | 'sheet' | 'both', help with its default)
+_D = Problem()
 SCANNED = {
-    "tau": ("tau", "problem", "relative frictional stress mu a h / l_g^2, Eq. 32 (default 0)"),
-    "a_over_lg": ("A", "problem", "sheet radius a / l_g, 'inf' allowed (default inf)"),
-    "x0": ("x0", "problem", "indenter radius r_ind / l_g (default 0.3)"),
-    "nu": ("nu", "both", "Poisson's ratio in (-1, 0.5] (default 0.47, or the material's)"),
+    "tau": ("tau", "problem", f"relative frictional stress mu a h / l_g^2, Eq. 32 "
+                              f"(default {_D.tau:g})"),
+    "a_over_lg": ("A", "problem", f"sheet radius a / l_g, 'inf' allowed (default {_D.A})"),
+    "x0": ("x0", "problem", f"indenter radius r_ind / l_g (default {_D.x0})"),
+    "nu": ("nu", "both", f"Poisson's ratio in (-1, 0.5] (default {_D.nu}, or the "
+                         "material's)"),
     "E": ("E", "sheet", "Young's modulus [Pa] (default: the material's)"),
     "rho": ("rho", "sheet", "density [kg/m^3] (default: the material's)"),
     "h": ("h", "sheet", "thickness [m] (needed for a sheet)"),
@@ -91,6 +96,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
     o.add_argument("--resume", action="store_true",
                    help="continue FILE: points already in it are not recomputed")
     o.add_argument("--overwrite", action="store_true", help="replace an existing FILE")
+    o.add_argument("--retry-failed", action="store_true",
+                   help="with --resume: compute the failed points of FILE again")
     o.add_argument("--chain", type=int, default=DEFAULT_CHAIN,
                    help="longest continuation run along the fastest parameter; runs "
                         f"are shared among MPI ranks (default {DEFAULT_CHAIN}, 1 = none)")
@@ -148,7 +155,7 @@ def scan_arguments(args) -> dict:
     return dict(base=problem, grid={SCANNED[d][0]: v for d, v in grid.items()},
                 sheet=sheet, settings=settings_from_args(args), chain=args.chain,
                 out=args.out, resume=args.resume, overwrite=args.overwrite,
-                progress=not args.no_progress)
+                retry_failed=args.retry_failed, progress=not args.no_progress)
 
 
 def mpi_world():
@@ -187,7 +194,7 @@ def run(args) -> int:
     def error(message: str):
         if root:
             fail(message)
-        raise SystemExit(2)
+        raise SystemExit(EXIT_BAD_INPUT)
 
     try:
         table = scan(comm=comm, **scan_arguments(args))
@@ -198,9 +205,9 @@ def run(args) -> int:
             where = f"; partial results in {args.out}, continue with --resume" \
                 if args.out else ""
             print(f"interrupted{where}", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
     if not root:
-        return 0
+        return EXIT_OK
     failed = sum(1 for r in table.records() if r["error"])
     if args.json:
         print(json.dumps(dict(meta=table.meta(), rows=jsonable(table.records()))))
@@ -209,7 +216,12 @@ def run(args) -> int:
         if args.out:
             print(f"{len(table)} points written to {args.out}"
                   + (f" ({comm.Get_size()} MPI ranks)" if comm is not None else ""))
-    if failed:
-        print(f"warning: {failed} of {len(table)} points failed (column error)",
-              file=sys.stderr)
-    return 0
+    unconverged = sum(1 for r in table.records() if not r["error"] and r["converged"] is False)
+    if failed or unconverged:
+        what = [f"{failed} failed (see the column error)"] if failed else []
+        what += [f"{unconverged} did not pass the resolution check"] if unconverged else []
+        hint = (f"; continue with --resume --retry-failed --out {args.out} to compute the "
+                "failed points again" if failed and args.out else "")
+        print(f"error: of {len(table)} points, {' and '.join(what)}{hint}", file=sys.stderr)
+        return EXIT_NOT_CONVERGED
+    return EXIT_OK

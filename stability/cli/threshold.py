@@ -3,7 +3,10 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 
+from basestates.cli import EXIT_NOT_CONVERGED, EXIT_OK
+from basestates.files import check_output, save
 from basestates.jsonable import jsonable
 from ..threshold import find_threshold
 from .options import add_problem_arguments, add_solver_arguments, problem_from_args, \
@@ -22,18 +25,19 @@ def add_parser(sub):
     p.add_argument("--out", metavar="FILE.json",
                    help="also save the result (the JSON object plus the eigenmode f(x), "
                         "phi(x) and the base-state profile at threshold) to this file")
+    p.add_argument("--overwrite", action="store_true", help="replace an existing --out file")
     p.set_defaults(run=run)
     return p
 
 
-def _save(path, out, res):
+def _save(path, out, res) -> int:
     pair, prof = res.eigenpair, res.base_state.profile()
     data = dict(out, eigenmode=dict(x=pair.x, f=pair.f, phi=pair.phi, lambda_=pair.value),
                 base_state=prof.to_dict(),
                 units="x = r/l_g, W = w/h, stresses in B/(h l_g^2), u_r in h^2/l_g; "
                       "d_w and lengths without _over_ in metres")
-    with open(path, "w") as fh:
-        json.dump(jsonable(data), fh)
+    text = json.dumps(jsonable(data))
+    return save(path, lambda p: p.write_text(text), text)
 
 
 def _checks(res) -> str:
@@ -45,6 +49,8 @@ def _checks(res) -> str:
 
 
 def run(args) -> int:
+    if args.out:
+        check_output(args.out, "--out", overwrite=args.overwrite, suffixes=(".json",))
     problem, sheet = problem_from_args(args)
     res = find_threshold(problem, settings_from_args(args))
     out = res.to_dict()
@@ -53,11 +59,12 @@ def run(args) -> int:
                    R=res.base_state.X * sheet.l_g)
         for row in out["modes"]:
             row["d_w"] = None if row["d_w_over_h"] is None else row["d_w_over_h"] * sheet.h
-    if args.out:
-        _save(args.out, out, res)
+    code = _save(args.out, out, res) if args.out else EXIT_OK
+    if code:
+        return code
     if args.json:
         print(json.dumps(out))
-        return 0
+        return _verdict(res)
     A = "inf" if math.isinf(problem.A) else f"{problem.A:.4g}"
     print(f"wrinkling threshold, model {res.model}, backend {res.backend}, N = {res.N} "
           f"(base {res.N_base})")
@@ -74,4 +81,14 @@ def run(args) -> int:
         mark = "  <- m*" if t.m == res.m else ""
         val = "   stable" if t.d_w_over_h is None else f"{t.d_w_over_h:9.4f}"
         print(f"  {t.m:4d} {val}{mark}")
-    return 0
+    return _verdict(res)
+
+
+def _verdict(res) -> int:
+    """Exit code 1 with a message when a check ran and failed."""
+    if res.converged is False:
+        print("error: the threshold did not pass its resolution check (drift ratio or "
+              "N -> 3N/2 change above tolerance, or an unresolved base state): raise --N "
+              "and --N-base", file=sys.stderr)
+        return EXIT_NOT_CONVERGED
+    return EXIT_OK

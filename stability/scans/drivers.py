@@ -31,6 +31,7 @@ machine).
 """
 from __future__ import annotations
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -41,12 +42,13 @@ from tqdm import tqdm
 import basestates as bs
 from basestates import Problem, Sheet
 from basestates.blas import single_threaded
+from basestates.files import OutputError, check_output
 from .. import eigen
 from ..settings import Settings
 from ..threshold import find_threshold
 from . import schema
 from .grid import DEFAULT_CHAIN, Point, grid_points, grid_values
-from .table import ScanTable, file_format
+from .table import ScanTable, _span, _span_int, file_format
 
 __all__ = ["scan", "solve_point"]
 
@@ -131,29 +133,53 @@ class _Sink:
             table.write(self.path)      # canonical row order, atomically
 
 
-def _existing(path, template: ScanTable, points, resume: bool, overwrite: bool) -> dict:
-    """Rows already in ``path`` (resume), by point index."""
+def _show(value) -> str:
+    """A setting or grid for a message: ranges of modes and long lists shortened."""
+    if isinstance(value, (list, tuple)) and value and all(isinstance(v, int) for v in value):
+        return _span_int(value)
+    if isinstance(value, (list, tuple)) and len(value) > 4:
+        return _span(value)
+    return repr(value)
+
+
+def _in_order(old, new) -> bool:
+    """The old values appear in ``new`` in the same order (new may add values)."""
+    it = iter(new)
+    return all(any(v == w for w in it) for v in old)
+
+
+def _existing(path, template: ScanTable, points, resume: bool, overwrite: bool,
+              retry_failed: bool = False) -> dict:
+    """Rows already in ``path`` (resume), by point index; checks that the file
+    can be written before anything is computed."""
     if path is None:
         if resume:
             raise ValueError("resume=True needs out= (the file to continue)")
         return {}
     path = Path(path)
     file_format(path)
-    if not path.exists():
+    if not path.exists() or not resume:
+        if path.exists() and not overwrite:
+            raise FileExistsError(f"{path} exists: resume=True (--resume) continues it, "
+                                  "overwrite=True (--overwrite) replaces it")
+        check_output(path, "out", overwrite=True)
         return {}
-    if not resume:
-        if overwrite:
-            return {}
-        raise FileExistsError(f"{path} exists: resume=True (--resume) continues it, "
-                              "overwrite=True (--overwrite) replaces it")
+    check_output(path, "out", overwrite=True)
+    if not os.access(path, os.W_OK):
+        raise OutputError(f"cannot resume {path}: the file is not writable")
     old = ScanTable.read(path)
     for name, a, b in template._meta_pairs(old):
         if name != "grid" and a != b:
-            raise ValueError(f"cannot resume {path}: its {name} is {b!r}, this scan's is "
-                             f"{a!r} (use the same settings, or another file)")
+            raise ValueError(f"cannot resume {path}: its {name} is {_show(b)}, this scan's "
+                             f"is {_show(a)} (use the same settings, or another file)")
     if old.keys != template.keys or old.columns != template.columns:
-        raise ValueError(f"cannot resume {path}: it scans {old.keys}, this scan "
-                         f"{template.keys}")
+        raise ValueError(f"cannot resume {path}: it scans {', '.join(old.keys)}, this scan "
+                         f"{', '.join(template.keys)}")
+    for (key, new), (_, before) in zip(template.grid, old.grid):
+        if not _in_order(before, new):
+            raise ValueError(f"cannot resume {path}: its {key} values ({_show(before)}) are "
+                             f"not in the order of this scan's ({_show(new)}): give them in "
+                             "the same order (new values may be added), or use another file")
     where = {p.key: p.index for p in points}
     done = {}
     for r in old.records():
@@ -164,6 +190,8 @@ def _existing(path, template: ScanTable, points, resume: bool, overwrite: bool) 
                              "not on this grid (extend the grid or use another file)")
         if where[key] in done:
             raise ValueError(f"cannot resume {path}: the point {key} appears twice")
+        if retry_failed and r["error"]:
+            continue                    # computed again
         done[where[key]] = r
     return done
 
@@ -286,8 +314,8 @@ def _on_root(comm, fn):
 @single_threaded
 def scan(base: Problem | None, grid: dict, *, sheet: Sheet | None = None,
          settings: Settings | None = None, chain: int = DEFAULT_CHAIN, out=None,
-         resume: bool = False, overwrite: bool = False, progress=True, comm=None,
-         **overrides) -> ScanTable:
+         resume: bool = False, overwrite: bool = False, retry_failed: bool = False,
+         progress=True, comm=None, **overrides) -> ScanTable:
     """Wrinkling thresholds (m*, d_w/h, d_w(m)/h) on a grid of parameters.
 
     Parameters
@@ -325,6 +353,11 @@ def scan(base: Problem | None, grid: dict, *, sheet: Sheet | None = None,
         ``seconds`` (compare with :meth:`ScanTable.same_as`).
     overwrite : bool
         Replace an existing ``out`` (otherwise it is an error unless resume).
+    retry_failed : bool
+        With ``resume``: compute the failed points of ``out`` again (e.g.
+        with another N_base, if that is what their error suggests; the
+        settings must match the file's, so change what the error names by
+        starting a new file).
     progress : bool or callable
         True: a progress bar on stderr (tqdm); a callable is called as
         ``progress(done, total, row)`` after each row is written (raising
@@ -349,7 +382,10 @@ def scan(base: Problem | None, grid: dict, *, sheet: Sheet | None = None,
     template = schema.template(base, sheet, grid_values(grid, sheet), settings, chain)
     size = 1 if comm is None else comm.Get_size()
     root = comm is None or comm.Get_rank() == 0
-    done = _on_root(comm, lambda: _existing(out, template, points, resume, overwrite))
+    if retry_failed and not resume:
+        raise ValueError("retry_failed=True (--retry-failed) needs resume=True (--resume)")
+    done = _on_root(comm, lambda: _existing(out, template, points, resume, overwrite,
+                                            retry_failed))
     rows = {i: done[i] for i in done}
     sink = _Sink(out if root else None, template,
                  [tuple(rows[i][c] for c in template.columns) for i in sorted(rows)])

@@ -50,13 +50,12 @@ import csv
 import io
 import json
 import math
-import os
-import tempfile
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 
+from basestates.files import atomic_write
 from basestates.jsonable import jsonable, unjson_float
 from ..settings import Settings, SettingsView
 
@@ -115,23 +114,6 @@ def _parse_cell(text: str, kind: str, name: str):
     return text == "True"
 
 
-def _atomic_write(path: Path, write) -> None:
-    """Call ``write(tmp_path)`` and move the result over ``path`` (os.replace)."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp",
-                               dir=str(path.parent) or ".")
-    os.close(fd)
-    try:
-        write(Path(tmp))
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-
-
 # ---------------------------------------------------------------- table ----
 
 @dataclass(frozen=True)
@@ -150,6 +132,8 @@ class ScanTable(SettingsView):
     settings : Settings        how every threshold was computed
     chain : int                longest continuation run (see :func:`scan`)
     version : str              toolkit version that started the scan
+    lines : tuple of int       the file line of each row (a table read from CSV;
+                               empty otherwise), for messages
     """
 
     columns: tuple
@@ -161,6 +145,7 @@ class ScanTable(SettingsView):
     settings: Settings
     chain: int
     version: str
+    lines: tuple = field(default=(), compare=False, repr=False)
 
     @property
     def modes(self) -> tuple:
@@ -272,8 +257,12 @@ class ScanTable(SettingsView):
         for name in mine:
             yield name, mine[name], theirs[name]
 
-    def with_rows(self, rows) -> "ScanTable":
-        return replace(self, rows=tuple(tuple(r) for r in rows))
+    def with_rows(self, rows, lines=()) -> "ScanTable":
+        return replace(self, rows=tuple(tuple(r) for r in rows), lines=tuple(lines))
+
+    def where(self, i: int) -> str:
+        """Where row i is, for a message: 'line L' of its CSV file, else 'row i'."""
+        return f"line {self.lines[i]}" if self.lines else f"row {i + 1}"
 
     # -- metadata ---------------------------------------------------------
 
@@ -341,38 +330,46 @@ class ScanTable(SettingsView):
     def to_csv(self, path) -> None:
         """Write the table as CSV (atomically: temp file + os.replace)."""
         text = self.csv_header() + "".join(self.csv_line(r) for r in self.rows)
-        _atomic_write(Path(path), lambda p: p.write_text(text))
+        atomic_write(Path(path), lambda p: p.write_text(text))
 
     @classmethod
-    def _read_csv(cls, path) -> "ScanTable":
-        text = Path(path).read_text()
-        lines = text.split("\n")
-        if lines and lines[-1] != "":
-            lines = lines[:-1]           # an interrupted, partly written last line
-        meta, body = None, []
-        for line in lines:
+    def _read_csv(cls, path, strict: bool = False) -> "ScanTable":
+        lines = Path(path).read_text().split("\n")
+        partial = bool(lines) and lines[-1] != ""   # an interrupted, partly written last line
+        if lines and lines[-1] == "":
+            lines = lines[:-1]
+        meta, body = None, []                # body: (file line number, text)
+        for number, line in enumerate(lines, start=1):
             if not body and line.startswith("#"):
                 if line.startswith("# meta: "):
                     meta = json.loads(line[len("# meta: "):])
                 continue
             if line:
-                body.append(line)
+                body.append((number, line))
         if meta is None:
             raise ValueError(f"{path}: no '# meta:' line; not a {FORMAT} CSV file")
         table = cls.empty(meta)
-        records = list(csv.reader(body))
+        records = list(csv.reader([text for _, text in body]))
         if not records or tuple(records[0]) != table.columns:
             raise ValueError(f"{path}: the header line does not match the metadata")
-        rows = []
+        rows, numbers = [], []
         for k, rec in enumerate(records[1:]):
-            if len(rec) != len(table.columns):
-                if k == len(records) - 2:
-                    break                # truncated last record
-                raise ValueError(f"{path}: data line {k + 1} has {len(rec)} fields, "
-                                 f"expected {len(table.columns)}")
-            rows.append(tuple(_parse_cell(v, t, c) for v, t, c
-                              in zip(rec, table.types, table.columns)))
-        return table.with_rows(rows)
+            number = body[k + 1][0]
+            last = k == len(records) - 2
+            if len(rec) != len(table.columns) or (last and partial):
+                if last and not strict:
+                    break                # truncated last record: resume completes it
+                raise ValueError(f"{path}: line {number} has {len(rec)} of "
+                                 f"{len(table.columns)} fields" + (
+                                     " (cut short: an interrupted scan? --resume completes "
+                                     "it)" if last else ""))
+            try:
+                rows.append(tuple(_parse_cell(v, t, c) for v, t, c
+                                  in zip(rec, table.types, table.columns)))
+            except ValueError as exc:
+                raise ValueError(f"{path}: line {number}: {exc}") from None
+            numbers.append(number)
+        return table.with_rows(rows, numbers)
 
     # -- HDF5 -------------------------------------------------------------
 
@@ -387,7 +384,7 @@ class ScanTable(SettingsView):
         missing) and ``/stable`` [row, mode].
         """
         h5py = _h5py()
-        _atomic_write(Path(path), lambda p: self._write_h5(h5py, p))
+        atomic_write(Path(path), lambda p: self._write_h5(h5py, p))
 
     def _write_h5(self, h5py, path) -> None:
         with h5py.File(path, "w", track_order=True) as f:
@@ -442,13 +439,26 @@ class ScanTable(SettingsView):
         (self.to_csv if file_format(path) == "csv" else self.to_hdf5)(path)
 
     @classmethod
-    def read(cls, path) -> "ScanTable":
-        """Read a table written by :meth:`to_csv` or :meth:`to_hdf5` (or a
-        partial file left by an interrupted scan)."""
+    def read(cls, path, strict: bool = False) -> "ScanTable":
+        """Read a table written by :meth:`to_csv` or :meth:`to_hdf5`.
+
+        A partial file left by an interrupted scan is read up to its last
+        complete row; with ``strict`` a cut-short last line is refused (for
+        analyses such as :func:`stability.fit.fit`).  Anything that is not a
+        scan file raises ValueError naming the file.
+        """
         path = Path(path)
         with open(path, "rb") as fh:
             is_h5 = fh.read(8) == _HDF5_SIGNATURE
-        return cls._read_h5(path) if is_h5 else cls._read_csv(path)
+        try:
+            return cls._read_h5(path) if is_h5 else cls._read_csv(path, strict)
+        except ValueError as exc:
+            if str(path) in str(exc):
+                raise
+            raise ValueError(f"{path}: not a readable {FORMAT} file ({exc})") from None
+        except (OSError, KeyError, TypeError, UnicodeDecodeError) as exc:
+            raise ValueError(f"{path}: not a readable {FORMAT} file ({type(exc).__name__}: "
+                             f"{exc})") from None
 
 
 def _h5py():

@@ -198,29 +198,67 @@ class FitResult:
 
 # ------------------------------------------------------------------ data ----
 
-def _data(source) -> dict:
+def _rows(source, where):
+    """The table's usable rows: not failed, and matching ``where``; with a
+    description of each row for messages (its file line, or its index)."""
+    ok = source.column("error") == ""
+    for key, value in (where or {}).items():
+        if key not in source.columns:
+            raise ValueError(f"fit: where {key!r}: the table has no column {key!r} "
+                             f"(scanned: {', '.join(source.keys)})")
+        col = source.column(key)
+        match = np.isclose(col, float(value), rtol=1e-12, atol=0) | (col == float(value))
+        if not match.any():
+            raise ValueError(f"fit: where {key} = {value:g} selects no row (values: "
+                             f"{', '.join(f'{v:g}' for v in np.unique(col))})")
+        ok &= match
+    return np.flatnonzero(ok)
+
+
+def _check_finite(d: dict, labels) -> None:
+    """A damaged row (inf, a negative threshold or mode) is refused by its place."""
+    for k, low in (("tau", None), ("m", 0.0), ("d_w_over_h", 0.0), ("m_continuous", 0.0)):
+        v = d.get(k)
+        if v is None:
+            continue
+        for i in np.flatnonzero(np.isinf(v) | (np.isfinite(v) & (v <= low if low is not None
+                                                                  else v < 0))):
+            need = "finite and >= 0" if low is None else "finite and > 0"
+            raise ValueError(f"fit: {labels[i]}: {k} = {v[i]:g} must be {need} (a damaged "
+                             "table? recompute that point)")
+
+
+def _data(source, where=None) -> dict:
     """tau, m, d_w_over_h, m_continuous (or None), converged as float arrays."""
     from .scans import ScanTable
     if isinstance(source, ScanTable):
-        ok = source.column("error") == ""
-        d = {k: source.column(k)[ok] for k in ("tau", "m", "d_w_over_h")}
-        d["m_continuous"] = (source.column("m_continuous")[ok]
+        idx = _rows(source, where)
+        labels = [source.where(i) for i in idx]
+        d = {k: source.column(k)[idx] for k in ("tau", "m", "d_w_over_h")}
+        d["m_continuous"] = (source.column("m_continuous")[idx]
                              if "m_continuous" in source.columns else None)
-        d["converged"] = source.column("converged")[ok]
-    elif isinstance(source, dict):
-        missing = [k for k in ("tau", "m", "d_w_over_h") if k not in source]
-        if missing:
-            raise ValueError(f"fit: the data need {', '.join(missing)}")
-        d = {k: source[k] for k in ("tau", "m", "d_w_over_h")}
-        d["m_continuous"] = source.get("m_continuous")
-        d["converged"] = source.get("converged")
+        d["converged"] = source.column("converged")[idx]
+        keys = [k for k in source.keys if k != "tau"]
     else:
-        seq = list(source)
-        if len(seq) not in (3, 4):
-            raise ValueError("fit: give a ScanTable, a dict or (tau, m, d_w_over_h"
-                             "[, m_continuous])")
-        d = dict(tau=seq[0], m=seq[1], d_w_over_h=seq[2],
-                 m_continuous=seq[3] if len(seq) == 4 else None, converged=None)
+        if where:
+            raise ValueError("fit: where= selects rows of a ScanTable; select the arrays "
+                             "yourself")
+        keys = []
+        if isinstance(source, dict):
+            missing = [k for k in ("tau", "m", "d_w_over_h") if k not in source]
+            if missing:
+                raise ValueError(f"fit: the data need {', '.join(missing)}")
+            d = {k: source[k] for k in ("tau", "m", "d_w_over_h")}
+            d["m_continuous"] = source.get("m_continuous")
+            d["converged"] = source.get("converged")
+        else:
+            seq = list(source)
+            if len(seq) not in (3, 4):
+                raise ValueError("fit: give a ScanTable, a dict or (tau, m, d_w_over_h"
+                                 "[, m_continuous])")
+            d = dict(tau=seq[0], m=seq[1], d_w_over_h=seq[2],
+                     m_continuous=seq[3] if len(seq) == 4 else None, converged=None)
+        labels = None
     out = {}
     for k in ("tau", "m", "d_w_over_h", "m_continuous"):
         if d[k] is not None:
@@ -228,10 +266,12 @@ def _data(source) -> dict:
     n = out["tau"].size
     if any(v.size != n for v in out.values()):
         raise ValueError("fit: tau, m, d_w_over_h (and m_continuous) differ in length")
+    _check_finite(out, labels or [f"point {i + 1}" for i in range(n)])
     out.setdefault("m_continuous", None)
     # False only where the check ran and failed (None: not checked)
     out["converged"] = (np.ones(n, bool) if d["converged"] is None
                         else np.array([v is not False for v in d["converged"]], bool))
+    out["keys"] = keys
     return out
 
 
@@ -243,7 +283,7 @@ def _select(d: dict, tau_max: float) -> dict:
     if d["m_continuous"] is not None:
         if not np.isfinite(d["m_continuous"][keep]).all():
             d = dict(d, m_continuous=None)
-    out = {k: (None if v is None else v[keep]) for k, v in d.items()}
+    out = {k: (v if k == "keys" or v is None else v[keep]) for k, v in d.items()}
     n, taus = out["tau"].size, np.unique(out["tau"])
     positive = int(np.sum(out["tau"] > 0))
     if n < 3 or taus.size < 2 or positive < 2:
@@ -260,8 +300,11 @@ def _references(d: dict, m0, d_w0) -> tuple:
     """(m0, m0_continuous, d_w0_over_h, where from)."""
     zero = np.flatnonzero(d["tau"] == 0)
     if zero.size > 1:
-        raise ValueError(f"fit: {zero.size} rows at tau = 0 (the table varies another "
-                         "parameter too): fit one series at a time or give m0 and d_w0")
+        others = ", ".join(d["keys"]) or "another parameter"
+        how = (f"select one with where={{'{d['keys'][0]}': value}} (command line: --where "
+               f"{d['keys'][0]}=VALUE)" if d["keys"] else "select the rows of one series")
+        raise ValueError(f"fit: {zero.size} rows at tau = 0: the table varies {others} as "
+                         f"well as tau, and the law is fitted to one series at a time: {how}")
     if (m0 is None or d_w0 is None) and zero.size == 0:
         raise ValueError("fit: no tau = 0 row to fix the frictionless m0 and d_w0 (the "
                          "paper's way): include tau = 0 in the scan or give m0 and d_w0")
@@ -340,7 +383,7 @@ def _fit_k(m, d, observable) -> CurveFit:
 
 
 def fit(table_or_arrays, m0: float | None = None, d_w0: float | None = None,
-        tau_max: float = 2.0) -> FitResult:
+        tau_max: float = 2.0, where: dict | None = None) -> FitResult:
     """Fit the paper's friction law (Eqs. 33-35) to a scan over tau.
 
     Parameters
@@ -359,6 +402,9 @@ def fit(table_or_arrays, m0: float | None = None, d_w0: float | None = None,
         row.
     tau_max : float
         Only points with tau < tau_max are fitted (the paper: tau < 2).
+    where : dict, optional
+        For a ScanTable that scans more than tau: the rows of one series,
+        e.g. ``{'A': 33.5}``.
 
     Returns
     -------
@@ -373,7 +419,7 @@ def fit(table_or_arrays, m0: float | None = None, d_w0: float | None = None,
         Fewer than 3 usable points with tau < tau_max (or fewer than 2 with
         tau > 0), no tau = 0 row and no m0 / d_w0, or several tau = 0 rows.
     """
-    d = _select(_data(table_or_arrays), float(tau_max))
+    d = _select(_data(table_or_arrays, where), float(tau_max))
     ref_m, ref_mc, ref_d, where = _references(d, m0, d_w0)
     tau = d["tau"]
     fits = list(_fit_m(tau, d["m"], ref_m, "m"))

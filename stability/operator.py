@@ -201,15 +201,24 @@ def _power_derivs(p, x):
 
 
 def _phi_outer_rows(m, X, A):
-    if math.isinf(A):
+    """Two rows: the value and first three derivatives of phi at X lie in the
+    span of the admissible outer solutions.
+
+    A = inf: the decaying x^-m, x^(2-m).  Finite A: the combinations of
+    x^m, x^-m, x^(m+2), x^(2-m) with phi(A) = phi'(A) = 0 (sigma_rr =
+    sigma_rtheta = 0 at the free edge, m >= 2).  The powers are normalised at
+    A, (x / A)^p, so that the edge conditions are well conditioned for any
+    A / X; where the edge's weight (X / A)^(2m - 2) is below rounding
+    (< e^-40) the rows are those of A = inf (no overflow for huge A).
+    """
+    if math.isinf(A) or (2 * m - 2) * math.log(A / X) > 40.0:
         V = np.column_stack([_power_derivs(-m, X), _power_derivs(2 - m, X)])
-    else:
-        powers = [m, -m, m + 2, 2 - m]
-        r = A / X
-        # g(A) = 0 and g'(A) = 0 (sigma_rr = sigma_rtheta = 0 at the free edge, m >= 2)
-        H = np.array([[r ** p for p in powers], [p * r ** (p - 1) for p in powers]])
-        V = np.column_stack([_power_derivs(p, X) for p in powers]) @ sla.null_space(H)
-    return _span_rows(V)
+        return _span_rows(V)
+    powers = [m, -m, m + 2, 2 - m]
+    H = np.array([[1.0] * 4, powers], dtype=float)       # g(A) = 0, A g'(A) = 0
+    scale = np.array([(X / A) ** p for p in powers])     # (x / A)^p at x = X
+    V = (np.column_stack([_power_derivs(p, X) for p in powers]) * scale) @ sla.null_space(H)
+    return _span_rows(V / np.linalg.norm(V, axis=0))
 
 
 def _phi_inner_rows(m, x0):

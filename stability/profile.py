@@ -69,9 +69,18 @@ class Profile:
     _interp: dict = field(default=None, init=False, repr=False)
 
     def __post_init__(self):
-        x = np.asarray(self.x, dtype=float)
-        if x.ndim != 1 or x.size < 2 or np.any(np.diff(x) <= 0):
-            raise ValueError("Profile.x must be a 1-D strictly increasing array of >= 2 points")
+        try:
+            x = np.asarray(self.x, dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError(f"Profile.x = {self.x!r}: give an array of numbers") from None
+        if x.ndim != 1 or x.size < 2:
+            raise ValueError(f"Profile.x must be a 1-D array of >= 2 points (got shape "
+                             f"{x.shape})")
+        if not np.all(np.isfinite(x)):
+            raise ValueError(f"Profile.x has {int(np.sum(~np.isfinite(x)))} non-finite "
+                             "value(s) (NaN or inf): x = r / l_g must be finite")
+        if np.any(np.diff(x) <= 0):
+            raise ValueError("Profile.x must increase strictly")
         if x[0] < 0:
             raise ValueError(f"Profile.x starts at {x[0]} < 0: x = r / l_g is a radius")
         x.setflags(write=False)
@@ -80,11 +89,23 @@ class Profile:
             v = getattr(self, name)
             if v is None:
                 continue
-            v = np.broadcast_to(np.asarray(v, dtype=float), x.shape).copy()
+            try:
+                v = np.asarray(v, dtype=float)
+            except (TypeError, ValueError):
+                raise ValueError(f"Profile.{name}: give an array of numbers") from None
+            if v.ndim > 1 or (v.ndim == 1 and v.size != x.size):
+                raise ValueError(f"Profile.{name} has {v.size} values for {x.size} points "
+                                 "of x (give one per point, or a scalar)")
+            v = np.broadcast_to(v, x.shape).copy()
             if not np.all(np.isfinite(v)):
                 raise ValueError(f"Profile.{name} has non-finite values")
             v.setflags(write=False)
             object.__setattr__(self, name, v)
+        if self.nu is not None:
+            if isinstance(self.nu, bool) or not isinstance(self.nu, (int, float)) \
+                    or not -1.0 < self.nu <= 0.5:
+                raise ValueError(f"Profile.nu = {self.nu!r}: Poisson's ratio must lie in "
+                                 "(-1, 0.5]")
         object.__setattr__(self, "_interp", {})
 
     @property

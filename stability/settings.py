@@ -16,9 +16,10 @@ from dataclasses import asdict, dataclass, fields, replace
 
 import numpy as np
 
-from basestates import N_BASE_DEFAULT, N_BASE_MIN
+from basestates import N_BASE_DEFAULT, N_BASE_MAX, N_BASE_MIN
 
-__all__ = ["Settings", "DEFAULTS", "MODELS", "BACKENDS", "N_MODE_MIN", "SettingsView"]
+__all__ = ["Settings", "DEFAULTS", "MODELS", "BACKENDS", "N_MODE_MIN", "N_MODE_MAX",
+           "SettingsView"]
 
 #: the two linearisations (docs/derivation.md sections 4 and 6): the paper's
 #: Eq. 29 and the fully coupled one, which is the default
@@ -28,13 +29,18 @@ BACKENDS = ("dense", "sparse", "slepc")
 #: fewest Chebyshev points of a mode: a fourth-order operator with four boundary
 #: rows per field
 N_MODE_MIN = 10
+#: most Chebyshev points of a mode: the dense eigen-solve costs O(N^3) and the
+#: eigenvalue is converged to its rounding floor (1e-8) by N ~ 24-48
+N_MODE_MAX = 256
 
 
-def _integer(name, value, low):
+def _integer(name, value, low, high=None, why=""):
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
         raise ValueError(f"{name} = {value!r}: must be an integer >= {low}")
     if value < low:
         raise ValueError(f"{name} = {value}: must be an integer >= {low}")
+    if high is not None and value > high:
+        raise ValueError(f"{name} = {value}: at most {high}; {why}")
     return int(value)
 
 
@@ -125,8 +131,14 @@ class Settings:
         if self.backend not in BACKENDS:
             raise ValueError(f"backend = {self.backend!r}: choose one of {BACKENDS}")
         set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731 (frozen)
-        set_("N", _integer("N", self.N, N_MODE_MIN))
-        set_("N_base", _integer("N_base", self.N_base, N_BASE_MIN))
+        set_("N", _integer("N", self.N, N_MODE_MIN, N_MODE_MAX,
+                           f"the dense eigen-solve costs O(N^3) time and O(N^2) memory "
+                           f"({self.N}: ~{(self.N / 48) ** 3 * 3e-3:.3g} s a solve, "
+                           "hundreds a threshold) and lambda_min is converged to 1e-8 "
+                           "by N ~ 24-48 (README, spectral convergence)"))
+        set_("N_base", _integer("N_base", self.N_base, N_BASE_MIN, N_BASE_MAX,
+                                "the dense Newton Jacobian of the base state is (2N + 2)^2 "
+                                "and the state is resolved to 1e-10 by N ~ 96-256"))
         set_("modes", _modes(self.modes, self.model))
         if not isinstance(self.check, (bool, np.bool_)):
             raise ValueError(f"check = {self.check!r}: must be True or False")

@@ -226,6 +226,9 @@ def find_threshold(problem: Problem, settings: Settings | None = None, *,
     **overrides : fields of Settings replaced for this call, e.g.
         ``find_threshold(problem, modes=range(4, 12), check=False)``.
     """
+    if not isinstance(problem, Problem):
+        raise TypeError(f"problem must be a basestates.Problem (e.g. Problem(nu=0.47, "
+                        f"x0=0.3)), got {type(problem).__name__}")
     s = Settings.make(settings, **overrides)
     eigen.require_backend(s.backend)
     first, deltas, continued, prev_lam = _first_state(problem, s, start)

@@ -27,6 +27,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
                    help="frictionless m0 (default: the tau = 0 row)")
     p.add_argument("--d-w0", type=parse_float, default=None, metavar="D_W0_OVER_H",
                    help="frictionless d_w0 / h (default: the tau = 0 row)")
+    p.add_argument("--where", metavar="KEY=VALUE", action="append", default=[],
+                   help="fit the rows with KEY = VALUE only (a table that scans more than "
+                        "tau; repeat for several keys), e.g. --where A=33.5")
     p.add_argument("--json", action="store_true",
                    help="print one JSON object (c, c_low, c_high, m0, d_w0_over_h, "
                         "method, fits)")
@@ -37,12 +40,21 @@ def add_parser(sub) -> argparse.ArgumentParser:
 def run(args) -> int:
     """Run ``fit`` for parsed arguments; returns the exit status."""
     try:
-        table = ScanTable.read(args.file)
-        res = fit(table, m0=args.m0, d_w0=args.d_w0, tau_max=args.tau_max)
+        where = {}
+        for item in args.where:
+            key, sep, value = item.partition("=")
+            if not sep:
+                raise ValueError(f"--where {item!r}: give KEY=VALUE, e.g. A=33.5")
+            where[key.strip()] = parse_float(value)
+        table = ScanTable.read(args.file, strict=True)
+        res = fit(table, m0=args.m0, d_w0=args.d_w0, tau_max=args.tau_max, where=where)
     except FileNotFoundError:
         fail(f"{args.file}: no such file")
+    except argparse.ArgumentTypeError as exc:
+        fail(f"--where: {exc}")
     except (ValueError, KeyError, ImportError, OSError) as exc:
-        fail(f"{args.file}: {exc}" if not isinstance(exc, ValueError) else str(exc))
+        text = str(exc)
+        fail(text if text.startswith(str(args.file)) else f"{args.file}: {text}")
     if args.json:
         print(json.dumps(jsonable(res.to_dict())))
     else:

@@ -375,6 +375,9 @@ def scan(base: Problem | None, grid: dict, *, sheet: Sheet | None = None,
         unstable mode...) is recorded with its ``error`` and empty results;
         bad input raises ValueError before anything is computed.
     """
+    if base is not None and not isinstance(base, Problem):
+        raise TypeError(f"base must be a basestates.Problem or None, got "
+                        f"{type(base).__name__}")
     settings = Settings.make(settings, **overrides)
     eigen.require_backend(settings.backend)
     points = grid_points(base, grid, sheet, chain)

@@ -35,11 +35,11 @@ def check_output(path, option: str = "--out", *, overwrite: bool = False,
     Returns the path; raises :class:`OutputError`.
     """
     p = Path(path)
+    if p.is_dir():
+        raise OutputError(f"{option} {str(p)!r} is a directory: give a file name")
     if suffixes is not None and p.suffix.lower() not in suffixes:
         raise OutputError(f"{option} {str(p)!r}: name the file *{' or *'.join(suffixes)} "
                           "(the suffix sets the format)")
-    if p.is_dir():
-        raise OutputError(f"{option} {str(p)!r} is a directory: give a file name")
     directory = p.parent if str(p.parent) else Path(".")
     if not directory.is_dir():
         raise OutputError(f"{option} {str(p)!r}: the directory {str(directory)!r} does not "

@@ -331,16 +331,18 @@ def _least_squares(f, x, y, p0, names, fixed, observable, equation, method) -> C
         raise ValueError(f"fit of {observable} ({method}): {x.size} points for "
                          f"{len(p0)} parameters; need at least {len(p0) + 1}")
     with warnings.catch_warnings():
-        warnings.simplefilter("error", OptimizeWarning)
+        warnings.simplefilter("ignore", OptimizeWarning)   # judged below from pcov
         try:
             popt, pcov = curve_fit(f, x, y, p0=np.asarray(p0, float), method="lm",
                                    xtol=1e-14, ftol=1e-14, gtol=1e-14, maxfev=10000)
-        except OptimizeWarning:
-            raise ValueError(f"fit of {observable} ({method}): the data do not determine "
-                             f"{', '.join(names)} (all tau equal?)") from None
         except RuntimeError as exc:
             raise ValueError(f"fit of {observable} ({method}) failed: {exc}") from None
-    if not (np.all(np.isfinite(popt)) and np.all(np.isfinite(pcov))):
+    if not np.all(np.isfinite(popt)):
+        raise ValueError(f"fit of {observable} ({method}) failed: non-finite parameters")
+    exact = np.all(np.abs(y - f(x, *popt)) <= 1e-12 * max(1.0, float(np.abs(y).max())))
+    if exact:       # e.g. an integer m that does not change: an interval of no spread
+        pcov = np.zeros((len(p0), len(p0)))
+    elif not np.all(np.isfinite(pcov)):
         raise ValueError(f"fit of {observable} ({method}): the data do not determine "
                          f"{', '.join(names)} (all tau equal?)")
     se = np.sqrt(np.clip(np.diag(pcov), 0.0, None))

@@ -9,9 +9,11 @@ figure) and ``validate`` (the README's validation table); shared options in
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
-from basestates.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, parse_args
+from basestates.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK, \
+    parse_args
 from basestates.lifted import NewtonError
 from basestates.state import Unresolved
 from ..eigen import SlepcMissing
@@ -50,3 +52,6 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except BrokenPipeError:             # output piped into head & co.: stop quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_OK

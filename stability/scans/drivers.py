@@ -137,9 +137,11 @@ def _show(value) -> str:
     """A setting or grid for a message: ranges of modes and long lists shortened."""
     if isinstance(value, (list, tuple)) and value and all(isinstance(v, int) for v in value):
         return _span_int(value)
-    if isinstance(value, (list, tuple)) and len(value) > 4:
+    if isinstance(value, (list, tuple)) and len(value) > 4 \
+            and all(isinstance(v, float) for v in value):
         return _span(value)
-    return repr(value)
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
 
 
 def _in_order(old, new) -> bool:

@@ -251,11 +251,14 @@ class ScanTable(SettingsView):
         return not self.differences(other, ignore)
 
     def _meta_pairs(self, other):
-        for name in ("types", "grid", "fixed", "kind", "chain", "version"):
+        """(name, mine, theirs) of the metadata, the most telling first."""
+        for name in ("kind", "chain"):
             yield name, getattr(self, name), getattr(other, name)
         mine, theirs = self.settings.to_dict(), other.settings.to_dict()
         for name in mine:
             yield name, mine[name], theirs[name]
+        for name in ("grid", "fixed", "types", "version"):
+            yield name, getattr(self, name), getattr(other, name)
 
     def with_rows(self, rows, lines=()) -> "ScanTable":
         return replace(self, rows=tuple(tuple(r) for r in rows), lines=tuple(lines))

@@ -13,7 +13,7 @@ import numpy as np
 
 from . import chebyshev as cheb
 from .blas import single_threaded
-from .lifted import N_BASE_DEFAULT, NewtonError, newton, plate_guess
+from .lifted import N_BASE_DEFAULT, NewtonError, check_points, newton, plate_guess
 from .sheet import Problem
 from .state import BaseState
 
@@ -57,6 +57,7 @@ def branch(problem: Problem, deltas, N: int = N_BASE_DEFAULT, start: BaseState |
     fails.  Returns a list of :class:`BaseState`, one per requested delta.
     With ``X_fixed`` the radius is prescribed (see :func:`solve_fixed_radius`).
     """
+    check_points(N)
     deltas = [float(d) for d in np.atleast_1d(deltas)]
     for d in deltas:
         _check_delta(d)
@@ -108,6 +109,7 @@ def solve(problem: Problem, delta: float, N: int = N_BASE_DEFAULT, start=None) -
     from the small-lift plate solution (:func:`branch`).
     """
     _check_delta(delta)
+    check_points(N)
     if start is None:
         return branch(problem, [delta], N)[-1]
     u, its, res = newton(_unknowns(start, N), problem, delta, N)

@@ -36,7 +36,7 @@ from . import contact
 from .sheet import Problem
 
 __all__ = ["NewtonError", "residual", "jacobian", "newton", "plate_guess", "N_BASE_MIN",
-           "N_BASE_DEFAULT", "N_BASE_MAX"]
+           "N_BASE_DEFAULT", "N_BASE_MAX", "check_points"]
 
 #: fewest Chebyshev points of a base state (5 + 2 boundary rows, 3rd-order W equation)
 N_BASE_MIN = 12
@@ -65,6 +65,13 @@ class _Grid:
     P2: np.ndarray
     P2D1: np.ndarray
     P2D2: np.ndarray
+
+
+def check_points(N) -> None:
+    """Refuse a Chebyshev count outside [N_BASE_MIN, N_BASE_MAX], saying why."""
+    if isinstance(N, bool) or not isinstance(N, (int, np.integer)):
+        raise ValueError(f"N = {N!r}: the number of Chebyshev points must be an integer")
+    _grid(int(N))
 
 
 @lru_cache(maxsize=None)

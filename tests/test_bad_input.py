@@ -50,6 +50,8 @@ def run(main, argv, capsys):
     (bs_main, ["--d-over-h", "4", "--tau", "inf"], ["tau = inf", "finite"]),
     (bs_main, ["--d-over-h", "-3"], ["delta = d/h = -3.0"]),
     (bs_main, ["--d", "1e-3"], ["--d", "needs a sheet"]),
+    (bs_main, ["--d-over-h", "4", "--N", "1"], ["N = 1", "at least 12"]),
+    (bs_main, ["--d-over-h", "4", "--N", "2000"], ["N = 2000", "at most 1024"]),
     (st_main, ["threshold", *SHEET, "--mu", "-0.1"], ["mu = -0.1"]),
 ])
 def test_physics_refused_by_name(main, argv, words, capsys):

@@ -11,9 +11,10 @@ branch), ``state`` (the result), ``paper`` (the paper's reference numbers),
 from .sheet import MATERIALS, Problem, Sheet
 from .lifted import N_BASE_DEFAULT, N_BASE_MAX, N_BASE_MIN, NewtonError
 from .state import BaseState, RadialProfile
-from .continuation import branch, solve, solve_fixed_radius
+from .continuation import branch, slip_onset, solve, solve_fixed_radius
 
 __version__ = "0.1.0"
 __all__ = ["Sheet", "Problem", "MATERIALS", "BaseState", "RadialProfile", "NewtonError",
-           "solve", "branch", "solve_fixed_radius", "N_BASE_DEFAULT", "N_BASE_MIN", "N_BASE_MAX",
+           "solve", "branch", "solve_fixed_radius", "slip_onset", "N_BASE_DEFAULT",
+           "N_BASE_MIN", "N_BASE_MAX",
            "__version__"]

@@ -18,7 +18,7 @@ from .files import check_output, save
 from .jsonable import jsonable
 from .lifted import N_BASE_DEFAULT, N_BASE_MAX, N_BASE_MIN, NewtonError
 from .state import BASE_TAIL_TOL
-from .sheet import MATERIALS, OUTER_CONDITIONS, Problem, Sheet
+from .sheet import MATERIALS, OUTER_CONDITIONS, SLIP_MODES, Problem, Sheet
 
 __all__ = ["main", "add_problem_arguments", "problem_from_args", "parse_float", "fail",
            "parse_args", "EXIT_OK", "EXIT_NOT_CONVERGED", "EXIT_BAD_INPUT", "EXIT_WRITE",
@@ -64,6 +64,11 @@ def add_problem_arguments(p: argparse.ArgumentParser, outer: bool = True) -> Non
         g.add_argument("--outer", choices=OUTER_CONDITIONS, default=d.outer,
                        help="in-plane condition at R: 'sliding' couples to the frictional "
                             "contact region, 'clamped' is the paper's u_r(R) = 0")
+    g.add_argument("--slip", choices=SLIP_MODES, default=d.slip,
+                   help="contact region on loading: 'partial' slides in R < r < r* and is "
+                        "stuck beyond until r* reaches a (d = d*), 'complete' slides "
+                        f"everywhere, as the paper's Sec. V (default {d.slip}; with mu = 0 "
+                        "or a/l_g = inf both are complete slip)")
     s = p.add_argument_group("sheet in SI units (replaces the groups above)")
     s.add_argument("--material", choices=sorted(MATERIALS),
                    help="a material of the paper's Table I (sets E, nu, rho, mu; an "
@@ -105,6 +110,7 @@ def sheet_from_args(args, mu=None) -> Sheet | None:
 def problem_from_args(args, mu=None) -> tuple[Problem, Sheet | None]:
     """The Problem (and the Sheet, if one was given) of parsed problem options."""
     outer = getattr(args, "outer", _DEFAULT.outer)
+    slip = getattr(args, "slip", _DEFAULT.slip)
     sheet = sheet_from_args(args, mu)
     if sheet is not None:
         given = [f"--{k.replace('_', '-')}" for k in ("x0", "a_over_lg", "tau")
@@ -113,10 +119,10 @@ def problem_from_args(args, mu=None) -> tuple[Problem, Sheet | None]:
             raise ValueError(f"{', '.join(given)} cannot be combined with a sheet in SI "
                              "(--material or --E): the sheet sets tau, a/l_g and x0 "
                              "(change --mu, --a, --h or --r-ind instead)")
-        return sheet.problem(outer=outer), sheet
+        return sheet.problem(outer=outer, slip=slip), sheet
     groups = {field: getattr(args, dest) for dest, field in GROUPS.items()
               if getattr(args, dest, None) is not None}
-    return Problem(**groups, outer=outer), None
+    return Problem(**groups, outer=outer, slip=slip), None
 
 
 def fail(message: str, code: int = EXIT_BAD_INPUT) -> None:

@@ -34,7 +34,10 @@ import numpy as np
 
 from .sheet import Problem
 
-__all__ = ["robin", "coefficients", "stresses", "radial_displacement", "LiftOff"]
+from . import slip as partial
+
+__all__ = ["robin", "coefficients", "stresses", "radial_displacement", "LiftOff",
+           "outer_hoop", "slip_front"]
 
 
 class LiftOff(ValueError):
@@ -65,6 +68,33 @@ def robin(problem: Problem, X):
     return alpha, beta
 
 
+def slip_front(problem: Problem, X, S):
+    """x* = r* / l_g, the front of the sliding zone (inf when the whole sheet
+    slides: complete slip asked for, no friction per unit area, or x* >= A)."""
+    if problem.outer == "clamped" or problem.slip == "complete" or problem.friction == 0.0:
+        return math.inf
+    x_star = partial.front_ratio(problem, X, S) * X
+    return math.inf if np.real(x_star) >= problem.A else x_star
+
+
+def outer_hoop(problem: Problem, X, Psi_X):
+    """The in-plane condition at the detachment line: sigma_tt(X) = Psi'(X) as a
+    function of Psi(X) = X sigma_rr(X), and its derivative in Psi(X).
+
+    Clamped or complete slip: the linear Robin condition :func:`robin`;
+    partial slip with its front inside the sheet: :mod:`basestates.slip`
+    (nonlinear through the front x*).  Returns (sigma_tt(X), d / d Psi(X), x*).
+    """
+    x_star = slip_front(problem, X, Psi_X / X)
+    if np.isinf(np.real(x_star)):
+        alpha, beta = robin(problem, X)
+        return alpha * Psi_X + beta, alpha, math.inf
+    stt, d = partial.hoop(problem, X, Psi_X / X, x_star / X)
+    if np.real(X) >= problem.A:
+        robin(problem, X)                           # raises LiftOff
+    return stt, d / X, x_star
+
+
 def coefficients(problem: Problem, X: float, S: float):
     """(P, Q) of the contact-region solution with sigma_rr(X) = S, sigma_rr(A) = 0."""
     nu, tau, A = problem.nu, problem.tau, problem.A
@@ -77,17 +107,23 @@ def coefficients(problem: Problem, X: float, S: float):
 
 
 def stresses(problem: Problem, X: float, S: float, x):
-    """sigma_rr, sigma_tt (units B / (h l_g^2)) at ``x`` in the contact region."""
+    """sigma_rr, sigma_tt (units B / (h l_g^2)) at ``x`` in the contact region
+    (zero in the stuck zone x >= x* of partial slip)."""
     if problem.outer == "clamped":
         raise ValueError("outer = 'clamped' has no contact-region solution: it replaces "
                          "the contact region by a fixed edge u_r(R) = 0")
     x = np.asarray(x, dtype=float)
-    nu, tau = problem.nu, problem.tau
-    P, Q = coefficients(problem, X, S)
-    body = 0.0 if math.isinf(problem.A) else tau * x / (3.0 * problem.A)
+    nu = problem.nu
+    x_star = slip_front(problem, X, S)
+    if math.isinf(x_star):
+        P, Q = coefficients(problem, X, S)
+    else:                                   # sliding zone; stuck (unstressed) beyond x*
+        P, Q = partial.coefficients(problem, x_star)
+    body = problem.friction * x / 3.0
     srr = P - Q / x ** 2 - (2.0 + nu) * body
     stt = P + Q / x ** 2 - (1.0 + 2.0 * nu) * body
-    return srr, stt
+    stuck = x >= x_star
+    return np.where(stuck, 0.0, srr), np.where(stuck, 0.0, stt)
 
 
 def radial_displacement(problem: Problem, x, sigma_rr, sigma_tt):

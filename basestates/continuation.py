@@ -11,13 +11,17 @@ import math
 
 import numpy as np
 
+from scipy.optimize import brentq
+
 from . import chebyshev as cheb
+from . import slip
 from .blas import single_threaded
+from .contact import LiftOff
 from .lifted import N_BASE_DEFAULT, NewtonError, check_points, newton, plate_guess
 from .sheet import Problem
 from .state import BaseState
 
-__all__ = ["solve", "branch", "solve_fixed_radius", "DELTA_START"]
+__all__ = ["solve", "branch", "solve_fixed_radius", "slip_onset", "DELTA_START"]
 
 #: First lift of a continuation: nearly linear plate, so the plate guess converges.
 DELTA_START = 0.05
@@ -128,3 +132,54 @@ def solve_fixed_radius(problem: Problem, delta: float, X: float,
     if not X > problem.x0:
         raise ValueError(f"X = {X} must exceed x0 = {problem.x0}")
     return branch(problem, [delta], N, X_fixed=float(X))[-1]
+
+
+def _front_gap(state: BaseState) -> float:
+    """x* - A of the partial-slip front implied by the state's sigma_rr(X),
+    continued past A (positive once the whole sheet slides)."""
+    p = state.problem
+    return float(slip.front_ratio(p, state.X, state.sigma_rr_X) * state.X - p.A)
+
+
+@single_threaded
+def slip_onset(problem: Problem, N: int = N_BASE_DEFAULT, delta_max: float = 1e3,
+               ratio: float = 1.3) -> float:
+    """d* / h: the lift at which the slip front r* reaches the edge a.
+
+    On the loading branch of ``problem`` (with ``slip='partial'``), r* grows
+    with d (S36); d* is the root of r*(d) = a, bracketed on a geometric grid
+    of continued states (factor ``ratio``) and refined by Brent's method.
+    Returns 0.0 when the sheet slides everywhere from the start (tau = 0, or
+    A = inf at fixed tau, or ``slip='complete'``).  Raises ValueError when the
+    sheet lifts off, or the front stays inside up to ``delta_max``.
+    """
+    check_points(N)
+    p = problem.with_(slip="partial")
+    if problem.slip == "complete" or p.friction == 0.0 or p.outer == "clamped":
+        return 0.0
+    prev = branch(p, [DELTA_START], N)[0]
+    if _front_gap(prev) >= 0:
+        raise ValueError(f"the whole sheet slides already at d/h = {DELTA_START:g}: d* is "
+                         "below it (a very small sheet or little friction)")
+    while True:
+        d = prev.delta * ratio
+        if d > delta_max:
+            raise ValueError(f"the slip front r* stays inside the sheet up to d/h = "
+                             f"{delta_max:g} (raise delta_max)")
+        try:
+            st = branch(p, [d], N, start=prev)[-1]
+        except LiftOff as exc:
+            raise ValueError(f"the sheet lifts off (R reaches a) at d/h <= {d:g} before "
+                             f"the whole contact region slides: no d* ({exc})") from None
+        if _front_gap(st) >= 0:
+            break
+        prev = st
+    states = {prev.delta: prev, st.delta: st}
+
+    def gap(delta):
+        near = min(states.values(), key=lambda s: abs(s.delta - delta))
+        s = solve(p, delta, N, start=near)
+        states[delta] = s
+        return _front_gap(s)
+
+    return float(brentq(gap, prev.delta, st.delta, xtol=1e-12 * st.delta, rtol=1e-13))

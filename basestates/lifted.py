@@ -119,9 +119,8 @@ def residual(u, problem: Problem, delta: float, N: int, X_fixed=None):
     dW2 = c * (G.P2D1 @ W)
     rP = (x2 * c ** 2 * (G.P2D2 @ Psi) + c * (G.P2D1 @ Psi) - (G.P2 @ Psi) / x2
           + 0.5 * problem.kappa * dW2 ** 2)
-    alpha, beta = contact.robin(problem, X)
-    bP = [c * (G.D1[0] @ Psi) - Psi[0] / x0,
-          c * (G.D1[-1] @ Psi) - alpha * Psi[-1] - beta]
+    hoop, _, _ = contact.outer_hoop(problem, X, Psi[-1])
+    bP = [c * (G.D1[0] @ Psi) - Psi[0] / x0, c * (G.D1[-1] @ Psi) - hoop]
     return np.concatenate([rW, np.array(bW), rP, np.array(bP)])
 
 
@@ -152,7 +151,7 @@ def jacobian(u, problem: Problem, delta: float, N: int, X_fixed=None):
     J[p0:p1, :N] = problem.kappa * (dW2 * c)[:, None] * G.P2D1
     J[p0:p1, N:2 * N] = (x2[:, None] * c ** 2 * G.P2D2 + c * G.P2D1
                          - (1.0 / x2)[:, None] * G.P2)
-    alpha, _ = contact.robin(problem, X)
+    _, alpha, _ = contact.outer_hoop(problem, X, Psi[-1])
     J[p1, N:2 * N] = c * G.D1[0]
     J[p1, N] -= 1.0 / x0
     J[p1 + 1, N:2 * N] = c * G.D1[-1]

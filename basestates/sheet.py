@@ -15,9 +15,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
-__all__ = ["Sheet", "Problem", "MATERIALS", "OUTER_CONDITIONS"]
+__all__ = ["Sheet", "Problem", "MATERIALS", "OUTER_CONDITIONS", "SLIP_MODES"]
 
 OUTER_CONDITIONS = ("sliding", "clamped")
+#: the contact region on the loading branch: a sliding zone R < r < r* and a
+#: stuck zone beyond ('partial', the physical loading branch), or sliding
+#: everywhere ('complete', the paper's Sec. V assumption)
+SLIP_MODES = ("partial", "complete")
 
 #: Table I of the paper (E [Pa], nu, rho [kg/m^3], mu) and the urethane sheet
 #: of Sec. II A, whose density the paper does not give (pass ``rho``).
@@ -74,6 +78,15 @@ class Problem:
         Multiplier of the self-weight term (1 for the heavy sheet, 0 for a
         weightless membrane; then lengths are in any unit L and the radius
         is fixed, see :func:`basestates.lifted.solve_fixed_radius`).
+    slip : {'partial', 'complete'}
+        The contact region under monotone loading from a flat, unstressed
+        sheet (docs/derivation.md section 3): 'partial' slides in
+        R < r < r* against Coulomb friction and is stuck (unstressed) beyond,
+        until r* reaches a at d = d* (:func:`basestates.slip_onset`);
+        'complete' slides everywhere (the paper's Sec. V).  They differ only
+        for a finite sheet with friction: with tau = 0, or with A = inf at
+        fixed tau (friction per unit area tau / A = 0), r* is infinite and
+        both are the complete-slip state.  Unloading is not modelled.
     """
 
     nu: float = 0.47
@@ -82,6 +95,7 @@ class Problem:
     tau: float = 0.0
     outer: str = "sliding"
     gravity: float = 1.0
+    slip: str = "partial"
 
     def __post_init__(self):
         _check_nu(self.nu)
@@ -99,9 +113,17 @@ class Problem:
                              "be finite and >= 0 (mu >= 0)")
         if self.outer not in OUTER_CONDITIONS:
             raise ValueError(f"outer = {self.outer!r}: choose one of {OUTER_CONDITIONS}")
+        if self.slip not in SLIP_MODES:
+            raise ValueError(f"slip = {self.slip!r}: choose one of {SLIP_MODES} (the "
+                             "contact region partly stuck on loading, or sliding everywhere)")
         _number("gravity", self.gravity)
         if not self.gravity >= 0:
             raise ValueError(f"gravity = {self.gravity}: must be >= 0")
+
+    @property
+    def friction(self) -> float:
+        """The friction traction per unit length tau / A = mu h / l_g (0 for A = inf)."""
+        return 0.0 if math.isinf(self.A) else self.tau / self.A
 
     @property
     def kappa(self) -> float:
@@ -199,6 +221,6 @@ class Sheet:
         """rho g h l_g^2 [N]: the unit of the dimensionless lift force."""
         return self.rho * self.g * self.h * self.l_g ** 2
 
-    def problem(self, outer: str = "sliding") -> Problem:
+    def problem(self, outer: str = "sliding", slip: str = "partial") -> Problem:
         """The dimensionless problem of this sheet."""
-        return Problem(nu=self.nu, x0=self.x0, A=self.A, tau=self.tau, outer=outer)
+        return Problem(nu=self.nu, x0=self.x0, A=self.A, tau=self.tau, outer=outer, slip=slip)

@@ -86,8 +86,8 @@ class BaseState:
     tail : float            Chebyshev coefficient tail of W and Psi (relative)
 
     A BaseState is also what the perturbation operator reads (the field
-    protocol of :mod:`stability.profile`): ``x_in``, ``x_out``, ``nu``, ``A``
-    and ``sample(x)``.
+    protocol of :mod:`stability.profile`): ``x_in``, ``x_out``, ``nu``, ``A``,
+    ``slip_front`` and ``sample(x)``.
     """
 
     problem: Problem
@@ -176,6 +176,18 @@ class BaseState:
         """Radial stress at the detachment line, Psi(X) / X."""
         return float(self.Psi[-1] / self.X)
 
+    @property
+    def slip_front(self) -> float:
+        """r* / l_g, the outer end of the sliding zone of partial slip; inf when
+        the whole sheet slides (``problem.slip = 'complete'``, no friction per
+        unit area, or r* beyond the edge).  The loading branch only."""
+        return float(np.real(contact.slip_front(self.problem, self.X, self.sigma_rr_X)))
+
+    @property
+    def complete_slip(self) -> bool:
+        """The whole contact region slides (r* = inf)."""
+        return math.isinf(self.slip_front)
+
     def profile(self, n_lifted: int = 201, n_contact: int = 201,
                 x_max: float | None = None) -> RadialProfile:
         """The radial profile from the indenter edge to the sheet edge.
@@ -208,7 +220,10 @@ class BaseState:
                     sigma_tt_R=float(self.lifted([self.X])["sigma_tt"][0]),
                     residual=self.residual, tail=self.tail, iterations=self.iterations,
                     converged=self.converged, nu=self.problem.nu, x0=self.problem.x0,
-                    A=self.problem.A, tau=self.problem.tau, outer=self.problem.outer)
+                    A=self.problem.A, tau=self.problem.tau, outer=self.problem.outer,
+                    slip=self.problem.slip,
+                    slip_front_over_lg=None if self.complete_slip else self.slip_front,
+                    complete_slip=self.complete_slip)
 
     def to_si(self, sheet: Sheet) -> dict:
         """R [m], F [N], d [m] and the SI profile (:meth:`RadialProfile.to_si`)."""

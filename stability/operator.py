@@ -221,6 +221,30 @@ def _phi_outer_rows(m, X, A):
     return _span_rows(V / np.linalg.norm(V, axis=0))
 
 
+def _phi_stuck_rows(m, X, x_star, nu):
+    """Two rows for partial slip: phi in the sliding annulus X < x < x* is the
+    combination of x^m, x^-m, x^(m+2), x^(2-m) whose in-plane displacement
+    vanishes at the stuck front x* (an infinitesimal traction stays below the
+    static limit: the stuck zone does not move), docs/derivation.md section 4.
+
+    For phi = x^p cos(m theta) (plane stress, E = 1): u_r = U_p x^(p-1) cos,
+    u_theta = V_p x^(p-1) sin with U_p = [(p - m^2) - nu p (p - 1)] / (p - 1)
+    and V_p = [p (p - 1) - nu (p - m^2) - U_p] / m (from the radial and hoop
+    strains; the shear strain then agrees, checked in the tests).  Powers are
+    normalised at x* as in :func:`_phi_outer_rows`; a front so far out that
+    its weight is below rounding gives the rows of an infinite sheet.
+    """
+    if (2 * m - 2) * math.log(x_star / X) > 40.0:
+        return _phi_outer_rows(m, X, math.inf)
+    powers = [m, -m, m + 2, 2 - m]
+    U = [((p - m * m) - nu * p * (p - 1)) / (p - 1) for p in powers]
+    V = [(p * (p - 1) - nu * (p - m * m) - u) / m for p, u in zip(powers, U)]
+    H = np.array([U, V])                                  # u_r(x*) = u_theta(x*) = 0
+    scale = np.array([(X / x_star) ** p for p in powers])
+    B = (np.column_stack([_power_derivs(p, X) for p in powers]) * scale) @ sla.null_space(H)
+    return _span_rows(B / np.linalg.norm(B, axis=0))
+
+
 def _phi_inner_rows(m, x0):
     return _span_rows(np.column_stack([_power_derivs(m, x0), _power_derivs(m + 2, x0)]))
 
@@ -273,8 +297,11 @@ def blocks(grid: ModeGrid, base, model: str, A: float, load_multiplier: bool = F
     if base.nu is None:
         raise ValueError("the coupled model needs nu: give Profile(..., nu=...)")
     brW = w * _bracket(m, xp, PD, c, fld["curvature"], fld["slope"] / xp)
+    front = getattr(base, "slip_front", math.inf)
+    outer = (_phi_outer_rows(m, base.x_out, A) if math.isinf(front)
+             else _phi_stuck_rows(m, base.x_out, front, base.nu))
     Cp = np.vstack([_phi_inner_rows(m, base.x_in) @ _end_rows(D, c, 0),
-                    _phi_outer_rows(m, base.x_out, A) @ _end_rows(D, c, -1)])
+                    outer @ _end_rows(D, c, -1)])
     return Blocks(lhs_f, rhs_f, Cf, Zf, brW=brW, bend=bend, Cp=Cp, Zp=sla.null_space(Cp),
                   kappa=12.0 * (1.0 - base.nu ** 2))
 
@@ -388,7 +415,8 @@ def assemble(base, m: int, model: str = DEFAULTS.model, N: int = DEFAULTS.N,
     model : 'paper' (Eq. 29) or 'coupled' (full linearisation)
     N : Chebyshev points for f (and phi)
     A : sheet radius over l_g for the phi outer condition (coupled model);
-        defaults to ``base.A``.
+        defaults to ``base.A``; not used when the base state slips partially
+        (``base.slip_front`` finite: phi's displacement vanishes at the front).
     load_multiplier : if True assemble bending = Lambda x stress instead:
         lhs is the bending (plus membrane) operator and rhs the stress operator.
     full : also build the unreduced pencil (K, M) with its boundary rows

@@ -2,7 +2,9 @@
 
 The operator reads a base state through one protocol, :class:`BaseFields`:
 the interval [x_in, x_out] (lengths in l_g), Poisson's ratio ``nu``, the
-sheet radius ``A`` (for the phi condition at the edge) and ``sample(x)``,
+sheet radius ``A`` (for the phi condition at the edge), the front
+``slip_front`` of a partially slipping contact region (inf when it all
+slides) and ``sample(x)``,
 which returns sigma_rr, sigma_tt (in B / (h l_g^2)) and, for the coupled
 model, the base slope W0' and curvature W0'' at the points x.  A computed
 :class:`basestates.BaseState` implements it (evaluated spectrally); so does
@@ -39,6 +41,9 @@ class BaseFields(Protocol):
     @property
     def A(self) -> float: ...
 
+    @property
+    def slip_front(self) -> float: ...
+
     def sample(self, x) -> dict: ...
 
 
@@ -53,6 +58,8 @@ class Profile:
     slope, curvature : optional arrays W0', W0'' (needed by the coupled model)
     nu : optional Poisson's ratio (needed by the coupled model)
     A : sheet radius over l_g for the phi condition at the edge (default inf)
+    slip_front : x* of a partially slipping contact region (default inf: the
+        whole contact region slides)
 
     Samples on the Chebyshev points of the second kind of [x[0], x[-1]] are
     interpolated spectrally (barycentric); any other samples by a not-a-knot
@@ -66,6 +73,7 @@ class Profile:
     curvature: np.ndarray | None = None
     nu: float | None = None
     A: float = math.inf
+    slip_front: float = math.inf
     _interp: dict = field(default=None, init=False, repr=False)
 
     def __post_init__(self):

@@ -9,7 +9,7 @@ from basestates import Problem, contact
 
 @pytest.mark.parametrize("A", [20.0, 60.0])
 def test_closed_form_solves_lame_with_friction(A):
-    p = Problem(nu=0.4, A=A, tau=0.8)
+    p = Problem(nu=0.4, A=A, tau=0.8, slip="complete")
     X, S = 8.0, 1.3
     x = np.linspace(X, A, 2001)
     srr, stt = contact.stresses(p, X, S, x)

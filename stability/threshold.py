@@ -100,7 +100,9 @@ class ThresholdResult(SettingsView):
         p = self.problem
         return jsonable(dict(
             modes=[dict(m=t.m, d_w_over_h=t.d_w_over_h) for t in self.modes],
-            nu=p.nu, x0=p.x0, A=p.A, tau=p.tau,
+            nu=p.nu, x0=p.x0, A=p.A, tau=p.tau, slip=p.slip,
+            slip_front_over_lg=None if self.base_state.complete_slip
+            else self.base_state.slip_front, complete_slip=self.base_state.complete_slip,
             R_over_lg=self.base_state.X, F_tilde=self.base_state.F,
             drift=self.drift, resolution_change=self.resolution_change,
             delta_searched=self.delta_searched, continued=self.continued,

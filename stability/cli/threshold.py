@@ -5,6 +5,7 @@ import json
 import math
 import sys
 
+import basestates as bs
 from basestates.cli import EXIT_NOT_CONVERGED, EXIT_OK
 from basestates.files import check_output, save
 from basestates.jsonable import jsonable
@@ -54,6 +55,8 @@ def run(args) -> int:
     problem, sheet = problem_from_args(args)
     res = find_threshold(problem, settings_from_args(args))
     out = res.to_dict()
+    d_star, why = slip_onset_or_none(problem, res.N_base)
+    out = dict(d_star_over_h=d_star, **out)
     if sheet is not None:
         out.update(d_w=res.d_w_over_h * sheet.h, h=sheet.h, l_g=sheet.l_g, mu=sheet.mu,
                    R=res.base_state.X * sheet.l_g)
@@ -75,6 +78,11 @@ def run(args) -> int:
     if sheet is not None:
         print(f"  d_w = {out['d_w'] * 1e3:.4f} mm  (h = {sheet.h * 1e3:g} mm, "
               f"l_g = {sheet.l_g * 1e3:.4g} mm, mu = {sheet.mu:g})")
+    st = res.base_state
+    front = "whole contact region slides" if st.complete_slip \
+        else f"sliding zone to r*/l_g = {st.slip_front:.4g}, stuck beyond"
+    onset = f"d*/h = {d_star:.5g}" if d_star is not None else f"d* not found ({why})"
+    print(f"  slip {problem.slip}: at threshold {front}; {onset}")
     print(_checks(res))
     print("     m   d_w/h")
     for t in res.modes:
@@ -82,6 +90,15 @@ def run(args) -> int:
         val = "   stable" if t.d_w_over_h is None else f"{t.d_w_over_h:9.4f}"
         print(f"  {t.m:4d} {val}{mark}")
     return _verdict(res)
+
+
+def slip_onset_or_none(problem, N_base):
+    """(d*/h, None), or (None, why) when the sheet lifts off before it slides
+    everywhere; 0.0 when it slides everywhere from the start."""
+    try:
+        return bs.slip_onset(problem, N=N_base), None
+    except ValueError as exc:
+        return None, str(exc)
 
 
 def _verdict(res) -> int:

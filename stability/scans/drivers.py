@@ -95,7 +95,14 @@ def solve_point(point: Point, previous_row: dict | None, points, settings: Setti
     if point.previous is not None:
         start = _start_state(points[point.previous], previous_row, settings)
     res, continued, error = _threshold(point, start, settings)
-    return schema.row(point, res, continued, error, settings, time.perf_counter() - t0)
+    d_star = None
+    if res is not None:
+        try:
+            d_star = bs.slip_onset(point.problem, N=settings.N_base)
+        except ValueError:               # the sheet lifts off before it slides everywhere
+            pass
+    return schema.row(point, res, continued, error, settings, time.perf_counter() - t0,
+                      d_star)
 
 
 # ---------------------------------------------------------------- output ----

@@ -90,7 +90,7 @@ def _point_problem(base: Problem, sheet: Sheet | None, values: dict):
     if sheet is None:
         return replace(base, **values), None
     s = replace(sheet, **values)
-    p = s.problem(outer=base.outer)
+    p = s.problem(outer=base.outer, slip=base.slip)
     return (replace(p, gravity=base.gravity) if base.gravity != p.gravity else p), s
 
 

@@ -22,7 +22,8 @@ def columns(kind: str, keys: tuple, modes: tuple) -> tuple:
     cols += [("m", "int"), ("d_w_over_h", "float")]
     if kind == "sheet":
         cols.append(("d_w", "float"))
-    cols += [("m_continuous", "float"), ("R_over_lg", "float")]
+    cols += [("m_continuous", "float"), ("R_over_lg", "float"), ("slip_front_over_lg", "float"),
+             ("complete_slip", "bool"), ("d_star_over_h", "float")]
     cols += [(f"d_w_m{m}", "float") for m in modes]
     cols += [("converged", "bool"), ("drift", "float"), ("resolution_change", "float"),
              ("continued", "bool"), ("error", "str"), ("backend", "str"), ("model", "str"),
@@ -38,15 +39,16 @@ def template(base, sheet, items: tuple, settings: Settings, chain: int) -> ScanT
     src = base if sheet is None else sheet
     fixed = [(f.name, getattr(src, f.name)) for f in fields(src) if f.name not in keys]
     if sheet is not None:
-        fixed += [("outer", base.outer), ("gravity", base.gravity)]
+        fixed += [("outer", base.outer), ("gravity", base.gravity), ("slip", base.slip)]
     fixed = tuple((k, float(v) if isinstance(v, (int, float)) else v) for k, v in fixed)
     return ScanTable(columns=names, types=types, rows=(), grid=items, fixed=fixed, kind=kind,
                      settings=settings, chain=int(chain), version=bs.__version__)
 
 
 def row(point: Point, res, continued: bool, error: str, settings: Settings,
-        seconds: float) -> dict:
-    """The row of one point from its ThresholdResult (None if it failed)."""
+        seconds: float, d_star: float | None = None) -> dict:
+    """The row of one point from its ThresholdResult (None if it failed) and
+    its slip onset d*/h (None if not found)."""
     p = point.problem
     out = dict(point.values)
     out.update(tau=p.tau, A=p.A, nu=p.nu, x0=p.x0)
@@ -58,6 +60,10 @@ def row(point: Point, res, continued: bool, error: str, settings: Settings,
     out.update(m=res.m if ok else None, d_w_over_h=res.d_w_over_h if ok else None,
                m_continuous=res.m_continuous if ok else None,
                R_over_lg=res.base_state.X if ok else None,
+               slip_front_over_lg=(None if not ok or res.base_state.complete_slip
+                                   else res.base_state.slip_front),
+               complete_slip=res.base_state.complete_slip if ok else None,
+               d_star_over_h=d_star,
                converged=res.converged if ok else False,
                drift=res.drift if ok else None,
                resolution_change=res.resolution_change if ok else None,

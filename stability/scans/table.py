@@ -14,6 +14,11 @@ d_w_over_h          wrinkling threshold d_w / h = d_w(m*) / h (Eq. 31)
 d_w                 (sheet scans) the threshold in metres
 m_continuous        minimiser of d_w(m) over real m (parabola, see threshold)
 R_over_lg           detachment radius R / l_g of the base state at d_w
+slip_front_over_lg  r* / l_g, end of the sliding zone at d_w (partial slip);
+                    empty when the whole contact region slides
+complete_slip       the whole contact region slides at d_w
+d_star_over_h       d* / h, where r* reaches a (0: slides from the start; empty:
+                    the sheet lifts off first)
 d_w_m{m}            d_w(m) / h of every scanned mode m
 converged           the threshold passed its resolution checks (empty: not
                     checked, the scan ran with check=False)

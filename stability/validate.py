@@ -67,10 +67,23 @@ def elite_rows():
         m, d = t.column("m"), t.column("d_w_over_h")
         mono = bool(np.all(np.diff(m) >= 0) and np.all(np.diff(d) > 0))
         out.append(f"m = {int(m[0])} -> {int(m[-1])}, d_w = {d[0] * sheet.h * 1e3:.2f} -> "
-                   f"{d[-1] * sheet.h * 1e3:.2f} mm; monotone: {'yes' if mono else 'no'}")
+                   f"{d[-1] * sheet.h * 1e3:.2f} mm; monotone: {'yes' if mono else 'no'}; "
+                   f"{_slip_note(t)}")
     return [(f"Elite Double 8, h = 0.5 mm, a = 150 mm (Fig. 10 sheet), mu = 0 -> 2 "
              f"(tau = 0 -> {2.0 * sheet.a * sheet.h / sheet.l_g ** 2:.2f})",
              "m and d_w/h increase monotonically with mu (Fig. 8)", *out)]
+
+
+def _slip_note(table) -> str:
+    """How the contact region slips at the thresholds of a scan (the default
+    partial-slip branch): complete slip at every point, or where it is not."""
+    complete = [None if v is None else bool(v) for v in table.column("complete_slip")]
+    ratio = table.column("d_star_over_h") / table.column("d_w_over_h")
+    if all(v is True for v in complete):
+        return f"complete slip at every threshold (d*/d_w <= {np.nanmax(ratio):.2f})"
+    n = sum(1 for v in complete if v is False)
+    return f"partial slip at {n} of {len(complete)} thresholds (d*/d_w up to " \
+           f"{np.nanmax(ratio):.2f})"
 
 
 def _pair(problem, modes=range(3, 15)):
@@ -115,12 +128,13 @@ def friction_rows(taus=tuple(0.25 * k for k in range(9))):
     tau < 2 (Eqs. 34-35), and k of d_w/h = k m^2 (Eq. 33), both models."""
     from .fit import fit
     from .scans import scan
-    fits = {}
+    fits, notes = {}, {}
     for A in (33.5, math.inf):
         for model in ("coupled", "paper"):
             t = scan(Problem(nu=0.47, x0=0.32, A=A), {"tau": np.array(taus)}, model=model,
                      modes=range(4, 15), check=False, progress=False)
             fits[A, model] = fit(t)
+            notes[A, model] = _slip_note(t)
 
     def c(f, observable):
         v, lo, hi = f.get(observable, "paper").param("c")
@@ -139,7 +153,66 @@ def friction_rows(taus=tuple(0.25 * k for k in range(9))):
             rows.append((f"{law}; {where}", paper, c(fits[A, "coupled"], obs), c(fits[A, "paper"], obs)))
         rows.append((f"d_w/h = k m^2 (Eq. 33); {where}", f"k = {reference.K} (Fig. 9a)",
                      k(fits[A, "coupled"]), k(fits[A, "paper"])))
+        rows.append((f"slip at the thresholds (default: partial); {where}",
+                     "d* < d_w assumed (Sec. V)", notes[A, "coupled"], notes[A, "paper"]))
     return rows
+
+
+def _s38_prefactor(problem, delta):
+    """(mu rho g / (E h^2))^(1/3) r* / (d/h)^(2/3) = (f / kappa)^(1/3) x* / delta^(2/3)
+    with f = tau / A = mu h / l_g (since rho g l_g^4 = B)."""
+    s = bs.solve(problem, delta)
+    return (problem.friction / problem.kappa) ** (1 / 3) * s.slip_front / delta ** (2 / 3)
+
+
+def slip_rows():
+    """Partial slip against the paper's fits S38 (r*) and S39 (d*), the ratio
+    d*/d_w, and the radial tension at R against mu (Fig. S3)."""
+    rows = []
+    for name, h, a, mu in (("mold_star_15", 0.27e-3, 0.104, 0.32),
+                           ("elite_double_8", 0.5e-3, 0.15, 0.44),
+                           ("ecoflex_00_20", 1e-3, 0.15, 0.56)):
+        p = Sheet.from_material(name, h=h, a=a, mu=mu).problem()
+        d_star = bs.slip_onset(p)
+        pre = [_s38_prefactor(p, fr * d_star) for fr in (0.25, 0.5, 0.9)]
+        rows.append((f"r* (S38): {name}, h = {h * 1e3:g} mm, a = {a * 1e3:g} mm, mu = {mu} "
+                     f"(a/l_g = {p.A:.1f}, tau = {p.tau:.2f}); at d = 0.25, 0.5, 0.9 d*",
+                     f"{reference.SLIP_FRONT_PREFACTOR} (S38)",
+                     ", ".join(f"{v:.3f}" for v in pre)))
+    for A in (20.0, 50.0, 100.0):
+        taus = (0.3, 1.0, 2.0, 5.0)
+        ds = [bs.slip_onset(Problem(nu=0.47, x0=0.3, A=A, tau=t)) for t in taus]
+        pre = [d / (A * t ** 0.5) for d, t in zip(ds, taus)]
+        slope = np.polyfit(np.log(taus), np.log(ds), 1)[0]
+        rows.append((f"d* (S39): l_g d* / (a h tau^(1/2)), a/l_g = {A:g}, tau = 0.3, 1, 2, 5; "
+                     "exponent of tau", f"{reference.SLIP_ONSET_PREFACTOR} (S39), 1/2",
+                     ", ".join(f"{v:.3f}" for v in pre) + f"; {slope:.3f}"))
+    sheet = Sheet.from_material("mold_star_15", h=0.27e-3, a=0.104, r_ind=1e-3, mu=0.0)
+    d_w0 = find_threshold(sheet.problem(), modes=range(5, 10), check=False).d_w_over_h
+    mus = (0.1, 0.2, 0.32, 0.5, 1.0)
+    s0 = bs.solve(sheet.problem(), d_w0).sigma_rr_X
+    ratios = {slip: [bs.solve(Sheet.from_material("mold_star_15", h=0.27e-3, a=0.104,
+                                                  r_ind=1e-3, mu=mu).problem(slip=slip),
+                              d_w0).sigma_rr_X / s0 for mu in mus]
+              for slip in ("partial", "complete")}
+    rows.append((f"sigma_rr(R; mu) / sigma_rr(R; 0), Fig. 2 sheet at d = d_w0 = {d_w0:.2f} h, "
+                 f"mu = {', '.join(map(str, mus))}", "grows sublinearly with mu (Fig. S3)",
+                 "partial: " + ", ".join(f"{v:.3f}" for v in ratios["partial"])
+                 + "; complete: " + ", ".join(f"{v:.3f}" for v in ratios["complete"])))
+    return rows
+
+
+def partial_threshold_rows(problem=Problem(nu=0.47, x0=0.3, A=100.0, tau=1.0),
+                           modes=range(5, 12)):
+    """Per-mode d_w(m)/h on the two branches where d* > d_w."""
+    part = find_threshold(problem, modes=modes, check=False)
+    full = find_threshold(problem.with_(slip="complete"), modes=modes, check=False)
+    d_star = bs.slip_onset(problem)
+    rows = [(str(a.m), *("stable" if t.d_w_over_h is None else f"{t.d_w_over_h:.3f}"
+                         for t in (a, b))) for a, b in zip(part.modes, full.modes)]
+    rows.append(("m*, d_w/h", f"{part.m}, {part.d_w_over_h:.3f} (r* = "
+                 f"{part.base_state.slip_front:.1f} l_g)", f"{full.m}, {full.d_w_over_h:.3f}"))
+    return rows, d_star
 
 
 def mode_curve_rows(problem=Problem(nu=0.47, x0=0.3), modes=range(4, 15)):
@@ -203,6 +276,13 @@ def convergence_figure(path):
     fig.savefig(path, dpi=110)
 
 
+def _partial_block():
+    rows, d_star = partial_threshold_rows()
+    return [f"Per-mode d_w(m)/h where d* > d_w: a/l_g = 100, tau = 1, nu = 0.47, x0 = 0.3 "
+            f"(d*/h = {d_star:.2f}):", "",
+            _table(("m", "partial slip (default)", "complete slip"), rows), ""]
+
+
 def _table(header, rows):
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(r) + " |" for r in rows]
@@ -225,6 +305,12 @@ def render() -> str:
              "",
              _table(("fit", "paper", "coupled (default)", "paper model, Eq. 29"), friction_rows()),
              "",
+             "Partial slip (the default loading branch): the slip front r* and the onset of "
+             "complete slip d* against the paper's fits, and the radial tension at R.",
+             "",
+             _table(("quantity", "paper", "computed (coupled)"), slip_rows()),
+             "",
+             *_partial_block(),
              "Per-mode threshold d_w(m)/h, frictionless, a/l_g = inf, x0 = 0.3, nu = 0.47:",
              "",
              _table(("m", "coupled", "paper model"), mode_curve_rows()),

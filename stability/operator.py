@@ -51,6 +51,15 @@ square pencil lhs y = lambda rhs y with rhs invertible, every eigenvalue
 finite.  The unreduced pencil (K, M) with its singular M is kept too
 (``Pencil.full``), for the shift-invert backends.
 
+The azimuthal wavenumber m is a real parameter of the annulus operator: L_m,
+the stress terms, the bracket and the phi span conditions x^(+-m), x^(m+2),
+x^(2-m) are analytic in m, so d_w(m) is a smooth curve (its minimiser m_c,
+:mod:`stability.neutral`).  Only a disk (x_in = 0) needs an integer m, for
+the parity (-1)^m of its continuation to x < 0.  Every step below is also
+holomorphic in m and in the base fields (complex input gives the complex-step
+derivative of the pencil, :mod:`stability.sensitivity`): the two SVD null
+spaces are continued holomorphically off the real axis (:func:`_null`).
+
 Three steps, one function each: :func:`discretise` (the grid of one mode on
 [x_in, x_out], or on [-x_out, x_out] for a disk), :func:`blocks` (the
 collocated operators and boundary rows) and :func:`reduce` (the elimination);
@@ -70,7 +79,7 @@ from basestates import chebyshev as cheb
 from .settings import DEFAULTS, MODELS, N_MODE_MIN
 
 __all__ = ["MODELS", "Pencil", "ModeGrid", "Blocks", "discretise", "blocks", "reduce",
-           "assemble"]
+           "assemble", "pencil", "mode_number"]
 
 
 @lru_cache(maxsize=None)
@@ -78,6 +87,34 @@ def _ops(n: int):
     D = [cheb.diff(n, k) for k in range(5)]
     P = cheb.resample(n, n - 4)
     return D, [P @ d for d in D], cheb.first_kind(n - 4)
+
+
+def _null(M):
+    """Orthonormal null space of the full-row-rank M (scipy's SVD ``null_space``).
+
+    For a complex-step argument M = M0 + i h M1 (h tiny) it returns the
+    holomorphic continuation Z(M) = Z0 - M0^T (M M0^T)^(-1) M Z0 of the real
+    basis Z0 = null_space(M0): M Z(M) = 0 and Z(M0) = Z0, so Im Z / h is a
+    derivative of a valid null-space basis.  Only the span of a null space
+    enters the pencil (the Schur complement Zp (bend Zp)^(-1) and the span rows
+    are invariant under Z -> Z T), so the pencil's derivative is exact.
+    """
+    if not np.iscomplexobj(M):
+        return sla.null_space(M)
+    M0 = M.real
+    Z0 = sla.null_space(M0)
+    return Z0 - M0.T @ np.linalg.solve(M @ M0.T, M @ Z0)
+
+
+def mode_number(m):
+    """m as the operator stores it: an int when integral, else a float
+    (complex only on the complex-step path of :mod:`stability.sensitivity`)."""
+    if isinstance(m, (complex, np.complexfloating)):
+        return complex(m)
+    if isinstance(m, (int, np.integer)):
+        return int(m)
+    m = float(m)
+    return int(m) if m.is_integer() else m
 
 
 @lru_cache(maxsize=None)
@@ -96,7 +133,7 @@ class ModeGrid:
 
     Attributes
     ----------
-    m, N : the mode and its Chebyshev count
+    m, N : the mode (int, or a real float on an annulus) and its Chebyshev count
     disk : the profile starts at x = 0; the grid then spans [-x_out, x_out]
         with ``n`` = 2N points and f has the parity (-1)^m
     n : points of the grid actually used (N, or 2N for a disk)
@@ -109,7 +146,7 @@ class ModeGrid:
     extra : 1 for a disk with m = 2 (f(0) = 0 excludes x^(2-m) = 1), else 0
     """
 
-    m: int
+    m: float
     N: int
     disk: bool
     n: int
@@ -142,8 +179,13 @@ def discretise(x_in: float, x_out: float, m: int, N: int) -> ModeGrid:
     [-x_out, x_out] with 2N points, collocated on the positive first-kind
     points only.  For m = 2 the singular solution x^(2 - m) = 1 is itself an
     even polynomial: it is excluded with f(0) = 0, on one collocation point
-    fewer.
+    fewer.  On an annulus m may be any real number (the operator is analytic
+    in m); a disk needs an integer.
     """
+    m = mode_number(m)
+    if x_in <= 0.0 and not isinstance(m, int):
+        raise ValueError(f"m = {m}: a disk (x_in = 0) needs an integer m (the parity "
+                         "(-1)^m of its continuation to x < 0)")
     if x_in > 0.0:
         D, PD, sp = _ops(N)
         lo, S, report, extra, n = x_in, np.eye(N), np.arange(N), 0, N
@@ -162,7 +204,7 @@ def discretise(x_in: float, x_out: float, m: int, N: int) -> ModeGrid:
         S[report, np.arange(N)] = 1.0
         S[n - 1 - report, np.arange(N)] = (-1.0) ** m
     c = 2.0 / (x_out - lo)
-    return ModeGrid(m=int(m), N=int(N), disk=x_in <= 0.0, n=n, lo=lo, x_out=x_out, c=c, D=D,
+    return ModeGrid(m=m, N=int(N), disk=x_in <= 0.0, n=n, lo=lo, x_out=x_out, c=c, D=D,
                     PD=PD, xp=cheb.to_interval(sp, lo, x_out),
                     xn=cheb.to_interval(cheb.nodes(n), lo, x_out), S=S, report=report,
                     extra=extra)
@@ -192,7 +234,7 @@ def _end_rows(D, c, end):
 
 def _span_rows(basis_vals):
     """Two rows whose null space is the span of the columns of the 4 x 2 matrix."""
-    return sla.null_space(basis_vals.T).T
+    return _null(basis_vals.T).T
 
 
 def _power_derivs(p, x):
@@ -208,7 +250,7 @@ def _phi_outer_rows(m, X, A):
         r = A / X
         # g(A) = 0 and g'(A) = 0 (sigma_rr = sigma_rtheta = 0 at the free edge, m >= 2)
         H = np.array([[r ** p for p in powers], [p * r ** (p - 1) for p in powers]])
-        V = np.column_stack([_power_derivs(p, X) for p in powers]) @ sla.null_space(H)
+        V = np.column_stack([_power_derivs(p, X) for p in powers]) @ _null(H)
     return _span_rows(V)
 
 
@@ -266,7 +308,7 @@ def blocks(grid: ModeGrid, base, model: str, A: float, load_multiplier: bool = F
     brW = w * _bracket(m, xp, PD, c, fld["curvature"], fld["slope"] / xp)
     Cp = np.vstack([_phi_inner_rows(m, base.x_in) @ _end_rows(D, c, 0),
                     _phi_outer_rows(m, base.x_out, A) @ _end_rows(D, c, -1)])
-    return Blocks(lhs_f, rhs_f, Cf, Zf, brW=brW, bend=bend, Cp=Cp, Zp=sla.null_space(Cp),
+    return Blocks(lhs_f, rhs_f, Cf, Zf, brW=brW, bend=bend, Cp=Cp, Zp=_null(Cp),
                   kappa=12.0 * (1.0 - base.nu ** 2))
 
 
@@ -283,7 +325,7 @@ class Pencil:
     Phi : N x (N - 4) array or None, phi = Phi y (coupled model)
     K, M : unreduced matrices with the boundary rows (M singular), acting on
         the reported unknowns; None unless assembled with ``full=True``
-    m, model, N, grid
+    m, model, N, grid (m an int, or a float for a non-integer wavenumber)
     """
 
     lhs: np.ndarray
@@ -292,7 +334,7 @@ class Pencil:
     Phi: np.ndarray | None
     K: np.ndarray | None
     M: np.ndarray | None
-    m: int
+    m: float
     model: str
     N: int
     grid: ModeGrid
@@ -353,9 +395,14 @@ def reduce(grid: ModeGrid, b: Blocks, model: str, full: bool = False) -> Pencil:
 
 # ------------------------------------------------------------- assemble ----
 
-def _check(m, model, N):
-    if isinstance(m, (bool, np.bool_)) or not (isinstance(m, (int, np.integer)) and m >= 0):
-        raise ValueError(f"m = {m}: the azimuthal wavenumber must be an integer >= 0")
+def _check(m, model, N, disk):
+    real = isinstance(m, (int, float, np.integer, np.floating)) and math.isfinite(m)
+    if isinstance(m, (bool, np.bool_)) or not (real and m >= 0):
+        raise ValueError(f"m = {m}: the azimuthal wavenumber must be a real number >= 0 "
+                         "(an integer on a disk)")
+    if disk and not float(m).is_integer():
+        raise ValueError(f"m = {m}: a disk (x_in = 0) needs an integer m (the parity "
+                         "(-1)^m of its continuation to x < 0)")
     if model not in MODELS:
         raise ValueError(f"model = {model!r}: choose one of {MODELS}")
     if model == "coupled" and m < 2:
@@ -366,7 +413,16 @@ def _check(m, model, N):
                          f"field needs N >= {N_MODE_MIN}")
 
 
-def assemble(base, m: int, model: str = DEFAULTS.model, N: int = DEFAULTS.N,
+def pencil(base, m, model: str, N: int, A: float | None = None,
+           load_multiplier: bool = False, full: bool = False) -> Pencil:
+    """:func:`assemble` without the argument checks: the three steps for a
+    checked (or complex-step) m and base (:mod:`stability.sensitivity`)."""
+    grid = discretise(base.x_in, base.x_out, m, int(N))
+    b = blocks(grid, base, model, base.A if A is None else A, load_multiplier)
+    return reduce(grid, b, model, full)
+
+
+def assemble(base, m: float, model: str = DEFAULTS.model, N: int = DEFAULTS.N,
              A: float | None = None, load_multiplier: bool = False,
              full: bool = False) -> Pencil:
     """Assemble the m-mode pencil about ``base``.
@@ -375,7 +431,9 @@ def assemble(base, m: int, model: str = DEFAULTS.model, N: int = DEFAULTS.N,
     ----------
     base : :class:`stability.profile.BaseFields`
         A basestates.BaseState or a stability.Profile.
-    m : int, azimuthal wavenumber (>= 0; >= 2 for ``coupled``)
+    m : azimuthal wavenumber, a real number >= 0 (>= 2 for ``coupled``; an
+        integer on a disk): the operator is analytic in m (section 4 of
+        docs/derivation.md)
     model : 'paper' (Eq. 29) or 'coupled' (full linearisation)
     N : Chebyshev points for f (and phi)
     A : sheet radius over l_g for the phi outer condition (coupled model);
@@ -385,9 +443,7 @@ def assemble(base, m: int, model: str = DEFAULTS.model, N: int = DEFAULTS.N,
     full : also build the unreduced pencil (K, M) with its boundary rows
         (``Pencil.full``; for the shift-invert backends and checks).
     """
-    _check(m, model, N)
+    _check(m, model, N, base.x_in <= 0.0)
     if model == "coupled" and base.x_in <= 0.0:
         raise ValueError("the coupled model needs x_in > 0 (an indenter)")
-    grid = discretise(base.x_in, base.x_out, int(m), int(N))
-    b = blocks(grid, base, model, base.A if A is None else A, load_multiplier)
-    return reduce(grid, b, model, full)
+    return pencil(base, mode_number(m), model, N, A, load_multiplier, full)

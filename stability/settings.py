@@ -18,13 +18,17 @@ import numpy as np
 
 from basestates import N_BASE_DEFAULT, N_BASE_MIN
 
-__all__ = ["Settings", "DEFAULTS", "MODELS", "BACKENDS", "N_MODE_MIN", "SettingsView"]
+__all__ = ["Settings", "DEFAULTS", "MODELS", "BACKENDS", "METHODS", "N_MODE_MIN",
+           "SettingsView"]
 
 #: the two linearisations (docs/derivation.md sections 4 and 6): the paper's
 #: Eq. 29 and the fully coupled one, which is the default
 MODELS = ("paper", "coupled")
 #: the eigen solvers of :mod:`stability.eigen`
 BACKENDS = ("dense", "sparse", "slepc")
+#: the threshold algorithms: Newton on the neutral curve (stability.neutral)
+#: and the per-mode sweep with Brent roots (stability.threshold)
+METHODS = ("newton", "sweep")
 #: fewest Chebyshev points of a mode: a fourth-order operator with four boundary
 #: rows per field
 N_MODE_MIN = 10
@@ -90,9 +94,26 @@ class Settings:
     check : bool
         Confirm the threshold at 3N/2 and 3 N_base/2 (drift ratio and change
         of d_w).  Without it the result says "not checked".
+    method : {'newton', 'sweep'}
+        'newton': Newton on the neutral curve lambda_min(delta, m) = 0 with m
+        real and exact derivatives, m* among the integers around the
+        minimiser m_c (stability.neutral); 'sweep': every mode bracketed on
+        a geometric grid and rooted by Brent's method.
+    table : bool
+        method 'newton': also compute d_w(m) for every searched mode (the
+        sweep always does); otherwise the per-mode table holds the integers
+        around m_c that were computed.
     delta_lo, delta_max : float
-        The bracketing grid in d / h starts at delta_lo (every mode stable
-        there) and ends at delta_max.
+        The search in d / h starts at delta_lo (every mode stable there) and
+        ends at delta_max, the settable bound (``--d-max``) below which a
+        mode must go unstable.
+    max_step : float
+        method 'newton': largest factor of one step in d / h (> 1).
+    m_tol : float
+        method 'newton': tolerance of the minimiser m_c.
+    N_base_max : int
+        method 'newton': N_base is raised by 3/2 up to this when the base
+        state is not resolved (large d / h); >= N_base.
     ratio : float
         Geometric step of that grid (> 1).
     span : float
@@ -111,8 +132,13 @@ class Settings:
     N_base: int = N_BASE_DEFAULT
     modes: tuple = tuple(range(2, 15))
     check: bool = True
+    method: str = "newton"
+    table: bool = False
     delta_lo: float = 2.0
-    delta_max: float = 60.0
+    delta_max: float = 200.0
+    max_step: float = 1.5
+    m_tol: float = 1e-6
+    N_base_max: int = 256
     ratio: float = 1.15
     span: float = 2.0
     xtol: float = 1e-10
@@ -124,6 +150,8 @@ class Settings:
             raise ValueError(f"model = {self.model!r}: choose one of {MODELS}")
         if self.backend not in BACKENDS:
             raise ValueError(f"backend = {self.backend!r}: choose one of {BACKENDS}")
+        if self.method not in METHODS:
+            raise ValueError(f"method = {self.method!r}: choose one of {METHODS}")
         set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731 (frozen)
         set_("N", _integer("N", self.N, N_MODE_MIN))
         set_("N_base", _integer("N_base", self.N_base, N_BASE_MIN))
@@ -131,9 +159,14 @@ class Settings:
         if not isinstance(self.check, (bool, np.bool_)):
             raise ValueError(f"check = {self.check!r}: must be True or False")
         set_("check", bool(self.check))
-        for name in ("delta_lo", "delta_max", "xtol", "drift_tol", "resolution_tol"):
+        if not isinstance(self.table, (bool, np.bool_)):
+            raise ValueError(f"table = {self.table!r}: must be True or False")
+        set_("table", bool(self.table))
+        set_("N_base_max", _integer("N_base_max", self.N_base_max, self.N_base))
+        for name in ("delta_lo", "delta_max", "xtol", "drift_tol", "resolution_tol",
+                     "m_tol"):
             set_(name, _positive(name, getattr(self, name)))
-        for name in ("ratio", "span"):
+        for name in ("ratio", "span", "max_step"):
             set_(name, _positive(name, getattr(self, name), 1.0))
         if not self.delta_lo < self.delta_max:
             raise ValueError(f"delta_lo = {self.delta_lo:g} must be below delta_max = "
@@ -158,7 +191,9 @@ class Settings:
 
     def refined(self) -> "Settings":
         """The settings of the resolution check: N and N_base times 3/2."""
-        return replace(self, N=(3 * self.N) // 2, N_base=(3 * self.N_base) // 2)
+        nb = (3 * self.N_base) // 2
+        return replace(self, N=(3 * self.N) // 2, N_base=nb,
+                       N_base_max=max(nb, self.N_base_max))
 
     def to_dict(self) -> dict:
         d = asdict(self)
@@ -192,6 +227,10 @@ class SettingsView:
     @property
     def N(self) -> int:
         return self.settings.N
+
+    @property
+    def method(self) -> str:
+        return self.settings.method
 
     @property
     def N_base(self) -> int:

@@ -1,11 +1,22 @@
-"""The wrinkling threshold: d_w(m) for each mode, m* and d_w.
+"""The wrinkling threshold: m*, d_w and the per-mode d_w(m).
 
 For each m, lambda_min(delta, m) is positive while the axisymmetric state is
-stable.  The threshold d_w(m) / h is its first root in delta, found by
-bracketing on a geometric grid of continued base states and then Brent's
-method (scipy.optimize.brentq) with each base state solved by Newton from the
-nearest grid neighbour.  m* = argmin_m d_w(m) and d_w = d_w(m*)
-(docs/derivation.md section 4; the paper's Eqs. 30-31).
+stable.  The threshold d_w(m) / h is its first root in delta, m* =
+argmin_m d_w(m) over the integers and d_w = d_w(m*) (docs/derivation.md
+section 4; the paper's Eqs. 30-31).  :func:`find_threshold` is the entry
+point for both algorithms (``Settings.method``):
+
+* 'newton' (:mod:`stability.neutral`): Newton on the neutral curve with m
+  real and exact derivatives; m_c = argmin over real m, m* among the
+  integers around it.
+* 'sweep' (this module): every mode bracketed on a geometric grid of
+  continued base states and rooted by Brent's method
+  (scipy.optimize.brentq), each base state solved by Newton from the
+  nearest grid neighbour; m_c is the vertex of the parabola through the
+  three modes around m*.
+
+A minimum at an end of the searched modes is flagged (``edge``) and never
+``converged``: the true m* may lie beyond.
 
 At the threshold the result is checked twice (``Settings.check``): the
 eigenvalue at 3N/2 must confirm the one at N (eigentools' drift ratio), and
@@ -26,6 +37,7 @@ from basestates.blas import single_threaded
 from basestates.contact import LiftOff
 from basestates.jsonable import jsonable
 from . import eigen
+from . import neutral
 from .operator import assemble
 from .settings import Settings, SettingsView
 from .spectrum import Eigenpair, smallest
@@ -57,11 +69,16 @@ class ThresholdResult(SettingsView):
     drift : float or None   drift ratio of lambda_min(m*) between N and 3N/2
                             (None: not checked)
     resolution_change : float or None  |d_w(3N/2) - d_w(N)| / d_w(N) (None: not checked)
-    m_continuous : float    minimiser of d_w(m) over real m (parabola through
-                            the three modes around m*)
+    m_continuous : float    minimiser m_c of d_w(m) over real m (method
+                            'newton': converged on the neutral curve; 'sweep':
+                            the parabola through the three modes around m*)
     delta_searched : float  the largest d/h examined: a mode with d_w_over_h None
                             is stable at least up to there
-    continued : bool        the search started from ``start`` (False: from the plate)
+    continued : bool        the search started from ``start`` / ``guess``
+                            (False: from the plate)
+    edge : bool             m* is an end of the searched modes: the minimum
+                            may lie beyond them (then never ``converged``)
+    d_w_continuous : float or None  d_w(m_c) / h (method 'newton')
     """
 
     problem: Problem
@@ -76,6 +93,8 @@ class ThresholdResult(SettingsView):
     m_continuous: float = 0.0
     delta_searched: float = 0.0
     continued: bool = False
+    edge: bool = False
+    d_w_continuous: float | None = None
 
     @property
     def checked(self) -> bool:
@@ -84,10 +103,11 @@ class ThresholdResult(SettingsView):
 
     @property
     def converged(self) -> bool | None:
-        """False if the base state is unresolved; None if the resolution check
-        was not run (not checked); else whether the drift ratio and the
-        N -> 3N/2 change of d_w are below their tolerances."""
-        if not self.base_state.converged:
+        """False if the base state is unresolved or m* is an edge of the
+        searched modes; None if the resolution check was not run (not
+        checked); else whether the drift ratio and the N -> 3N/2 change of
+        d_w are below their tolerances."""
+        if not self.base_state.converged or self.edge:
             return False
         if not self.checked:
             return None
@@ -105,6 +125,8 @@ class ThresholdResult(SettingsView):
             drift=self.drift, resolution_change=self.resolution_change,
             delta_searched=self.delta_searched, continued=self.continued,
             checked=self.checked, converged=self.converged, N_base=self.N_base,
+            N_base_used=self.base_state.N, method=self.method, edge=self.edge,
+            d_w_continuous=self.d_w_continuous,
             m_continuous=self.m_continuous, model=self.model, backend=self.backend,
             N=self.N, m=self.m, d_w_over_h=self.d_w_over_h))
 
@@ -206,8 +228,8 @@ def _check(problem, settings, m_star, d_w, base, pair, bracket):
 
 @single_threaded
 def find_threshold(problem: Problem, settings: Settings | None = None, *,
-                   start: BaseState | None = None, progress=None,
-                   **overrides) -> ThresholdResult:
+                   start: BaseState | None = None, guess: tuple | None = None,
+                   progress=None, **overrides) -> ThresholdResult:
     """Wrinkling threshold of ``problem`` (see module docstring).
 
     Parameters
@@ -222,12 +244,22 @@ def find_threshold(problem: Problem, settings: Settings | None = None, *,
         parameter.  The search starts just below that d/h from that state
         instead of from the small-lift plate, after checking that every mode
         is still stable there; ``result.continued`` says whether it could.
-    progress : callable(delta), called after each grid point
+    guess : (delta, m), optional
+        method 'newton': a predicted neutral point (d/h, m_c), e.g. the secant
+        through the previous points of a scan; m may be None.
+    progress : callable(delta), called after each grid point (method 'sweep')
     **overrides : fields of Settings replaced for this call, e.g.
         ``find_threshold(problem, modes=range(4, 12), check=False)``.
     """
     s = Settings.make(settings, **overrides)
     eigen.require_backend(s.backend)
+    if s.method == "newton":
+        return _newton(problem, s, start, guess)
+    return _sweep(problem, s, start, progress)
+
+
+def _sweep(problem, s, start, progress) -> ThresholdResult:
+    """Today's algorithm: bracket every mode on the grid, Brent's roots."""
     first, deltas, continued, prev_lam = _first_state(problem, s, start)
     pending = set(s.modes)
     prev_state = first
@@ -259,7 +291,9 @@ def find_threshold(problem: Problem, settings: Settings | None = None, *,
     if not roots:
         raise RuntimeError(f"no mode of {s.modes} goes unstable below d/h = {searched:g} "
                            f"(delta_max = {s.delta_max:g}; the base state needs more than "
-                           f"N_base = {s.N_base} points beyond): raise delta_max or N_base")
+                           f"N_base = {s.N_base} points beyond): raise delta_max (--d-max) "
+                           "or N_base (--N-base), or use method='newton', which raises "
+                           "N_base itself")
     table = tuple(ModeThreshold(m, roots[m][0] if m in roots else None) for m in s.modes)
     m_star = min(roots, key=lambda m: roots[m][0])
     d_w, cache = roots[m_star]
@@ -277,4 +311,89 @@ def find_threshold(problem: Problem, settings: Settings | None = None, *,
     return ThresholdResult(problem=problem, m=m_star, d_w_over_h=float(d_w), modes=table,
                            eigenpair=pair, base_state=base, settings=s, drift=drift,
                            resolution_change=change, m_continuous=mc,
-                           delta_searched=float(searched), continued=continued)
+                           delta_searched=float(searched), continued=continued,
+                           edge=m_star in (s.modes[0], s.modes[-1]))
+
+
+# ------------------------------------------------------------- newton ----
+
+def _newton_search(problem, s, start, guess):
+    """neutral.search, with N_base raised by 3/2 while the base state is unresolved."""
+    N = s.N_base
+    while True:
+        try:
+            return neutral.search(problem, s, start=start, guess=guess, N_base=N)
+        except neutral.Unresolved as exc:
+            if N >= s.N_base_max:
+                raise RuntimeError(
+                    f"the base state is not resolved at d/h = {exc.delta:g} even with "
+                    f"N_base = {N} (N_base_max = {s.N_base_max}): raise N_base_max, or "
+                    f"lower delta_max (--d-max, now {s.delta_max:g})") from None
+            N = min(s.N_base_max, (3 * N) // 2)
+        except neutral.NoInstability:
+            raise RuntimeError(
+                f"no mode of {s.modes[0]}..{s.modes[-1]} goes unstable below d/h = "
+                f"{s.delta_max:g}: the bound delta_max (--d-max on the command line); "
+                "raise it") from None
+
+
+def _newton_check(problem, s, found):
+    """(drift ratio, relative change of d_w) between (N, N_base) and 3/2 of both,
+    at m*: d_w(m*) re-converged by Newton at the finer resolution."""
+    star, m = found.star, found.m
+    N_base = (3 * star.state.N) // 2
+    fine = s.refined().with_(N_base=N_base, N_base_max=max(N_base, s.N_base_max))
+    fam = neutral.Family(problem, fine, N_base)
+    base2 = fam._add(bs.solve(problem, star.delta, N=N_base, start=star.state))
+    v1 = eigen.solve(*_lr(assemble(star.state, m, model=s.model, N=s.N))).values
+    v2 = eigen.solve(*_lr(assemble(base2, m, model=s.model, N=fine.N))).values
+    j = int(np.argmin(np.abs(v1 - star.pair.value)))
+    drift = float(eigen.drift(v1, v2)[j])
+    e2 = neutral.neutral_delta(fam, m, star.delta)
+    return drift, abs(e2.delta - star.delta) / star.delta
+
+
+def _lr(P):
+    return P.lhs, P.rhs
+
+
+def _newton_table(found, s):
+    """d_w(k) for every searched mode, each by Newton in delta from the
+    nearest computed neighbour's tangent along the curve; a mode still stable
+    at span x d_w is None (stable), as in the sweep."""
+    known = dict(found.integers)
+    fam, d_w = found.family, found.star.delta
+    out = {}
+    for k in sorted(s.modes, key=lambda k: abs(k - found.m)):
+        if k in known:
+            out[k] = known[k].delta
+            continue
+        near = min(known.values(), key=lambda q: abs(q.m - k))
+        d0 = near.delta + near.slope * (k - near.m)
+        d0 = min(max(d0, near.delta / s.max_step), near.delta * s.max_step)
+        try:
+            known[k] = neutral.neutral_delta(fam, k, d0, bound=s.span * d_w,
+                                             derivatives=("delta", "m"))
+            out[k] = known[k].delta
+        except neutral.NoInstability:
+            out[k] = None
+    return tuple(ModeThreshold(k, None if out[k] is None else float(out[k])) for k in s.modes)
+
+
+def _newton(problem, s, start, guess) -> ThresholdResult:
+    found = _newton_search(problem, s, start, guess)
+    if s.table:
+        table = _newton_table(found, s)
+    else:
+        table = tuple(ModeThreshold(k, float(found.integers[k].delta))
+                      for k in sorted(found.integers))
+    drift = change = None
+    if s.check:
+        drift, change = _newton_check(problem, s, found)
+    star = found.star
+    return ThresholdResult(problem=problem, m=found.m, d_w_over_h=float(star.delta),
+                           modes=table, eigenpair=star.pair, base_state=star.state,
+                           settings=s, drift=drift, resolution_change=change,
+                           m_continuous=found.m_c, delta_searched=float(found.family.largest),
+                           continued=found.continued, edge=found.edge,
+                           d_w_continuous=float(found.at_m_c.delta))

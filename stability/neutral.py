@@ -1,0 +1,353 @@
+"""The threshold by Newton on the neutral curve lambda_min(delta, m) = 0.
+
+m is a real parameter of the operator (docs/derivation.md section 4), so the
+neutral curve d_w(m) is smooth; its minimiser m_c solves
+
+    lambda(delta, m) = 0,   d lambda / d m (delta, m) = 0
+
+(on the curve, d_w'(m) = -lambda_m / lambda_delta, which vanishes with
+lambda_m).  Both equations are converged together by Newton's method: the
+first row of the Jacobian, (lambda_delta, lambda_m), is exact
+(:mod:`stability.sensitivity`: left and right eigenvectors of the reduced
+pencil, the base-state tangent dU/d delta and complex-step derivatives of the
+pencil); the second, (lambda_m,delta, lambda_mm), is the central difference
+in m of those exact first derivatives at the same base state (no extra
+base-state solve).  The integer m* is then found among the integers around
+m_c, each d_w(k) by Newton in delta (lambda(delta, k) = 0, exact
+lambda_delta), widened until the minimum over integers is interior to the
+computed set; a minimum at an end of the searched modes is flagged
+(``edge``), never reported as converged.  Finally lambda_min(d_w, k) > 0 is
+confirmed for every other searched mode k at the threshold state: a mode
+that would go unstable earlier restarts the search from it.
+
+A cold search starts on the small-lift plate at ``delta_lo`` with the middle
+of the searched modes and steps towards its neutral point by safeguarded
+Newton steps in delta (at most the factor ``max_step`` at a time, bisection
+once a sign change is bracketed), up to ``delta_max``.  Base states are
+continued along delta with the exact tangent as predictor.  When the base
+state is no longer resolved at N_base (tail above basestates.BASE_TAIL_TOL)
+the search is repeated with N_base raised by 3/2, up to ``N_base_max``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+import basestates as bs
+from basestates import BaseState, Problem
+from basestates.contact import LiftOff
+from .operator import assemble
+from .sensitivity import eigenvalue_derivative, left_vector, pencil_derivative, tangent
+from .settings import Settings
+from .spectrum import Eigenpair, smallest_of
+
+__all__ = ["Evaluation", "Family", "NoInstability", "Unresolved", "neutral_delta",
+           "neutral_minimum", "search"]
+
+#: central-difference step in m of the exact first derivatives (second row of
+#: the Newton Jacobian): truncation ~ H_M^2, rounding ~ 1e-14 / H_M
+H_M = 1e-3
+
+
+class NoInstability(RuntimeError):
+    """The mode stays stable up to the search bound."""
+
+
+class Unresolved(RuntimeError):
+    """The base state is not resolved at this N_base (its tail is too large)."""
+
+    def __init__(self, delta, N):
+        super().__init__(f"base state unresolved at d/h = {delta:g} with N_base = {N}")
+        self.delta, self.N = delta, N
+
+
+@dataclass(frozen=True, eq=False)
+class Evaluation:
+    """lambda_min at (delta, m) with its exact derivatives (None when not asked)."""
+
+    delta: float
+    m: float
+    state: BaseState
+    lam: float
+    pair: Eigenpair
+    lam_delta: float | None = None
+    lam_m: float | None = None
+
+    @property
+    def slope(self) -> float:
+        """d d_w / d m along the neutral curve, -lambda_m / lambda_delta."""
+        return -self.lam_m / self.lam_delta
+
+
+class Family:
+    """Base states of one problem at one N_base, continued along delta.
+
+    A new state is one Newton solve from the nearest known state, predicted
+    along its exact tangent dU/d delta; a failed Newton halves the step.
+    """
+
+    def __init__(self, problem: Problem, settings: Settings, N_base: int, start=None):
+        self.problem, self.s, self.N = problem, settings, N_base
+        self.states: dict = {}
+        self.tangents: dict = {}
+        self.largest = 0.0
+        if start is not None:
+            self._add(start)
+
+    def _add(self, st: BaseState) -> BaseState:
+        if not st.converged:
+            raise Unresolved(st.delta, self.N)
+        self.states[st.delta] = st
+        self.largest = max(self.largest, st.delta)
+        return st
+
+    def first(self, delta: float) -> BaseState:
+        """The state at delta by continuation from the small-lift plate (as the sweep)."""
+        return self._add(bs.branch(self.problem, [delta], N=self.N, max_ratio=3.0)[0])
+
+    def tangent(self, st: BaseState) -> np.ndarray:
+        if st.delta not in self.tangents:
+            self.tangents[st.delta] = tangent(st)
+        return self.tangents[st.delta]
+
+    def at(self, delta: float, depth: int = 0) -> BaseState:
+        if delta in self.states:
+            return self.states[delta]
+        near = min(self.states.values(), key=lambda t: abs(math.log(t.delta / delta)))
+        guess = near.vector + self.tangent(near) * (delta - near.delta)
+        try:
+            return self._add(bs.solve(self.problem, delta, N=self.N, start=guess))
+        except bs.NewtonError:
+            if depth > 6:
+                raise
+        self.at(math.sqrt(near.delta * delta), depth + 1)        # halve the step
+        return self.at(delta, depth + 1)
+
+
+def evaluate(fam: Family, delta: float, m: float, derivatives=("delta", "m")) -> Evaluation:
+    """lambda_min(delta, m), its eigenpair and the asked exact derivatives."""
+    s = fam.s
+    st = fam.at(delta)
+    P = assemble(st, m, model=s.model, N=s.N)
+    pair, y = smallest_of(P, s.backend)
+    lam = pair.value
+    ld = lm = None
+    if derivatives:
+        w = left_vector(P.lhs, P.rhs, lam)
+        if "delta" in derivatives:
+            dl, dr = pencil_derivative(st, m, s.model, s.N, dU=fam.tangent(st))
+            ld = eigenvalue_derivative(lam, y, w, P.rhs, dl, dr)
+        if "m" in derivatives:
+            dl, dr = pencil_derivative(st, m, s.model, s.N, dm=1.0)
+            lm = eigenvalue_derivative(lam, y, w, P.rhs, dl, dr)
+    return Evaluation(delta, m, st, lam, pair, ld, lm)
+
+
+def _bounded(delta, new, lo, hi, max_step):
+    """Safeguards of a Newton step in delta: at most the factor max_step, and
+    inside a known bracket (lo stable, hi unstable) else its geometric middle."""
+    if not math.isfinite(new) or new <= 0:
+        new = delta * max_step
+    new = min(max(new, delta / max_step), delta * max_step)
+    if lo is not None and hi is not None and not lo < new < hi:
+        new = math.sqrt(lo * hi)
+    elif hi is not None and new >= hi:
+        new = math.sqrt(delta * hi) if delta < hi else 0.5 * (delta + hi)
+    return new
+
+
+def neutral_delta(fam: Family, m: float, delta0: float, bound: float | None = None,
+                  derivatives=("delta",)) -> Evaluation:
+    """d_w(m): the root of lambda_min(delta, m) = 0 by safeguarded Newton in delta.
+
+    Starts at delta0 and converges when the Newton correction is below
+    xtol * delta (quadratic convergence: the last correction is far below it).
+    Raises :class:`NoInstability` if the mode is still stable at ``bound``
+    (default delta_max).
+    """
+    s = fam.s
+    bound = s.delta_max if bound is None else bound
+    lo = hi = None
+    delta = delta0
+    for _ in range(60):
+        e = evaluate(fam, delta, m, tuple(set(derivatives) | {"delta"}))
+        if e.lam > 0:
+            lo = delta if lo is None else max(lo, delta)
+        else:
+            hi = delta if hi is None else min(hi, delta)
+        step = -e.lam / e.lam_delta if e.lam_delta < 0 else math.inf
+        if abs(step) <= s.xtol * delta:
+            return e
+        if e.lam > 0 and delta >= bound:
+            raise NoInstability(f"m = {m:g} stable up to d/h = {delta:g}")
+        new = _bounded(delta, delta + step, lo, hi, s.max_step)
+        if e.lam > 0:
+            new = min(new, bound)
+        if new == delta:
+            return e
+        delta = new
+    raise RuntimeError(f"Newton in d/h did not converge for m = {m:g} (last d/h = {delta:g})")
+
+
+def _second_row(fam: Family, e: Evaluation):
+    """(lambda_m,delta, lambda_mm) at e: central differences in m of the exact
+    lambda_delta and lambda_m, at the same base state and tangent."""
+    plus = evaluate(fam, e.delta, e.m + H_M)
+    minus = evaluate(fam, e.delta, e.m - H_M)
+    return ((plus.lam_delta - minus.lam_delta) / (2 * H_M),
+            (plus.lam_m - minus.lam_m) / (2 * H_M))
+
+
+def neutral_minimum(fam: Family, e: Evaluation, m_range: tuple) -> tuple:
+    """(m_c, evaluation at (d_w(m_c), m_c), d_w''(m_c), converged): Newton on
+    (lambda, lambda_m) = 0 from the evaluation e (with both derivatives)."""
+    s = fam.s
+    m_lo, m_hi = m_range
+    curvature = None
+    for _ in range(30):
+        l_md, l_mm = _second_row(fam, e)
+        J = np.array([[e.lam_delta, e.lam_m], [l_md, l_mm]])
+        F = np.array([e.lam, e.lam_m])
+        curvature = -l_mm / e.lam_delta                 # d_w'' at d_w' = 0
+        d_delta, d_m = np.linalg.solve(J, -F) if curvature > 0 else (np.nan, np.nan)
+        if not (np.isfinite(d_m) and curvature > 0):
+            d_m = -math.copysign(1.0, e.slope)          # not convex here: go downhill
+            d_delta = e.slope * d_m - e.lam / e.lam_delta
+        d_m = max(-1.5, min(1.5, d_m))
+        new_m = min(max(e.m + d_m, m_lo), m_hi)
+        if abs(d_delta) <= s.xtol * e.delta and abs(new_m - e.m) <= s.m_tol:
+            return e.m, e, curvature, True
+        if new_m == e.m and new_m in (m_lo, m_hi):
+            # the minimum lies beyond the bound: the neutral point at the bound
+            e = neutral_delta(fam, new_m, e.delta, derivatives=("delta", "m"))
+            return e.m, e, curvature, False
+        new_delta = _bounded(e.delta, e.delta + d_delta, None, None, s.max_step)
+        e = evaluate(fam, new_delta, new_m)
+    raise RuntimeError(f"Newton on the neutral curve's minimum did not converge "
+                       f"(last m = {e.m:g}, d/h = {e.delta:g})")
+
+
+def _integer_minimum(fam: Family, mc: float, d_c: float, curvature: float, modes: tuple,
+                     known: dict) -> tuple:
+    """(m*, {k: Evaluation}) over the integers around m_c within ``modes``,
+    widened until the minimum is interior to the computed set (or at an end of
+    ``modes``)."""
+    allowed = set(modes)
+    first = [k for k in sorted({math.floor(mc), math.ceil(mc)}) if k in allowed]
+    if not first:                                  # m_c outside the searched modes
+        first = [min(modes, key=lambda k: abs(k - mc))]
+
+    def guess(k):
+        near = [known[j] for j in known]
+        if near:
+            j = min(near, key=lambda q: abs(q.m - k))
+            return j.delta + j.slope * (k - j.m) + 0.5 * curvature * (k - j.m) ** 2
+        return d_c + 0.5 * curvature * (k - mc) ** 2
+
+    def compute(k):
+        if k not in known:
+            known[k] = neutral_delta(fam, k, _bounded(d_c, guess(k), None, None,
+                                                       fam.s.max_step),
+                                     derivatives=("delta", "m"))
+
+    for k in first:
+        compute(k)
+    while True:
+        ks = sorted(known)
+        k_star = min(ks, key=lambda k: known[k].delta)
+        grow = None
+        if k_star == ks[0] and k_star - 1 in allowed:
+            grow = k_star - 1
+        elif k_star == ks[-1] and k_star + 1 in allowed:
+            grow = k_star + 1
+        if grow is None:
+            return k_star, known
+        compute(grow)
+
+
+@dataclass(frozen=True, eq=False)
+class Search:
+    """What :func:`search` found (see :mod:`stability.threshold` for the result)."""
+
+    m: int
+    star: Evaluation
+    integers: dict
+    m_c: float
+    at_m_c: Evaluation
+    m_c_converged: bool
+    edge: bool
+    continued: bool
+    family: Family
+
+
+def _model_low(settings):
+    return 2.0 if settings.model == "coupled" else 0.0
+
+
+def search(problem: Problem, settings: Settings, *, start: BaseState | None = None,
+           guess: tuple | None = None, N_base: int | None = None) -> Search:
+    """m*, d_w and m_c of ``problem`` by Newton on the neutral curve.
+
+    ``guess`` = (delta, m) a predicted neutral point (continuation along a
+    scan); ``start`` a neighbouring base state near its threshold (its delta
+    is the guess for delta).  Without either the search starts cold.
+    """
+    s = settings
+    modes = s.modes
+    N = s.N_base if N_base is None else N_base
+    low = _model_low(s)
+    m_range = (max(low, modes[0] - 3.0), modes[-1] + 3.0)
+    continued = False
+    e = None
+    if guess is not None or start is not None:
+        d0 = guess[0] if guess is not None else start.delta
+        m0 = guess[1] if guess is not None and guess[1] is not None else 0.5 * (modes[0] + modes[-1])
+        m0 = min(max(float(m0), m_range[0]), m_range[1])
+        try:
+            fam = Family(problem, s, N)
+            seed = start if start is not None else None
+            if seed is not None and seed.N != N:
+                seed = None
+            if seed is not None:
+                fam._add(bs.solve(problem, d0, N=N, start=seed))
+            else:
+                fam.first(d0)
+            e = evaluate(fam, d0, m0)
+            continued = True
+        except (bs.NewtonError, LiftOff, ValueError):
+            e = None
+    if e is None:
+        fam = Family(problem, s, N)
+        st = fam.first(s.delta_lo)
+        m0 = 0.5 * (modes[0] + modes[-1])
+        lam = {k: smallest_of(assemble(st, k, model=s.model, N=s.N), s.backend)[0].value
+               for k in modes}
+        unstable = [k for k, v in lam.items() if v <= 0]
+        if unstable:
+            raise ValueError(f"modes {unstable} are already unstable at d/h = "
+                             f"{s.delta_lo:g}: lower delta_lo")
+        e = neutral_delta(fam, m0, s.delta_lo, derivatives=("delta", "m"))
+    elif e.lam > 0 or e.lam_delta >= 0:
+        e = neutral_delta(fam, e.m, e.delta, derivatives=("delta", "m"))
+    tried = set()
+    while True:
+        mc, at_mc, curvature, ok = neutral_minimum(fam, e, m_range)
+        known = {}
+        m_star, known = _integer_minimum(fam, mc, at_mc.delta, curvature, modes, known)
+        star = known[m_star]
+        earlier = None
+        for k in modes:
+            if k in known:
+                continue
+            v = smallest_of(assemble(star.state, k, model=s.model, N=s.N), s.backend)[0]
+            if v.value <= 0 and (earlier is None or v.value < earlier[1]):
+                earlier = (k, v.value)
+        if earlier is None or earlier[0] in tried:
+            break
+        tried.add(earlier[0])                     # another mode goes unstable first
+        e = neutral_delta(fam, earlier[0], star.delta, derivatives=("delta", "m"))
+    edge = m_star in (modes[0], modes[-1]) and len(modes) > 0
+    return Search(m=int(m_star), star=star, integers=known, m_c=float(mc), at_m_c=at_mc,
+                  m_c_converged=ok, edge=bool(edge), continued=continued, family=fam)

@@ -43,8 +43,8 @@ from .sensitivity import eigenvalue_derivative, left_vector, pencil_derivative, 
 from .settings import Settings
 from .spectrum import Eigenpair, smallest_of
 
-__all__ = ["Evaluation", "Family", "NoInstability", "Unresolved", "neutral_delta",
-           "neutral_minimum", "search"]
+__all__ = ["Evaluation", "Neutral", "Family", "NoInstability", "Unresolved", "evaluate",
+           "derivatives_of", "neutral_delta", "neutral_minimum", "search"]
 
 #: central-difference step in m of the exact first derivatives (second row of
 #: the Newton Jacobian): truncation ~ H_M^2, rounding ~ 1e-14 / H_M
@@ -74,6 +74,9 @@ class Evaluation:
     pair: Eigenpair
     lam_delta: float | None = None
     lam_m: float | None = None
+    pencil: object = None
+    y: np.ndarray | None = None
+    w: np.ndarray | None = None
 
     @property
     def slope(self) -> float:
@@ -132,17 +135,22 @@ def evaluate(fam: Family, delta: float, m: float, derivatives=("delta", "m")) ->
     st = fam.at(delta)
     P = assemble(st, m, model=s.model, N=s.N)
     pair, y = smallest_of(P, s.backend)
-    lam = pair.value
-    ld = lm = None
-    if derivatives:
-        w = left_vector(P.lhs, P.rhs, lam)
-        if "delta" in derivatives:
-            dl, dr = pencil_derivative(st, m, s.model, s.N, dU=fam.tangent(st))
-            ld = eigenvalue_derivative(lam, y, w, P.rhs, dl, dr)
-        if "m" in derivatives:
-            dl, dr = pencil_derivative(st, m, s.model, s.N, dm=1.0)
-            lm = eigenvalue_derivative(lam, y, w, P.rhs, dl, dr)
-    return Evaluation(delta, m, st, lam, pair, ld, lm)
+    e = Evaluation(delta, m, st, pair.value, pair, pencil=P, y=y)
+    return derivatives_of(fam, e, derivatives) if derivatives else e
+
+
+def derivatives_of(fam: Family, e: Evaluation, which=("delta", "m")) -> Evaluation:
+    """e with the exact lambda_delta and/or lambda_m (same state and eigenpair)."""
+    s, P = fam.s, e.pencil
+    w = e.w if e.w is not None else left_vector(P.lhs, P.rhs, e.lam)
+    ld, lm = e.lam_delta, e.lam_m
+    if "delta" in which and ld is None:
+        dl, dr = pencil_derivative(e.state, e.m, s.model, s.N, dU=fam.tangent(e.state))
+        ld = eigenvalue_derivative(e.lam, e.y, w, P.rhs, dl, dr)
+    if "m" in which and lm is None:
+        dl, dr = pencil_derivative(e.state, e.m, s.model, s.N, dm=1.0)
+        lm = eigenvalue_derivative(e.lam, e.y, w, P.rhs, dl, dr)
+    return Evaluation(e.delta, e.m, e.state, e.lam, e.pair, ld, lm, P, e.y, w)
 
 
 def _bounded(delta, new, lo, hi, max_step):
@@ -158,37 +166,104 @@ def _bounded(delta, new, lo, hi, max_step):
     return new
 
 
+@dataclass(frozen=True, eq=False)
+class Neutral:
+    """A converged neutral point d_w(m): ``delta`` and the last evaluation ``e``
+    (at e.delta, within the last Newton correction of delta)."""
+
+    delta: float
+    e: Evaluation
+
+    @property
+    def m(self):
+        return self.e.m
+
+    @property
+    def slope(self) -> float:
+        return self.e.slope
+
+
+def _accepted(step, delta, xtol):
+    """A Newton correction small enough that the corrected point is converged:
+    the error after it is ~ (step / delta)^2 relative (quadratic convergence),
+    below xtol / 100 when |step| <= delta sqrt(xtol) / 10."""
+    return abs(step) <= 0.1 * math.sqrt(xtol) * delta
+
+
+def _model_step(e, prev):
+    """The step to the root of a local model of lambda(delta) through e and
+    the previous evaluation: lambda = a delta^(-p) - b (matching lambda and
+    lambda_delta at e and lambda_delta at prev), which the stable branch
+    follows closely (lambda falls like a power of d/h until the compression
+    term takes over); Newton's step -lambda / lambda_delta when the model does
+    not apply (no previous point, lambda_delta not falling in magnitude)."""
+    step = -e.lam / e.lam_delta
+    if prev is None or prev.delta == e.delta or prev.lam_delta is None \
+            or not (prev.lam_delta < e.lam_delta < 0):
+        return step
+    p = math.log(prev.lam_delta / e.lam_delta) / math.log(e.delta / prev.delta) - 1.0
+    if not p > 0:
+        return step
+    a = -e.lam_delta * e.delta ** (p + 1.0) / p
+    b = a * e.delta ** (-p) - e.lam
+    if not b > 0:
+        return step
+    root = (a / b) ** (1.0 / p)
+    return root - e.delta if math.isfinite(root) and (root - e.delta) * step > 0 else step
+
+
 def neutral_delta(fam: Family, m: float, delta0: float, bound: float | None = None,
-                  derivatives=("delta",)) -> Evaluation:
+                  slope: bool = True, low: float | None = None) -> Neutral:
     """d_w(m): the root of lambda_min(delta, m) = 0 by safeguarded Newton in delta.
 
-    Starts at delta0 and converges when the Newton correction is below
-    xtol * delta (quadratic convergence: the last correction is far below it).
-    Raises :class:`NoInstability` if the mode is still stable at ``bound``
-    (default delta_max).
+    Starts at delta0; each step is Newton's (exact lambda_delta) with a
+    curvature correction, limited to the factor max_step and kept inside a
+    bracket once one is known.  Converged when the correction is below
+    xtol * delta, or small enough that the corrected point is
+    (:func:`_accepted`).  ``slope``: also the exact lambda_m at the last
+    evaluation (d_w'(m) = -lambda_m / lambda_delta).  Raises
+    :class:`NoInstability` if the mode is still stable at ``bound`` (default
+    delta_max), ValueError if it is unstable at ``low`` (the start of a cold
+    search, delta_lo).
     """
     s = fam.s
     bound = s.delta_max if bound is None else bound
     lo = hi = None
+    prev = None
     delta = delta0
     for _ in range(60):
-        e = evaluate(fam, delta, m, tuple(set(derivatives) | {"delta"}))
+        e = evaluate(fam, delta, m, ("delta",))
         if e.lam > 0:
             lo = delta if lo is None else max(lo, delta)
         else:
             hi = delta if hi is None else min(hi, delta)
-        step = -e.lam / e.lam_delta if e.lam_delta < 0 else math.inf
-        if abs(step) <= s.xtol * delta:
-            return e
+            if low is not None and delta <= low:
+                raise ValueError(f"mode m = {m:g} is already unstable at d/h = {low:g}: "
+                                 "lower delta_lo")
+        if e.lam_delta < 0:
+            step = _model_step(e, prev)
+        else:                                  # not decreasing here: march on / back
+            step = math.inf if e.lam > 0 else -0.5 * delta
+        if abs(step) <= s.xtol * delta or (_accepted(step, delta, s.xtol)
+                                           and prev is not None):
+            if slope:
+                e = _with_slope(fam, e)
+            return Neutral(delta + (step if abs(step) > s.xtol * delta else 0.0), e)
         if e.lam > 0 and delta >= bound:
             raise NoInstability(f"m = {m:g} stable up to d/h = {delta:g}")
         new = _bounded(delta, delta + step, lo, hi, s.max_step)
         if e.lam > 0:
             new = min(new, bound)
+        if low is not None:
+            new = max(new, low)
         if new == delta:
-            return e
-        delta = new
+            return Neutral(delta, _with_slope(fam, e) if slope else e)
+        prev, delta = e, new
     raise RuntimeError(f"Newton in d/h did not converge for m = {m:g} (last d/h = {delta:g})")
+
+
+def _with_slope(fam: Family, e: Evaluation) -> Evaluation:
+    return derivatives_of(fam, e, ("delta", "m"))
 
 
 def _second_row(fam: Family, e: Evaluation):
@@ -201,56 +276,70 @@ def _second_row(fam: Family, e: Evaluation):
 
 
 def neutral_minimum(fam: Family, e: Evaluation, m_range: tuple) -> tuple:
-    """(m_c, evaluation at (d_w(m_c), m_c), d_w''(m_c), converged): Newton on
-    (lambda, lambda_m) = 0 from the evaluation e (with both derivatives)."""
+    """Newton on (lambda, lambda_m) = 0 from the evaluation e (both derivatives).
+
+    Returns (m_c, d_w(m_c), d_w''(m_c), converged); converged is False when
+    m_c would leave ``m_range`` (then the bound and its neutral point).
+    """
     s = fam.s
     m_lo, m_hi = m_range
-    curvature = None
+    row = None
     for _ in range(30):
-        l_md, l_mm = _second_row(fam, e)
+        if row is None:
+            row = np.array(_second_row(fam, e))
+        else:                                           # Broyden update of the second row
+            step = np.array([e.delta - last.delta, e.m - last.m])
+            row = row + (e.lam_m - last.lam_m - row @ step) * step / (step @ step)
+        l_md, l_mm = row
         J = np.array([[e.lam_delta, e.lam_m], [l_md, l_mm]])
         F = np.array([e.lam, e.lam_m])
-        curvature = -l_mm / e.lam_delta                 # d_w'' at d_w' = 0
-        d_delta, d_m = np.linalg.solve(J, -F) if curvature > 0 else (np.nan, np.nan)
-        if not (np.isfinite(d_m) and curvature > 0):
-            d_m = -math.copysign(1.0, e.slope)          # not convex here: go downhill
+        curvature = -l_mm / e.lam_delta                 # d_w'' where d_w' = 0
+        if curvature > 0:
+            d_delta, d_m = np.linalg.solve(J, -F)
+        else:                                           # not convex here: go downhill
+            d_m = -math.copysign(1.0, e.slope)
             d_delta = e.slope * d_m - e.lam / e.lam_delta
         d_m = max(-1.5, min(1.5, d_m))
         new_m = min(max(e.m + d_m, m_lo), m_hi)
-        if abs(d_delta) <= s.xtol * e.delta and abs(new_m - e.m) <= s.m_tol:
-            return e.m, e, curvature, True
-        if new_m == e.m and new_m in (m_lo, m_hi):
-            # the minimum lies beyond the bound: the neutral point at the bound
-            e = neutral_delta(fam, new_m, e.delta, derivatives=("delta", "m"))
-            return e.m, e, curvature, False
+        if new_m == e.m and new_m in (m_lo, m_hi) and abs(d_m) > s.m_tol:
+            n = neutral_delta(fam, new_m, e.delta)      # the minimum lies beyond the bound
+            return n.m, n.delta, curvature, False
+        small_m = abs(new_m - e.m) <= 0.1 * math.sqrt(s.m_tol)
+        if curvature > 0 and small_m and _accepted(d_delta, e.delta, s.xtol):
+            return e.m + d_m, e.delta + d_delta, curvature, True
         new_delta = _bounded(e.delta, e.delta + d_delta, None, None, s.max_step)
-        e = evaluate(fam, new_delta, new_m)
+        last, e = e, evaluate(fam, new_delta, new_m)
     raise RuntimeError(f"Newton on the neutral curve's minimum did not converge "
                        f"(last m = {e.m:g}, d/h = {e.delta:g})")
 
 
 def _integer_minimum(fam: Family, mc: float, d_c: float, curvature: float, modes: tuple,
-                     known: dict) -> tuple:
-    """(m*, {k: Evaluation}) over the integers around m_c within ``modes``,
-    widened until the minimum is interior to the computed set (or at an end of
-    ``modes``)."""
+                     known: dict) -> int:
+    """m* over the integers around m_c within ``modes`` (their Neutral points
+    added to ``known``), widened until the minimum is interior to the computed
+    set (or at an end of ``modes``)."""
     allowed = set(modes)
     first = [k for k in sorted({math.floor(mc), math.ceil(mc)}) if k in allowed]
     if not first:                                  # m_c outside the searched modes
         first = [min(modes, key=lambda k: abs(k - mc))]
 
     def guess(k):
-        near = [known[j] for j in known]
+        near = sorted(known.values(), key=lambda q: abs(q.m - k))[:2]
+        if len(near) == 2:                   # cubic Hermite through the two nearest
+            a, b = near
+            h = b.m - a.m
+            t = (k - a.m) / h
+            return ((2 * t ** 3 - 3 * t ** 2 + 1) * a.delta + (t ** 3 - 2 * t ** 2 + t) * h * a.slope
+                    + (-2 * t ** 3 + 3 * t ** 2) * b.delta + (t ** 3 - t ** 2) * h * b.slope)
         if near:
-            j = min(near, key=lambda q: abs(q.m - k))
+            j = near[0]
             return j.delta + j.slope * (k - j.m) + 0.5 * curvature * (k - j.m) ** 2
         return d_c + 0.5 * curvature * (k - mc) ** 2
 
     def compute(k):
         if k not in known:
-            known[k] = neutral_delta(fam, k, _bounded(d_c, guess(k), None, None,
-                                                       fam.s.max_step),
-                                     derivatives=("delta", "m"))
+            d0 = _bounded(d_c, guess(k), None, None, fam.s.max_step)
+            known[k] = neutral_delta(fam, k, d0)
 
     for k in first:
         compute(k)
@@ -263,19 +352,25 @@ def _integer_minimum(fam: Family, mc: float, d_c: float, curvature: float, modes
         elif k_star == ks[-1] and k_star + 1 in allowed:
             grow = k_star + 1
         if grow is None:
-            return k_star, known
+            return k_star
         compute(grow)
 
 
 @dataclass(frozen=True, eq=False)
 class Search:
-    """What :func:`search` found (see :mod:`stability.threshold` for the result)."""
+    """What :func:`search` found (:func:`stability.find_threshold` makes the result).
+
+    m : m*;  star : Evaluation at d_w(m*) (lambda ~ 0);  integers : {k: Neutral}
+    of the integers computed;  m_c, d_c : the minimiser over real m and
+    d_w(m_c);  m_c_converged;  edge : m* an end of the searched modes;
+    continued : started from a guess or start;  family : the base states.
+    """
 
     m: int
     star: Evaluation
     integers: dict
     m_c: float
-    at_m_c: Evaluation
+    d_c: float
     m_c_converged: bool
     edge: bool
     continued: bool
@@ -286,68 +381,63 @@ def _model_low(settings):
     return 2.0 if settings.model == "coupled" else 0.0
 
 
+def _lam(st, k, s):
+    return smallest_of(assemble(st, k, model=s.model, N=s.N), s.backend)[0].value
+
+
 def search(problem: Problem, settings: Settings, *, start: BaseState | None = None,
            guess: tuple | None = None, N_base: int | None = None) -> Search:
     """m*, d_w and m_c of ``problem`` by Newton on the neutral curve.
 
     ``guess`` = (delta, m) a predicted neutral point (continuation along a
-    scan); ``start`` a neighbouring base state near its threshold (its delta
-    is the guess for delta).  Without either the search starts cold.
+    scan; m may be None); ``start`` a neighbouring base state near its
+    threshold (its delta is the guess for delta, and the Newton start of the
+    base state).  Without either the search starts cold (module docstring).
     """
     s = settings
     modes = s.modes
     N = s.N_base if N_base is None else N_base
-    low = _model_low(s)
-    m_range = (max(low, modes[0] - 3.0), modes[-1] + 3.0)
+    m_range = (max(_model_low(s), modes[0] - 3.0), modes[-1] + 3.0)
+    middle = 0.5 * (modes[0] + modes[-1])
     continued = False
     e = None
+    fam = Family(problem, s, N)
     if guess is not None or start is not None:
-        d0 = guess[0] if guess is not None else start.delta
-        m0 = guess[1] if guess is not None and guess[1] is not None else 0.5 * (modes[0] + modes[-1])
+        d0 = float(guess[0]) if guess is not None else start.delta
+        m0 = guess[1] if guess is not None and guess[1] is not None else middle
         m0 = min(max(float(m0), m_range[0]), m_range[1])
         try:
-            fam = Family(problem, s, N)
-            seed = start if start is not None else None
-            if seed is not None and seed.N != N:
-                seed = None
-            if seed is not None:
-                fam._add(bs.solve(problem, d0, N=N, start=seed))
+            if start is not None:
+                fam._add(bs.solve(problem, d0, N=N, start=start))
             else:
                 fam.first(d0)
             e = evaluate(fam, d0, m0)
             continued = True
-        except (bs.NewtonError, LiftOff, ValueError):
+        except (bs.NewtonError, LiftOff, RuntimeError):
             e = None
+            fam = Family(problem, s, N)
     if e is None:
-        fam = Family(problem, s, N)
-        st = fam.first(s.delta_lo)
-        m0 = 0.5 * (modes[0] + modes[-1])
-        lam = {k: smallest_of(assemble(st, k, model=s.model, N=s.N), s.backend)[0].value
-               for k in modes}
-        unstable = [k for k, v in lam.items() if v <= 0]
-        if unstable:
-            raise ValueError(f"modes {unstable} are already unstable at d/h = "
-                             f"{s.delta_lo:g}: lower delta_lo")
-        e = neutral_delta(fam, m0, s.delta_lo, derivatives=("delta", "m"))
-    elif e.lam > 0 or e.lam_delta >= 0:
-        e = neutral_delta(fam, e.m, e.delta, derivatives=("delta", "m"))
+        fam.first(s.delta_lo)
+        e = neutral_delta(fam, middle, s.delta_lo, low=s.delta_lo).e
     tried = set()
     while True:
-        mc, at_mc, curvature, ok = neutral_minimum(fam, e, m_range)
+        mc, d_c, curvature, ok = neutral_minimum(fam, e, m_range)
         known = {}
-        m_star, known = _integer_minimum(fam, mc, at_mc.delta, curvature, modes, known)
-        star = known[m_star]
+        m_star = _integer_minimum(fam, mc, d_c, curvature, modes, known)
+        n = known[m_star]
+        star = n.e if n.delta == n.e.delta else evaluate(fam, n.delta, m_star, ())
         earlier = None
         for k in modes:
             if k in known:
                 continue
-            v = smallest_of(assemble(star.state, k, model=s.model, N=s.N), s.backend)[0]
-            if v.value <= 0 and (earlier is None or v.value < earlier[1]):
-                earlier = (k, v.value)
+            v = _lam(star.state, k, s)
+            if v <= 0 and (earlier is None or v < earlier[1]):
+                earlier = (k, v)
         if earlier is None or earlier[0] in tried:
             break
         tried.add(earlier[0])                     # another mode goes unstable first
-        e = neutral_delta(fam, earlier[0], star.delta, derivatives=("delta", "m"))
-    edge = m_star in (modes[0], modes[-1]) and len(modes) > 0
-    return Search(m=int(m_star), star=star, integers=known, m_c=float(mc), at_m_c=at_mc,
+        e = derivatives_of(fam, neutral_delta(fam, earlier[0], star.delta,
+                                              low=s.delta_lo).e)
+    edge = m_star in (modes[0], modes[-1])
+    return Search(m=int(m_star), star=star, integers=known, m_c=float(mc), d_c=float(d_c),
                   m_c_converged=ok, edge=bool(edge), continued=continued, family=fam)

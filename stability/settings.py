@@ -136,7 +136,7 @@ class Settings:
     table: bool = False
     delta_lo: float = 2.0
     delta_max: float = 200.0
-    max_step: float = 1.5
+    max_step: float = 2.0
     m_tol: float = 1e-6
     N_base_max: int = 256
     ratio: float = 1.15

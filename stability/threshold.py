@@ -339,18 +339,21 @@ def _newton_search(problem, s, start, guess):
 
 def _newton_check(problem, s, found):
     """(drift ratio, relative change of d_w) between (N, N_base) and 3/2 of both,
-    at m*: d_w(m*) re-converged by Newton at the finer resolution."""
+    at m*.  d_w(m*) at the finer resolution is one Newton step from d_w with the
+    coarse lambda_delta: the change is ~1e-8, so the step's error (quadratic in
+    it, and of relative order of the lambda_delta change) is far below it."""
     star, m = found.star, found.m
     N_base = (3 * star.state.N) // 2
-    fine = s.refined().with_(N_base=N_base, N_base_max=max(N_base, s.N_base_max))
-    fam = neutral.Family(problem, fine, N_base)
-    base2 = fam._add(bs.solve(problem, star.delta, N=N_base, start=star.state))
+    fine = s.refined()
+    base2 = bs.solve(problem, star.delta, N=N_base, start=star.state)
     v1 = eigen.solve(*_lr(assemble(star.state, m, model=s.model, N=s.N))).values
-    v2 = eigen.solve(*_lr(assemble(base2, m, model=s.model, N=fine.N))).values
+    P2 = assemble(base2, m, model=s.model, N=fine.N)
+    spec2 = eigen.solve(P2.lhs, P2.rhs)
     j = int(np.argmin(np.abs(v1 - star.pair.value)))
-    drift = float(eigen.drift(v1, v2)[j])
-    e2 = neutral.neutral_delta(fam, m, star.delta)
-    return drift, abs(e2.delta - star.delta) / star.delta
+    drift = float(eigen.drift(v1, spec2.values)[j])
+    lam2 = smallest(base2, m, model=s.model, N=fine.N, backend=s.backend).value
+    lam_delta = neutral.derivatives_of(found.family, star, ("delta",)).lam_delta
+    return drift, abs(lam2 / lam_delta) / star.delta
 
 
 def _lr(P):
@@ -372,8 +375,7 @@ def _newton_table(found, s):
         d0 = near.delta + near.slope * (k - near.m)
         d0 = min(max(d0, near.delta / s.max_step), near.delta * s.max_step)
         try:
-            known[k] = neutral.neutral_delta(fam, k, d0, bound=s.span * d_w,
-                                             derivatives=("delta", "m"))
+            known[k] = neutral.neutral_delta(fam, k, d0, bound=s.span * d_w)
             out[k] = known[k].delta
         except neutral.NoInstability:
             out[k] = None
@@ -396,4 +398,4 @@ def _newton(problem, s, start, guess) -> ThresholdResult:
                            settings=s, drift=drift, resolution_change=change,
                            m_continuous=found.m_c, delta_searched=float(found.family.largest),
                            continued=found.continued, edge=found.edge,
-                           d_w_continuous=float(found.at_m_c.delta))
+                           d_w_continuous=found.d_c)

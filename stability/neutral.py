@@ -110,6 +110,15 @@ class Family:
         """The state at delta by continuation from the small-lift plate (as the sweep)."""
         return self._add(bs.branch(self.problem, [delta], N=self.N, max_ratio=3.0)[0])
 
+    def reach(self, delta: float) -> BaseState:
+        """The state at delta, stepping up from the largest state below it by at
+        most the factor max_step (tangent predictions)."""
+        below = [d for d in self.states if d <= delta]
+        cur = max(below) if below else self.first(min(self.s.delta_lo, delta)).delta
+        while cur * self.s.max_step < delta:
+            cur = self.at(cur * self.s.max_step).delta
+        return self.at(delta)
+
     def tangent(self, st: BaseState) -> np.ndarray:
         if st.delta not in self.tangents:
             self.tangents[st.delta] = tangent(st)
@@ -410,7 +419,7 @@ def search(problem: Problem, settings: Settings, *, start: BaseState | None = No
             if start is not None:
                 fam._add(bs.solve(problem, d0, N=N, start=start))
             else:
-                fam.first(d0)
+                fam.reach(d0)
             e = evaluate(fam, d0, m0)
             continued = True
         except (bs.NewtonError, LiftOff, RuntimeError):

@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from basestates.cli import add_problem_arguments, fail, parse_float, problem_from_args
-from ..settings import BACKENDS, DEFAULTS, MODELS, Settings
+from ..settings import BACKENDS, DEFAULTS, METHODS, MODELS, Settings
 
 __all__ = ["parse_range", "range_type", "add_solver_arguments", "settings_from_args",
            "add_problem_arguments", "problem_from_args", "fail", "parse_float"]
@@ -86,7 +86,8 @@ def _span_text(modes) -> str:
 
 
 def add_solver_arguments(p, check: bool = True) -> None:
-    """--model --backend --N --N-base --modes [--no-check], defaults from Settings."""
+    """--model --backend --method --N --N-base --modes --table --d-max [--no-check],
+    defaults from Settings."""
     d = DEFAULTS
     g = p.add_argument_group("solver")
     g.add_argument("--model", choices=MODELS, default=d.model,
@@ -98,9 +99,19 @@ def add_solver_arguments(p, check: bool = True) -> None:
                    help=f"Chebyshev points of the mode (default {d.N})")
     g.add_argument("--N-base", type=int, default=d.N_base,
                    help=f"Chebyshev points of the base state (default {d.N_base})")
-    g.add_argument("--modes", type=range_type("--modes", "modes"), default=d.modes,
-                   help=f"azimuthal wavenumbers, 'first:last' or a list "
+    g.add_argument("--method", choices=METHODS, default=d.method,
+                   help=f"'newton' (Newton on the neutral curve, m real) or 'sweep' "
+                        f"(every mode bracketed and rooted) (default {d.method})")
+    g.add_argument("--modes", type=range_type("--modes", "modes"), default=None,
+                   help=f"azimuthal wavenumbers searched, 'first:last' or a list; giving "
+                        f"it also prints the per-mode table "
                         f"(default {_span_text(d.modes)})")
+    g.add_argument("--table", action="store_true",
+                   help="compute and print d_w(m) for every searched mode (method newton "
+                        "otherwise computes the integers around m_c only)")
+    g.add_argument("--d-max", type=float, default=d.delta_max,
+                   help=f"the bound in d/h below which a mode must go unstable "
+                        f"(default {d.delta_max:g})")
     if check:
         g.add_argument("--no-check", action="store_true",
                        help="skip the 3N/2 resolution check of the threshold (the result "
@@ -109,5 +120,8 @@ def add_solver_arguments(p, check: bool = True) -> None:
 
 def settings_from_args(args) -> Settings:
     """The Settings of parsed solver options (validated: ValueError names the field)."""
+    modes = DEFAULTS.modes if args.modes is None else args.modes
     return Settings(model=args.model, backend=args.backend, N=args.N, N_base=args.N_base,
-                    modes=args.modes, check=not getattr(args, "no_check", False))
+                    modes=modes, check=not getattr(args, "no_check", False),
+                    method=args.method, delta_max=args.d_max,
+                    table=bool(getattr(args, "table", False)))

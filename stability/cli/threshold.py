@@ -44,9 +44,22 @@ def _checks(res) -> str:
             f"{res.resolution_change:.1e}, converged: {res.converged}")
 
 
+def _edge_warning(res) -> str | None:
+    if not res.edge:
+        return None
+    s = res.settings
+    side = "above" if res.m == s.modes[-1] else "below"
+    return (f"  WARNING: m* = {res.m} is the {'last' if side == 'above' else 'first'} of the "
+            f"searched modes {s.modes[0]}..{s.modes[-1]} (m_c = {res.m_continuous:.3f}): the "
+            f"minimum of d_w(m) may lie {side} them; widen --modes (converged: False)")
+
+
 def run(args) -> int:
     problem, sheet = problem_from_args(args)
-    res = find_threshold(problem, settings_from_args(args))
+    settings = settings_from_args(args)
+    if args.modes is not None and not settings.table:
+        settings = settings.with_(table=True)      # --modes given: the per-mode table
+    res = find_threshold(problem, settings)
     out = res.to_dict()
     if sheet is not None:
         out.update(d_w=res.d_w_over_h * sheet.h, h=sheet.h, l_g=sheet.l_g, mu=sheet.mu,
@@ -64,12 +77,20 @@ def run(args) -> int:
     print(f"  nu = {problem.nu:g}, x0 = r_ind/l_g = {problem.x0:.4g}, a/l_g = {A}, "
           f"tau = {problem.tau:.4g}")
     print(f"  m* = {res.m}   d_w / h = {res.d_w_over_h:.6f}   R / l_g = {res.base_state.X:.5f}"
-          f"   (continuous m = {res.m_continuous:.3f})")
+          f"   (method {res.method})")
+    cont = f"   d_w(m_c) / h = {res.d_w_continuous:.6f}" if res.d_w_continuous is not None else \
+        "   (parabola through three modes)"
+    print(f"  m_c = {res.m_continuous:.4f}{cont}")
     if sheet is not None:
         print(f"  d_w = {out['d_w'] * 1e3:.4f} mm  (h = {sheet.h * 1e3:g} mm, "
               f"l_g = {sheet.l_g * 1e3:.4g} mm, mu = {sheet.mu:g})")
     print(_checks(res))
-    print("     m   d_w/h")
+    warning = _edge_warning(res)
+    if warning:
+        print(warning)
+    full = settings.table or settings.method == "sweep"
+    print("     m   d_w/h" + ("" if full else "   (the integers around m_c; --table for all "
+                                             "modes)"))
     for t in res.modes:
         mark = "  <- m*" if t.m == res.m else ""
         val = "   stable" if t.d_w_over_h is None else f"{t.d_w_over_h:9.4f}"

@@ -16,10 +16,13 @@ make it so:
   (:mod:`stability.scans.grid`).  A run's first point starts afresh, the
   others from their predecessor.  Runs, not points, are what MPI ranks share
   out.
-* The start is rebuilt from the predecessor's stored row (a base state
-  recomputed at its d_w by continuation from the small-lift plate), never
-  taken from memory, so a resumed scan continues exactly as an
-  uninterrupted one.
+* The start is rebuilt from the stored rows of the predecessors, never taken
+  from memory, so a resumed scan continues exactly as an uninterrupted one:
+  method 'newton' predicts (d_w, m_c) by the secant through the two previous
+  points of the run (their rows' d_w_over_h and m_continuous against the
+  scanned value; one previous point: its values), method 'sweep' starts from
+  the predecessor's base state recomputed at its d_w by continuation from
+  the small-lift plate.
 
 Identity is bit for bit in every column except ``seconds`` (wall time per
 point, :data:`~stability.scans.table.TIMING_COLUMNS`), which
@@ -73,12 +76,32 @@ def _message(exc: BaseException) -> str:
     return text[:500]
 
 
-def _threshold(point: Point, start, settings: Settings):
+def _usable(row) -> bool:
+    return row is not None and not row["error"] and row["d_w_over_h"] is not None
+
+
+def _guess(point: Point, points, previous_row, earlier_row):
+    """(d_w, m_c) predicted for ``point`` by the secant through the stored rows
+    of its predecessors in the run (the last scanned value is the abscissa)."""
+    if not _usable(previous_row):
+        return None
+    prev = points[point.previous]
+    d1, m1 = previous_row["d_w_over_h"], previous_row["m_continuous"]
+    if not _usable(earlier_row) or prev.previous is None:
+        return d1, m1
+    t, t1, t0 = point.values[-1][1], prev.values[-1][1], points[prev.previous].values[-1][1]
+    d0, m0 = earlier_row["d_w_over_h"], earlier_row["m_continuous"]
+    f = (t - t1) / (t1 - t0)
+    return d1 + (d1 - d0) * f, (None if m1 is None or m0 is None else m1 + (m1 - m0) * f)
+
+
+def _threshold(point: Point, start, settings: Settings, guess=None):
     """(result or None, continued, error message)."""
     try:
-        return find_threshold(point.problem, settings, start=start), start is not None, ""
+        res = find_threshold(point.problem, settings, start=start, guess=guess)
+        return res, (start is not None or guess is not None) and res.continued, ""
     except POINT_ERRORS as exc:
-        if start is None:
+        if start is None and guess is None:
             return None, False, _message(exc)
     try:                                     # the continued start failed: start afresh
         return find_threshold(point.problem, settings), False, ""
@@ -86,13 +109,18 @@ def _threshold(point: Point, start, settings: Settings):
         return None, False, _message(exc)
 
 
-def solve_point(point: Point, previous_row: dict | None, points, settings: Settings) -> dict:
-    """The row of one point, continued from its predecessor's row if any."""
+def solve_point(point: Point, previous_row: dict | None, points, settings: Settings,
+                earlier_row: dict | None = None) -> dict:
+    """The row of one point, continued from its predecessors' rows if any
+    (``earlier_row``: the predecessor's predecessor, for the secant)."""
     t0 = time.perf_counter()
-    start = None
+    start = guess = None
     if point.previous is not None:
-        start = _start_state(points[point.previous], previous_row, settings)
-    res, continued, error = _threshold(point, start, settings)
+        if settings.method == "newton":
+            guess = _guess(point, points, previous_row, earlier_row)
+        else:
+            start = _start_state(points[point.previous], previous_row, settings)
+    res, continued, error = _threshold(point, start, settings, guess)
     return schema.row(point, res, continued, error, settings, time.perf_counter() - t0)
 
 
@@ -188,13 +216,21 @@ class _Bar:
         self.bar.close()
 
 
+def _solve(p, points, rows: dict, settings) -> dict:
+    """solve_point with the stored rows of its two predecessors in the run."""
+    prev = rows.get(p.previous) if p.previous is not None else None
+    earlier = None
+    if p.previous is not None and points[p.previous].previous is not None:
+        earlier = rows.get(points[p.previous].previous)
+    return solve_point(p, prev, points, settings, earlier)
+
+
 def _run_serial(points, rows: dict, settings, sink, report):
     total = len(points)
     for p in points:
         if p.index in rows:
             continue
-        prev = rows.get(p.previous) if p.previous is not None else None
-        rows[p.index] = solve_point(p, prev, points, settings)
+        rows[p.index] = _solve(p, points, rows, settings)
         sink.add(rows[p.index])
         if report:
             report(len(rows), total, rows[p.index])
@@ -229,7 +265,7 @@ def _run_mpi(comm, points, rows: dict, settings, sink, report):
         try:
             for i in mine:
                 p = points[i]
-                rows[i] = solve_point(p, rows.get(p.previous), points, settings)
+                rows[i] = _solve(p, points, rows, settings)
                 comm.send(("row", rank, (i, rows[i])), dest=0, tag=_TAG)
         except BaseException as exc:
             comm.send(("fail", rank, _message(exc)), dest=0, tag=_TAG)
@@ -259,7 +295,7 @@ def _run_mpi(comm, points, rows: dict, settings, sink, report):
 
     for i in mine:
         p = points[i]
-        rows[i] = solve_point(p, rows.get(p.previous), points, settings)
+        rows[i] = _solve(p, points, rows, settings)
         sink.add(rows[i])
         if report:
             report(len(rows), total, rows[i])

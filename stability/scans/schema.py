@@ -24,7 +24,7 @@ def columns(kind: str, keys: tuple, modes: tuple) -> tuple:
         cols.append(("d_w", "float"))
     cols += [("m_continuous", "float"), ("R_over_lg", "float")]
     cols += [(f"d_w_m{m}", "float") for m in modes]
-    cols += [("converged", "bool"), ("drift", "float"), ("resolution_change", "float"),
+    cols += [("converged", "bool"), ("edge", "bool"), ("drift", "float"), ("resolution_change", "float"),
              ("continued", "bool"), ("error", "str"), ("backend", "str"), ("model", "str"),
              ("N", "int"), ("N_base", "int"), ("seconds", "float")]
     return tuple(c for c, _ in cols), tuple(t for _, t in cols)
@@ -59,6 +59,7 @@ def row(point: Point, res, continued: bool, error: str, settings: Settings,
                m_continuous=res.m_continuous if ok else None,
                R_over_lg=res.base_state.X if ok else None,
                converged=res.converged if ok else False,
+               edge=res.edge if ok else False,
                drift=res.drift if ok else None,
                resolution_change=res.resolution_change if ok else None,
                continued=continued, error=error, backend=settings.backend,

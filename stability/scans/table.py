@@ -12,11 +12,15 @@ l_g                 (sheet scans) elasto-gravitational length [m] (Eq. 2)
 m                   the first unstable mode m* (integer, Eq. 30)
 d_w_over_h          wrinkling threshold d_w / h = d_w(m*) / h (Eq. 31)
 d_w                 (sheet scans) the threshold in metres
-m_continuous        minimiser of d_w(m) over real m (parabola, see threshold)
+m_continuous        minimiser m_c of d_w(m) over real m (method newton: converged on
+                    the neutral curve; sweep: the parabola, see threshold)
 R_over_lg           detachment radius R / l_g of the base state at d_w
-d_w_m{m}            d_w(m) / h of every scanned mode m
+d_w_m{m}            d_w(m) / h of every scanned mode m (method newton without
+                    Settings.table: the integers around m_c only; an empty
+                    cell is a mode not computed or still stable)
 converged           the threshold passed its resolution checks (empty: not
                     checked, the scan ran with check=False)
+edge                m* is an end of the searched modes (never converged then)
 drift               drift ratio of lambda_min(m*) between N and 3N/2 (empty:
                     not checked)
 resolution_change   |d_w(3N/2) - d_w(N)| / d_w(N) (empty: not checked)

@@ -145,7 +145,7 @@ def friction_rows(taus=tuple(0.25 * k for k in range(9))):
 def mode_curve_rows(problem=Problem(nu=0.47, x0=0.3), modes=range(4, 15)):
     out = {}
     for model in ("coupled", "paper"):
-        r = find_threshold(problem, modes=modes, model=model, check=False)
+        r = find_threshold(problem, modes=modes, model=model, check=False, table=True)
         out[model] = {t.m: t.d_w_over_h for t in r.modes}
     return [(str(m), *(("stable" if out[k][m] is None else f"{out[k][m]:.3f}") for k in ("coupled", "paper")))
             for m in modes]

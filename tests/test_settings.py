@@ -33,7 +33,10 @@ def test_modes_are_validated_once_and_sorted():
     (dict(modes=[-1, 5], model="paper"), ["m = -1", ">= 0"]),
     (dict(check="yes"), ["check = 'yes'"]),
     (dict(delta_lo=0.0), ["delta_lo = 0.0"]),
-    (dict(delta_lo=70.0), ["delta_lo = 70", "delta_max = 60"]),
+    (dict(delta_lo=250.0), ["delta_lo = 250", "delta_max = 200"]),
+    (dict(method="bisect"), ["method = 'bisect'"]),
+    (dict(max_step=1.0), ["max_step = 1.0", "> 1"]),
+    (dict(N_base_max=64), ["N_base_max = 64", ">= 96"]),
     (dict(ratio=1.0), ["ratio = 1.0", "> 1"]),
     (dict(xtol=float("nan")), ["xtol = nan"]),
 ])

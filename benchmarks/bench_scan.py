@@ -1,11 +1,12 @@
-"""Benchmark: a 30-point tau scan (issue 4).
+"""Benchmark: a 30-point tau scan (issues 4 and 9).
 
 Measured in one run, on this machine (2 shared cores; numbers are noisy, the
 ratios are what to read):
 
 * the 30-point tau scan at default resolution (N = 48, N_base = 96, modes
-  2..14, resolution check on), serial, with continuation along tau (target
-  < 10 s);
+  2..14, resolution check on), serial, with continuation along tau, with
+  method='newton' (the default; target <= 2.5 s) and method='sweep' in the
+  same run (their ratio);
 * the same with every point started cold (``chain=1``): what continuation
   saves;
 * the same scan under ``mpiexec -n 2`` against ``-n 1`` (the speed-up of two
@@ -67,6 +68,11 @@ def main():
     grid = {"tau": np.linspace(0.0, 2.0, n)}
     res = {"points": n, "machine": "2 cores, shared", "blas_threads": 1}
     res["serial_continued_s"], table = timed(lambda: scan(base, grid, progress=False))
+    res["serial_sweep_s"], sweep = timed(lambda: scan(base, grid, progress=False,
+                                                      method="sweep"))
+    res["newton_vs_sweep"] = res["serial_sweep_s"] / res["serial_continued_s"]
+    res["same_as_sweep"] = bool(np.array_equal(table.column("m"), sweep.column("m")) and np.allclose(
+        table.column("d_w_over_h"), sweep.column("d_w_over_h"), rtol=1e-6, atol=0))
     res["serial_cold_s"], cold = timed(lambda: scan(base, grid, progress=False, chain=1))
     res["continuation_saving"] = res["serial_cold_s"] / res["serial_continued_s"]
     res["same_thresholds"] = bool(np.allclose(table.column("d_w_over_h"), cold.column("d_w_over_h"),
@@ -79,7 +85,8 @@ def main():
         except (subprocess.CalledProcessError, FileNotFoundError) as exc:
             res["mpi"] = f"skipped: {exc}"
     res["per_point_s"] = res["serial_continued_s"] / n
-    res["target_serial_s"] = 10.0
+    res["target_serial_s"] = 2.5
+    res["verdict"] = "met" if res["serial_continued_s"] <= 2.5 else "MISSED"
     (HERE / "results").mkdir(exist_ok=True)
     (HERE / "results" / "bench_scan.json").write_text(json.dumps(res, indent=2))
     width = max(len(k) for k in res)

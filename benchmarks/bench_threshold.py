@@ -9,7 +9,10 @@
     and on the unreduced sparse pencil (K, M);
 (e) the threshold the classical way: solve_bvp base states + dense QZ on the
     same operator, at matched accuracy, as a ratio measured in the same run;
-(f) find_threshold() with other public settings (N_base, xtol, ratio, N): time and error.
+(f) find_threshold() with other public settings (N_base, xtol, ratio, N): time and error;
+(g) method='newton' against method='sweep' in the same run, checks on: the frictionless
+    threshold and the Fig. 2 sheet (mold_star_15, h = 0.27 mm, a = 104 mm, r_ind = 1 mm,
+    mu = 0.32); targets <= 0.12 s and >= 5x the sweep (issue 9).
 Writes benchmarks/results/bench_threshold.json.  No timing is asserted.
 """
 from __future__ import annotations
@@ -40,7 +43,8 @@ N_OP, N_BASE = 48, 96            # find_threshold() defaults
 SETTINGS_B = Settings.make(model=MODEL, N=N_OP, N_base=N_BASE, backend="dense", xtol=1e-10)
 SCALING_N = (32, 64, 128, 256, 384)
 TOLS = (1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7)
-TARGETS = dict(eig_ms=10.0, root_ms=100.0, threshold_s=0.5, bvp_ratio=100.0)
+TARGETS = dict(eig_ms=10.0, root_ms=100.0, threshold_s=0.5, bvp_ratio=100.0,
+               newton_s=0.12, newton_ratio=5.0)
 
 
 def split_eig(P):
@@ -410,10 +414,34 @@ def part_f(ref_d_w, rep):
     return dict(reference_d_w=ref_d_w, rows=rows, target_s=TARGETS["threshold_s"])
 
 
+# ---------------------------------------------------------------- (g)
+def part_g(rep):
+    """Newton on the neutral curve against the sweep, both with the 3N/2 checks."""
+    sheet = bs.Sheet.from_material("mold_star_15", h=0.27e-3, a=0.104, r_ind=1e-3, mu=0.32)
+    cases = {"frictionless, a/l_g = inf, nu = 0.47, x0 = 0.3": PROBLEM,
+             "Fig. 2 sheet, mu = 0.32": sheet.problem()}
+    out = {}
+    for name, prob in cases.items():
+        row = {}
+        for meth in ("newton", "sweep"):
+            r = T.find_threshold(prob, modes=MODES, method=meth)
+            t = C.timeit(lambda: T.find_threshold(prob, modes=MODES, method=meth),
+                         repeat=rep if meth == "newton" else max(3, rep // 3), warmup=0)
+            row[meth] = dict(time=t, m=r.m, d_w=r.d_w_over_h, m_c=r.m_continuous,
+                             converged=r.converged)
+        row["ratio"] = row["sweep"]["time"]["median"] / row["newton"]["time"]["median"]
+        row["rel_diff_d_w"] = abs(row["newton"]["d_w"] / row["sweep"]["d_w"] - 1)
+        row["verdict_time"] = C.verdict(row["newton"]["time"]["median"], TARGETS["newton_s"])
+        row["verdict_ratio"] = C.verdict(row["ratio"], TARGETS["newton_ratio"], "min")
+        out[name] = row
+    return dict(modes=list(MODES), cases=out, target_s=TARGETS["newton_s"],
+                target_ratio=TARGETS["newton_ratio"])
+
+
 def main():
     p = C.parser(__doc__.splitlines()[1])
     p.add_argument("--skip-bvp", action="store_true", help="skip part (e)")
-    p.add_argument("--only", default="abcdef", help="parts to run, e.g. 'd'")
+    p.add_argument("--only", default="abcdefg", help="parts to run, e.g. 'g'")
     args = p.parse_args()
     rep = args.repeat or (5 if args.quick else 30)
     rep_c = args.repeat or (2 if args.quick else 5)
@@ -447,6 +475,9 @@ def main():
             ref_d_w = T.find_threshold(PROBLEM, modes=MODES, N=96, N_base=160, check=False).d_w_over_h
         out["f_settings"] = part_f(ref_d_w, rep_c)
         print("  (f) done", flush=True)
+    if "g" in args.only:
+        out["g_newton"] = part_g(max(5, rep // 3))
+        print("  (g) done", flush=True)
     C.write_json(NAME, out, args.out)
     report(out)
 
@@ -565,6 +596,19 @@ def report(out):
                 rows.append((name, C.ms(r["time"]["median"]), r["m"],
                              f"{r['rel_error_vs_reference']:.1e}"))
         print(C.table(rows, ["settings", "median", "m*", "d_w rel err"]))
+    if "g_newton" in out:
+        g = out["g_newton"]
+        print(f"\n(g) find_threshold(m = 3..14, check=True): method newton against sweep, same run "
+              f"(targets <= {g['target_s']:g} s and >= {g['target_ratio']:g}x)")
+        rows = []
+        for name, r in g["cases"].items():
+            n, w = r["newton"], r["sweep"]
+            rows.append((name, C.ms(n["time"]["median"]), C.ms(w["time"]["median"]),
+                         f"{r['ratio']:.1f}x", f"m* {n['m']}/{w['m']}",
+                         f"{r['rel_diff_d_w']:.1e}", f"m_c {n['m_c']:.4f}",
+                         f"{r['verdict_time']}, {r['verdict_ratio']}"))
+        print(C.table(rows, ["case", "newton", "sweep", "ratio", "m* n/s", "d_w diff",
+                             "m_c", "time, ratio"]))
 
 
 if __name__ == "__main__":

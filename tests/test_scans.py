@@ -106,14 +106,14 @@ def test_existing_file_needs_resume_or_overwrite(tmp_path):
 def _table(kind="problem") -> ScanTable:
     """A table with a stable mode, a failed point and A = inf, nothing computed."""
     cols = ("tau", "A", "nu", "x0", "m", "d_w_over_h", "m_continuous", "R_over_lg",
-            "d_w_m6", "d_w_m7", "converged", "drift", "resolution_change", "continued",
-            "error", "backend", "model", "N", "N_base", "seconds")
-    types = ("float",) * 4 + ("int",) + ("float",) * 5 + ("bool", "float", "float", "bool",
-                                                          "str", "str", "str", "int", "int",
-                                                          "float")
-    rows = [(0.0, math.inf, 0.47, 0.3, 7, 16.3, 6.9, 11.8, None, 16.3, True, 1e-7, 1e-7,
-             False, "", "dense", "coupled", 32, 64, 0.5),
-            (0.5, math.inf, 0.47, 0.3, None, None, None, None, None, None, False, None,
+            "d_w_m6", "d_w_m7", "converged", "edge", "drift", "resolution_change",
+            "continued", "error", "backend", "model", "N", "N_base", "seconds")
+    types = ("float",) * 4 + ("int",) + ("float",) * 5 + ("bool", "bool", "float", "float",
+                                                          "bool", "str", "str", "str", "int",
+                                                          "int", "float")
+    rows = [(0.0, math.inf, 0.47, 0.3, 7, 16.3, 6.9, 11.8, None, 16.3, True, False, 1e-7,
+             1e-7, False, "", "dense", "coupled", 32, 64, 0.5),
+            (0.5, math.inf, 0.47, 0.3, None, None, None, None, None, None, False, False, None,
              None, True, "NewtonError: no convergence, at d/h = 3", "dense", "coupled", 32,
              64, 0.25)]
     return ScanTable(columns=cols, types=types, rows=tuple(rows),

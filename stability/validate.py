@@ -205,8 +205,8 @@ def slip_rows():
 def partial_threshold_rows(problem=Problem(nu=0.47, x0=0.3, A=100.0, tau=1.0),
                            modes=range(5, 12)):
     """Per-mode d_w(m)/h on the two branches where d* > d_w."""
-    part = find_threshold(problem, modes=modes, check=False)
-    full = find_threshold(problem.with_(slip="complete"), modes=modes, check=False)
+    part = find_threshold(problem, modes=modes, check=False, table=True)
+    full = find_threshold(problem.with_(slip="complete"), modes=modes, check=False, table=True)
     d_star = bs.slip_onset(problem)
     rows = [(str(a.m), *("stable" if t.d_w_over_h is None else f"{t.d_w_over_h:.3f}"
                          for t in (a, b))) for a, b in zip(part.modes, full.modes)]
@@ -218,7 +218,7 @@ def partial_threshold_rows(problem=Problem(nu=0.47, x0=0.3, A=100.0, tau=1.0),
 def mode_curve_rows(problem=Problem(nu=0.47, x0=0.3), modes=range(4, 15)):
     out = {}
     for model in ("coupled", "paper"):
-        r = find_threshold(problem, modes=modes, model=model, check=False)
+        r = find_threshold(problem, modes=modes, model=model, check=False, table=True)
         out[model] = {t.m: t.d_w_over_h for t in r.modes}
     return [(str(m), *(("stable" if out[k][m] is None else f"{out[k][m]:.3f}") for k in ("coupled", "paper")))
             for m in modes]

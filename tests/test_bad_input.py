@@ -301,7 +301,7 @@ def test_fit_refuses_a_damaged_table_by_line(tmp_path, capsys):
 def test_two_series_fit_is_refused_with_a_hint_that_works(tmp_path, capsys):
     path = tmp_path / "two.csv"
     assert st_main(["scan", "--a-over-lg", "33.5,50", "--tau", "0,0.25,0.5", *FAST,
-                    "--no-check", "--no-progress", "--out", str(path)]) == 0
+                    "--modes", "5:10", "--no-check", "--no-progress", "--out", str(path)]) == 0
     capsys.readouterr()
     code, _, err = run(st_main, ["fit", str(path)], capsys)
     assert code == 2 and "2 rows at tau = 0" in err and "--where A=VALUE" in err

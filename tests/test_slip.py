@@ -186,8 +186,9 @@ def test_partial_slip_pencil_on_slepc(slepc):
 def test_threshold_on_a_partially_sliding_sheet():
     """Where d* > d_w the stuck zone moves the threshold (earlier, another m);
     modes that go unstable only past d* are the same on both branches."""
-    part = find_threshold(LARGE, modes=range(5, 11), check=False)
-    full = find_threshold(LARGE.with_(slip="complete"), modes=range(5, 11), check=False)
+    part = find_threshold(LARGE, modes=range(5, 11), check=False, table=True)
+    full = find_threshold(LARGE.with_(slip="complete"), modes=range(5, 11), check=False,
+                          table=True)
     d_star = bs.slip_onset(LARGE)
     assert part.d_w_over_h < d_star and not part.base_state.complete_slip
     assert part.d_w_over_h < full.d_w_over_h

@@ -34,7 +34,7 @@ def test_threshold_result_is_consistent(frictionless):
     assert r.converged and r.model == "coupled" and r.backend == "dense"
     per_mode = {t.m: t.d_w_over_h for t in r.modes}
     # the per-mode thresholds of the README table (computed independently there)
-    for m, d in ((6, 17.462), (7, 16.843), (8, 17.010), (10, 18.212)):
+    for m, d in ((6, 17.462), (7, 16.843), (8, 17.010)):      # the integers around m_c
         assert per_mode[m] == pytest.approx(d, abs=1e-3)
     assert r.m == 7 and r.d_w_over_h == per_mode[7]
     # the eigenvalue of m* vanishes at threshold, other modes are stable there

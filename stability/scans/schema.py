@@ -25,7 +25,8 @@ def columns(kind: str, keys: tuple, modes: tuple) -> tuple:
     cols += [("m_continuous", "float"), ("R_over_lg", "float"), ("slip_front_over_lg", "float"),
              ("complete_slip", "bool"), ("d_star_over_h", "float")]
     cols += [(f"d_w_m{m}", "float") for m in modes]
-    cols += [("converged", "bool"), ("drift", "float"), ("resolution_change", "float"),
+    cols += [("converged", "bool"), ("edge", "bool"), ("drift", "float"),
+             ("resolution_change", "float"),
              ("continued", "bool"), ("error", "str"), ("backend", "str"), ("model", "str"),
              ("N", "int"), ("N_base", "int"), ("seconds", "float")]
     return tuple(c for c, _ in cols), tuple(t for _, t in cols)
@@ -65,6 +66,7 @@ def row(point: Point, res, continued: bool, error: str, settings: Settings,
                complete_slip=res.base_state.complete_slip if ok else None,
                d_star_over_h=d_star,
                converged=res.converged if ok else False,
+               edge=res.edge if ok else False,
                drift=res.drift if ok else None,
                resolution_change=res.resolution_change if ok else None,
                continued=continued, error=error, backend=settings.backend,

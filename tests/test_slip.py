@@ -215,3 +215,13 @@ def test_cli_reports_the_slip(capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["d_star_over_h"] == pytest.approx(bs.slip_onset(LARGE), rel=1e-9)
     assert out["complete_slip"] is False and out["slip"] == "partial"
+
+
+def test_newton_and_sweep_agree_on_a_partially_sliding_sheet():
+    """The Newton threshold differentiates through the moving front (the stepped
+    state carries a complex x*): it converges to the sweep's threshold."""
+    newton = find_threshold(LARGE, modes=range(5, 12), method="newton")
+    sweep = find_threshold(LARGE, modes=range(5, 12), method="sweep")
+    assert not newton.base_state.complete_slip
+    assert newton.m == sweep.m == 8 and newton.converged and sweep.converged
+    assert abs(newton.d_w_over_h / sweep.d_w_over_h - 1) < 1e-6

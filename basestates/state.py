@@ -17,7 +17,13 @@ BASE_TAIL_TOL = 1e-7
 
 
 class Unresolved(ValueError):
-    """A base state that is not resolved on its grid was asked for its fields."""
+    """A base state is not resolved on its grid (Chebyshev tail above
+    BASE_TAIL_TOL): raised when its fields are asked for, or when a search
+    needs it resolved.  ``delta`` and ``N`` say where."""
+
+    def __init__(self, message: str, delta: float | None = None, N: int | None = None):
+        super().__init__(message)
+        self.delta, self.N = delta, N
 
 
 def _frozen_array(a) -> np.ndarray:
@@ -150,7 +156,8 @@ class BaseState:
         if not self.converged:
             raise Unresolved(
                 f"the base state at d/h = {self.delta:g} did not converge (residual "
-                f"{self.residual:.2e}, tail {self.tail:.2e}); raise N of the base state")
+                f"{self.residual:.2e}, tail {self.tail:.2e}); raise N of the base state",
+                self.delta, self.N)
         d = self.lifted(x)
         return {k: d[k] for k in ("sigma_rr", "sigma_tt", "slope", "curvature")}
 

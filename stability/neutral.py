@@ -38,12 +38,13 @@ import numpy as np
 import basestates as bs
 from basestates import BaseState, Problem
 from basestates.contact import LiftOff
+from basestates.state import Unresolved
 from .operator import assemble
 from .sensitivity import eigenvalue_derivative, left_vector, pencil_derivative, tangent
 from .settings import Settings
 from .spectrum import Eigenpair, smallest_of
 
-__all__ = ["Evaluation", "Neutral", "Family", "NoInstability", "Unresolved", "evaluate",
+__all__ = ["Evaluation", "Neutral", "Family", "NoInstability", "evaluate",
            "derivatives_of", "neutral_delta", "neutral_minimum", "search"]
 
 #: central-difference step in m of the exact first derivatives (second row of
@@ -53,14 +54,6 @@ H_M = 1e-3
 
 class NoInstability(RuntimeError):
     """The mode stays stable up to the search bound."""
-
-
-class Unresolved(RuntimeError):
-    """The base state is not resolved at this N_base (its tail is too large)."""
-
-    def __init__(self, delta, N):
-        super().__init__(f"base state unresolved at d/h = {delta:g} with N_base = {N}")
-        self.delta, self.N = delta, N
 
 
 @dataclass(frozen=True, eq=False)
@@ -101,7 +94,8 @@ class Family:
 
     def _add(self, st: BaseState) -> BaseState:
         if not st.converged:
-            raise Unresolved(st.delta, self.N)
+            raise Unresolved(f"base state unresolved at d/h = {st.delta:g} with N_base = "
+                             f"{self.N}", st.delta, self.N)
         self.states[st.delta] = st
         self.largest = max(self.largest, st.delta)
         return st

@@ -36,6 +36,7 @@ from basestates import BaseState, Problem
 from basestates.blas import single_threaded
 from basestates.contact import LiftOff
 from basestates.jsonable import jsonable
+from basestates.state import Unresolved
 from . import eigen
 from . import neutral
 from .operator import assemble
@@ -328,7 +329,7 @@ def _newton_search(problem, s, start, guess):
     while True:
         try:
             return neutral.search(problem, s, start=start, guess=guess, N_base=N)
-        except neutral.Unresolved as exc:
+        except Unresolved as exc:
             if N >= s.N_base_max:
                 raise RuntimeError(
                     f"the base state is not resolved at d/h = {exc.delta:g} even with "

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+import scipy.linalg as sla
 
 from . import chebyshev as cheb
 from . import contact
@@ -168,6 +169,11 @@ def newton(u0, problem: Problem, delta: float, N: int, *, X_fixed=None,
            tol: float = 1e-11, maxiter: int = 40):
     """Damped Newton iteration on the collocation system.
 
+    The Jacobian's LU factors are reused while the full step contracts the
+    residual at least tenfold (a chord step, the common case from a
+    continuation predictor); otherwise the next step takes a fresh Jacobian.
+    Convergence is declared on the size of a full step (``tol``, relative),
+    or on stagnation at the rounding floor of a fresh-Jacobian step.
     Returns ``(u, iterations, residual_norm)``; raises :class:`NewtonError`
     with what was tried when it does not converge.
     """
@@ -175,16 +181,23 @@ def newton(u0, problem: Problem, delta: float, N: int, *, X_fixed=None,
     R = residual(u, problem, delta, N, X_fixed)
     norm = np.linalg.norm(R, np.inf)
     last = np.inf
+    lu = None
     for it in range(1, maxiter + 1):
         scale = max(1.0, np.abs(u).max())
-        J = jacobian(u, problem, delta, N, X_fixed)
-        # residual level that rounding alone produces: the best attainable
-        floor = 1e2 * np.finfo(float).eps * np.linalg.norm(J, np.inf) * scale
-        try:
-            du = np.linalg.solve(J, -R)
-        except np.linalg.LinAlgError as exc:
-            raise NewtonError(f"singular Jacobian at delta = {delta:g}, N = {N} "
-                              f"(iteration {it}): {exc}") from exc
+        fresh = lu is None
+        if fresh:
+            J = jacobian(u, problem, delta, N, X_fixed)
+            # residual level that rounding alone produces: the best attainable
+            floor = 1e2 * np.finfo(float).eps * np.linalg.norm(J, np.inf) * scale
+            try:
+                lu = sla.lu_factor(J, check_finite=False)
+            except (np.linalg.LinAlgError, ValueError) as exc:
+                raise NewtonError(f"singular Jacobian at delta = {delta:g}, N = {N} "
+                                  f"(iteration {it}): {exc}") from exc
+            if not np.all(np.isfinite(lu[0])) or np.any(np.diag(lu[0]) == 0.0):
+                raise NewtonError(f"singular Jacobian at delta = {delta:g}, N = {N} "
+                                  f"(iteration {it})")
+        du = sla.lu_solve(lu, -R, check_finite=False)
         step = 1.0
         while True:
             trial = u + step * du
@@ -196,16 +209,21 @@ def newton(u0, problem: Problem, delta: float, N: int, *, X_fixed=None,
                     nt = np.linalg.norm(Rt, np.inf)
                 except ValueError:        # X beyond the sheet edge: shorten the step
                     nt = np.inf
-            if nt < max(norm, floor) or step < 1e-3:
+            if nt < max(norm, floor) or step < 1e-3 or not fresh:
                 break
             step *= 0.5
+        if not fresh and not (nt < max(0.1 * norm, floor) and np.all(np.isfinite(trial))):
+            lu = None                     # the chord step did not contract: refresh J
+            continue
         if not (np.isfinite(nt) and np.all(np.isfinite(trial))):
             break
+        if step < 1.0 or nt > 0.1 * norm:
+            lu = None                     # slow contraction: a fresh Jacobian next
         u, R, norm = trial, Rt, nt
         size = np.linalg.norm(du, np.inf) / scale
         if step == 1.0 and size <= tol:
             return u, it, float(norm / scale)
-        if step == 1.0 and size < 1e-8 and size > 0.3 * last:
+        if fresh and step == 1.0 and size < 1e-8 and size > 0.3 * last:
             return u, it, float(norm / scale)   # stagnated at the rounding floor
         last = size
     raise NewtonError(

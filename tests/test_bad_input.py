@@ -333,3 +333,9 @@ def test_settings_object_names_the_field_in_the_cli_too(capsys):
     with pytest.raises(ValueError) as api:
         Settings(N_base=11)
     assert code == 2 and str(api.value) in err
+
+
+def test_edge_of_the_modes_exits_1_and_says_widen(capsys):
+    code, out, err = run(st_main, ["threshold", "--modes", "6:9", "--tau", "1.5", "--json"],
+                         capsys)
+    assert code == 1 and "widen --modes" in err and json.loads(out)["edge"] is True

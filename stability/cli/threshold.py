@@ -123,10 +123,16 @@ def slip_onset_or_none(problem, N_base):
 
 
 def _verdict(res) -> int:
-    """Exit code 1 with a message when a check ran and failed."""
-    if res.converged is False:
-        print("error: the threshold did not pass its resolution check (drift ratio or "
-              "N -> 3N/2 change above tolerance, or an unresolved base state): raise --N "
-              "and --N-base", file=sys.stderr)
-        return EXIT_NOT_CONVERGED
-    return EXIT_OK
+    """Exit code 1, saying why, when the result is not converged."""
+    if res.converged is not False:
+        return EXIT_OK
+    if res.edge:
+        why = (f"m* = {res.m} is an end of the searched modes {res.settings.modes[0]}.."
+               f"{res.settings.modes[-1]}: widen --modes")
+    elif not res.base_state.converged:
+        why = "the base state at threshold is not resolved: raise --N-base"
+    else:
+        why = ("the resolution check failed (drift ratio or N -> 3N/2 change of d_w above "
+               "tolerance): raise --N and --N-base")
+    print(f"error: the threshold is not converged: {why}", file=sys.stderr)
+    return EXIT_NOT_CONVERGED

@@ -32,6 +32,9 @@ EXIT_WRITE = 3                  # computed, but the output file could not be wri
 EXIT_INTERRUPTED = 130          # Ctrl-C
 
 _DEFAULT = Problem()
+#: the defaults of the optional Sheet fields (r_ind, g, mu)
+_SHEET = {f.name: f.default for f in dataclasses.fields(Sheet)
+          if f.default is not dataclasses.MISSING}
 #: the dimensionless options and the Problem field each sets
 GROUPS = {"nu": "nu", "x0": "x0", "a_over_lg": "A", "tau": "tau"}
 
@@ -79,9 +82,10 @@ def add_problem_arguments(p: argparse.ArgumentParser, outer: bool = True) -> Non
     s.add_argument("--a", type=parse_float, help="sheet radius [m]")
     s.add_argument("--mu", type=parse_float, default=None,
                    help="friction coefficient (default: the material's, else 0)")
-    s.add_argument("--r-ind", type=parse_float, default=1e-3,
-                   help="indenter radius [m] (default 1e-3)")
-    s.add_argument("--g", type=parse_float, default=9.81, help="gravity [m/s^2] (default 9.81)")
+    s.add_argument("--r-ind", type=parse_float, default=_SHEET["r_ind"],
+                   help=f"indenter radius [m] (default {_SHEET['r_ind']:g})")
+    s.add_argument("--g", type=parse_float, default=_SHEET["g"],
+                   help=f"gravity [m/s^2] (default {_SHEET['g']:g})")
 
 
 def sheet_from_args(args, mu=None) -> Sheet | None:
@@ -225,7 +229,9 @@ def main(argv=None) -> int:
         else:
             delta = args.d_over_h
         state = solve(problem, delta, N=args.N)
-    except (ValueError, NewtonError) as exc:
+    except NewtonError as exc:                 # computed, did not converge
+        fail(str(exc), EXIT_NOT_CONVERGED)
+    except ValueError as exc:
         fail(str(exc))
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
@@ -237,7 +243,7 @@ def main(argv=None) -> int:
     code = EXIT_OK
     if args.out:
         text = _csv_text(state, sheet)
-        code = save(args.out, lambda p: p.write_text(text), text)
+        code = EXIT_OK if save(args.out, lambda p: p.write_text(text), text) else EXIT_WRITE
     if args.json:
         print(json.dumps(jsonable(out)))
     else:

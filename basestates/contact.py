@@ -37,7 +37,7 @@ from .sheet import Problem
 from . import slip as partial
 
 __all__ = ["robin", "coefficients", "stresses", "radial_displacement", "LiftOff",
-           "outer_hoop", "slip_front"]
+           "outer_hoop", "slip_front", "check_contact"]
 
 
 class LiftOff(ValueError):
@@ -49,17 +49,22 @@ def _ratio(X, A):
     return 0.0 * X if math.isinf(A) else X / A
 
 
+def check_contact(problem: Problem, X) -> None:
+    """Raise :class:`LiftOff` when the detachment radius X reaches the sheet edge A."""
+    if problem.outer != "clamped" and np.any(np.real(_ratio(X, problem.A)) >= 1.0):
+        raise LiftOff(
+            f"detachment radius X = {np.real(X):.4g} l_g reached the sheet radius "
+            f"A = {problem.A:.4g} l_g: the whole sheet lifts off, there is no contact "
+            "region. Lower d or use a larger sheet.")
+
+
 def robin(problem: Problem, X):
     """Coefficients (alpha, beta) of the outer condition Psi'(X) = alpha Psi(X) + beta."""
     nu, tau = problem.nu, problem.tau
     if problem.outer == "clamped":
         return nu / X, 0.0 * X
+    check_contact(problem, X)
     r = _ratio(X, problem.A)
-    if np.any(np.real(r) >= 1.0):
-        raise LiftOff(
-            f"detachment radius X = {np.real(X):.4g} l_g reached the sheet radius "
-            f"A = {problem.A:.4g} l_g: the whole sheet lifts off, there is no contact "
-            "region. Lower d or use a larger sheet.")
     q = r * r
     g = (1.0 + q) / (1.0 - q)
     alpha = -g / X
@@ -85,13 +90,12 @@ def outer_hoop(problem: Problem, X, Psi_X):
     partial slip with its front inside the sheet: :mod:`basestates.slip`
     (nonlinear through the front x*).  Returns (sigma_tt(X), d / d Psi(X), x*).
     """
+    check_contact(problem, X)
     x_star = slip_front(problem, X, Psi_X / X)
     if np.isinf(np.real(x_star)):
         alpha, beta = robin(problem, X)
         return alpha * Psi_X + beta, alpha, math.inf
     stt, d = partial.hoop(problem, X, Psi_X / X, x_star / X)
-    if np.real(X) >= problem.A:
-        robin(problem, X)                           # raises LiftOff
     return stt, d / X, x_star
 
 

@@ -143,21 +143,40 @@ def _front_gap(state: BaseState) -> float:
 
 @single_threaded
 def slip_onset(problem: Problem, N: int = N_BASE_DEFAULT, delta_max: float = 1e3,
-               ratio: float = 1.3) -> float:
-    """d* / h: the lift at which the slip front r* reaches the edge a.
+               ratio: float = 1.5) -> float:
+    """d* / h: the lift at which the slip front r* of the loading branch reaches a.
 
-    On the loading branch of ``problem`` (with ``slip='partial'``), r* grows
-    with d (S36); d* is the root of r*(d) = a, bracketed on a geometric grid
-    of continued states (factor ``ratio``) and refined by Brent's method.
-    Returns 0.0 when the sheet slides everywhere from the start (tau = 0, or
-    A = inf at fixed tau, or ``slip='complete'``).  Raises ValueError when the
-    sheet lifts off, or the front stays inside up to ``delta_max``.
+    Computed on the partial-slip branch of ``problem`` whatever its ``slip``
+    (d* is a property of the sheet): r* grows with d (S36), and d* is the root
+    of r*(d) = a, bracketed on a geometric grid of continued states (factor
+    ``ratio``) and refined by Brent's method.  Returns 0.0 when the sheet
+    slides everywhere from the start (tau = 0, or A = inf at fixed tau).
+    Raises ValueError (with the reason) when the sheet lifts off first, the
+    front stays inside up to ``delta_max``, a base state does not converge or
+    is not resolved at N.
     """
     check_points(N)
     p = problem.with_(slip="partial")
-    if problem.slip == "complete" or p.friction == 0.0 or p.outer == "clamped":
+    if p.friction == 0.0 or p.outer == "clamped":
         return 0.0
-    prev = branch(p, [DELTA_START], N)[0]
+
+    def state(delta, start=None):
+        try:
+            s = (branch(p, [delta], N, start=start, max_ratio=ratio)[-1] if start is None
+                 or delta / start.delta > ratio else solve(p, delta, N, start=start))
+        except LiftOff as exc:
+            raise ValueError(f"no d*: the sheet lifts off (R reaches a) at d/h <= "
+                             f"{delta:g} before the whole contact region slides ({exc})"
+                             ) from None
+        except NewtonError as exc:
+            raise ValueError(f"no d*: the base state did not converge at d/h = {delta:g} "
+                             f"({exc})") from None
+        if not s.converged:
+            raise ValueError(f"no d*: the base state at d/h = {delta:g} is not resolved with "
+                             f"N = {N} (raise N)")
+        return s
+
+    prev = state(DELTA_START)
     if _front_gap(prev) >= 0:
         raise ValueError(f"the whole sheet slides already at d/h = {DELTA_START:g}: d* is "
                          "below it (a very small sheet or little friction)")
@@ -166,11 +185,7 @@ def slip_onset(problem: Problem, N: int = N_BASE_DEFAULT, delta_max: float = 1e3
         if d > delta_max:
             raise ValueError(f"the slip front r* stays inside the sheet up to d/h = "
                              f"{delta_max:g} (raise delta_max)")
-        try:
-            st = branch(p, [d], N, start=prev)[-1]
-        except LiftOff as exc:
-            raise ValueError(f"the sheet lifts off (R reaches a) at d/h <= {d:g} before "
-                             f"the whole contact region slides: no d* ({exc})") from None
+        st = state(d, prev)
         if _front_gap(st) >= 0:
             break
         prev = st
@@ -178,8 +193,8 @@ def slip_onset(problem: Problem, N: int = N_BASE_DEFAULT, delta_max: float = 1e3
 
     def gap(delta):
         near = min(states.values(), key=lambda s: abs(s.delta - delta))
-        s = solve(p, delta, N, start=near)
+        s = state(delta, near)
         states[delta] = s
         return _front_gap(s)
 
-    return float(brentq(gap, prev.delta, st.delta, xtol=1e-12 * st.delta, rtol=1e-13))
+    return float(brentq(gap, prev.delta, st.delta, xtol=1e-10 * st.delta, rtol=1e-12))

@@ -81,16 +81,16 @@ def atomic_write(path, write) -> None:
         raise
 
 
-def save(path, write, fallback: str, option: str = "--out") -> int:
+def save(path, write, fallback: str, option: str = "--out") -> bool:
     """Write a computed result with :func:`atomic_write`; if that fails, never
     lose it: say why on stderr, print ``fallback`` (the result as text) on
-    stdout and return exit code 3 (else 0)."""
+    stdout and return False (the command lines then exit with EXIT_WRITE)."""
     import sys
     try:
         atomic_write(path, write)
-        return 0
+        return True
     except OSError as exc:
         print(f"error: {option} {str(path)!r} could not be written ({exc}); the result "
               "follows on stdout", file=sys.stderr)
         print(fallback)
-        return 3
+        return False

@@ -305,7 +305,10 @@ def neutral_minimum(fam: Family, e: Evaluation, m_range: tuple) -> tuple:
         d_m = max(-1.5, min(1.5, d_m))
         new_m = min(max(e.m + d_m, m_lo), m_hi)
         if new_m == e.m and new_m in (m_lo, m_hi) and abs(d_m) > s.m_tol:
-            n = neutral_delta(fam, new_m, e.delta)      # the minimum lies beyond the bound
+            try:                                        # the minimum lies beyond the bound
+                n = neutral_delta(fam, new_m, e.delta)
+            except NoInstability:                       # the bound itself stays stable
+                return e.m, e.delta, curvature, False
             return n.m, n.delta, curvature, False
         small_m = abs(new_m - e.m) <= 0.1 * math.sqrt(s.m_tol)
         if curvature > 0 and small_m and _accepted(d_delta, e.delta, s.xtol):
@@ -320,7 +323,9 @@ def _integer_minimum(fam: Family, mc: float, d_c: float, curvature: float, modes
                      known: dict) -> int:
     """m* over the integers around m_c within ``modes`` (their Neutral points
     added to ``known``), widened until the minimum is interior to the computed
-    set (or at an end of ``modes``)."""
+    set (or at an end of ``modes``).  An integer that stays stable up to
+    delta_max is no candidate (and ends the widening on its side); raises
+    NoInstability if every integer tried is stable."""
     allowed = set(modes)
     first = [k for k in sorted({math.floor(mc), math.ceil(mc)}) if k in allowed]
     if not first:                                  # m_c outside the searched modes
@@ -339,16 +344,24 @@ def _integer_minimum(fam: Family, mc: float, d_c: float, curvature: float, modes
             return j.delta + j.slope * (k - j.m) + 0.5 * curvature * (k - j.m) ** 2
         return d_c + 0.5 * curvature * (k - mc) ** 2
 
+    stable = set()
+
     def compute(k):
-        if k not in known:
+        if k not in known and k not in stable:
             d0 = _bounded(d_c, guess(k), None, None, fam.s.max_step)
-            known[k] = neutral_delta(fam, k, d0)
+            try:
+                known[k] = neutral_delta(fam, k, d0)
+            except NoInstability:
+                stable.add(k)
 
     for k in first:
         compute(k)
     while True:
-        ks = sorted(known)
-        k_star = min(ks, key=lambda k: known[k].delta)
+        if not known:
+            raise NoInstability(f"the integers {sorted(stable)} around m_c = {mc:.3g} stay "
+                                "stable")
+        ks = sorted(set(known) | stable)
+        k_star = min(known, key=lambda k: known[k].delta)
         grow = None
         if k_star == ks[0] and k_star - 1 in allowed:
             grow = k_star - 1
@@ -421,7 +434,15 @@ def search(problem: Problem, settings: Settings, *, start: BaseState | None = No
             fam = Family(problem, s, N)
     if e is None:
         fam.first(s.delta_lo)
-        e = neutral_delta(fam, middle, s.delta_lo, low=s.delta_lo).e
+        try:
+            e = neutral_delta(fam, middle, s.delta_lo, low=s.delta_lo).e
+        except NoInstability:               # the middle mode stays stable: another may not
+            top = fam.states[fam.largest]
+            lams = {k: _lam(top, k, s) for k in modes}
+            k = min(lams, key=lams.get)
+            if lams[k] > 0:
+                raise
+            e = neutral_delta(fam, k, s.delta_lo, low=s.delta_lo).e
     tried = set()
     while True:
         mc, d_c, curvature, ok = neutral_minimum(fam, e, m_range)

@@ -116,9 +116,10 @@ class Settings:
         method 'newton': largest factor of one step in d / h (> 1).
     m_tol : float
         method 'newton': tolerance of the minimiser m_c.
-    N_base_max : int
+    N_base_max : int or None
         method 'newton': N_base is raised by 3/2 up to this when the base
-        state is not resolved (large d / h); >= N_base.
+        state is not resolved (large d / h); >= N_base.  None (the default):
+        max(256, N_base).
     ratio : float
         Geometric step of that grid (> 1).
     span : float
@@ -143,7 +144,7 @@ class Settings:
     delta_max: float = 200.0
     max_step: float = 2.0
     m_tol: float = 1e-6
-    N_base_max: int = 256
+    N_base_max: int | None = None
     ratio: float = 1.15
     span: float = 2.0
     xtol: float = 1e-10
@@ -173,7 +174,21 @@ class Settings:
         if not isinstance(self.table, (bool, np.bool_)):
             raise ValueError(f"table = {self.table!r}: must be True or False")
         set_("table", bool(self.table))
-        set_("N_base_max", _integer("N_base_max", self.N_base_max, self.N_base))
+        if self.N_base_max is None:
+            set_("N_base_max", max(256, self.N_base))
+        set_("N_base_max", _integer("N_base_max", self.N_base_max, self.N_base, N_BASE_MAX,
+                                    "the base state's N may not exceed it"))
+        if self.check and (3 * self.N) // 2 > N_MODE_MAX:
+            raise ValueError(f"N = {self.N}: the resolution check solves at 3N/2 = "
+                             f"{(3 * self.N) // 2} > {N_MODE_MAX}; use N <= "
+                             f"{(2 * N_MODE_MAX) // 3} or check=False (--no-check)")
+        if self.check and (3 * self.N_base_max) // 2 > N_BASE_MAX:
+            top = (2 * N_BASE_MAX) // 3
+            if self.N_base > top:
+                raise ValueError(f"N_base = {self.N_base}: the resolution check solves the "
+                                 f"base state at 3 N_base/2 > {N_BASE_MAX}; use N_base <= "
+                                 f"{top} or check=False (--no-check)")
+            set_("N_base_max", max(self.N_base, top))   # room for the 3/2 check
         for name in ("delta_lo", "delta_max", "xtol", "drift_tol", "resolution_tol",
                      "m_tol"):
             set_(name, _positive(name, getattr(self, name)))

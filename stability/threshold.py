@@ -270,17 +270,23 @@ def _sweep(problem, s, start, progress) -> ThresholdResult:
     pending = set(s.modes)
     prev_state = first
     brackets = {}
+    stopped = f"the bound delta_max = {s.delta_max:g} (--d-max)"
     for d in deltas[1:]:
         if not pending or (brackets and d > s.span * min(b[1][0].delta
                                                          for b in brackets.values())):
             break
         try:
-            st = bs.solve(problem, d, N=s.N_base, start=prev_state) \
-                if d / prev_state.delta < 1.31 \
-                else bs.branch(problem, [d], N=s.N_base, start=prev_state)[-1]
-        except (bs.NewtonError, LiftOff):   # the sheet lifts off (small a) or Newton fails:
-            break                           # the search ends here (result.delta_searched)
+            st = bs.branch(problem, [d], N=s.N_base, start=prev_state)[-1]
+        except LiftOff:                     # the search ends here (result.delta_searched)
+            stopped = _lift_off(problem, f" between d/h = {prev_state.delta:.4g} and {d:.4g}")
+            break
+        except bs.NewtonError:
+            stopped = f"a base-state Newton failure at d/h = {d:g}"
+            break
         if not st.converged:                # N_base no longer resolves the base state
+            stopped = (f"the base state, unresolved at d/h = {d:g} with N_base = "
+                       f"{s.N_base} (raise --N-base, or use method='newton', which raises "
+                       "it itself)")
             break
         lam = {m: lambda_min(st, m, s) for m in pending}
         for m in list(pending):
@@ -295,11 +301,8 @@ def _sweep(problem, s, start, progress) -> ThresholdResult:
         roots[m] = _root(problem, m, bracket, s, states)
     searched = prev_state.delta
     if not roots:
-        raise RuntimeError(f"no mode of {s.modes} goes unstable below d/h = {searched:g} "
-                           f"(delta_max = {s.delta_max:g}; the base state needs more than "
-                           f"N_base = {s.N_base} points beyond): raise delta_max (--d-max) "
-                           "or N_base (--N-base), or use method='newton', which raises "
-                           "N_base itself")
+        raise RuntimeError(f"no mode of {s.modes[0]}..{s.modes[-1]} goes unstable below "
+                           f"d/h = {searched:g}; the search ended at {stopped}")
     table = tuple(ModeThreshold(m, roots[m][0] if m in roots else None) for m in s.modes)
     m_star = min(roots, key=lambda m: roots[m][0])
     d_w, cache = roots[m_star]
@@ -323,6 +326,13 @@ def _sweep(problem, s, start, progress) -> ThresholdResult:
 
 # ------------------------------------------------------------- newton ----
 
+def _lift_off(problem, where: str = "") -> str:
+    """Why a search ended where the lifted disk reached the sheet edge."""
+    return (f"lift-off: the detachment radius reaches the edge a/l_g = {problem.A:.4g}"
+            f"{where}, before any searched mode goes unstable (a sheet this small "
+            "buckles globally first, the paper's Type II, Eq. 38)")
+
+
 def _newton_search(problem, s, start, guess):
     """neutral.search, with N_base raised by 3/2 while the base state is unresolved."""
     N = s.N_base
@@ -341,6 +351,9 @@ def _newton_search(problem, s, start, guess):
                 f"no mode of {s.modes[0]}..{s.modes[-1]} goes unstable below d/h = "
                 f"{s.delta_max:g}: the bound delta_max (--d-max on the command line); "
                 "raise it") from None
+        except LiftOff as exc:
+            raise RuntimeError(f"no mode of {s.modes[0]}..{s.modes[-1]} goes unstable; "
+                               f"the search ended at {_lift_off(problem)} ({exc})") from None
 
 
 def _newton_check(problem, s, found):

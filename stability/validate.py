@@ -181,7 +181,7 @@ def slip_rows():
                      ", ".join(f"{v:.3f}" for v in pre)))
     for A in (20.0, 50.0, 100.0):
         taus = (0.3, 1.0, 2.0, 5.0)
-        ds = [bs.slip_onset(Problem(nu=0.47, x0=0.3, A=A, tau=t)) for t in taus]
+        ds = [bs.slip_onset(Problem(nu=0.47, x0=0.3, A=A, tau=t), N=160) for t in taus]
         pre = [d / (A * t ** 0.5) for d, t in zip(ds, taus)]
         slope = np.polyfit(np.log(taus), np.log(ds), 1)[0]
         rows.append((f"d* (S39): l_g d* / (a h tau^(1/2)), a/l_g = {A:g}, tau = 0.3, 1, 2, 5; "

@@ -62,6 +62,12 @@ def test_outer_hoop_and_its_derivative():
     assert abs(d_big + 1) < 1e-3
 
 
+def test_slip_onset_refuses_unresolved_states():
+    with pytest.raises(ValueError, match="not resolved with N = 96"):
+        bs.slip_onset(Problem(A=1000.0, tau=0.05))
+    assert bs.slip_onset(Problem(A=1000.0, tau=0.05), N=256) > 70
+
+
 def test_complete_slip_sets_in_continuously_at_d_star():
     p = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.943)
     d_star = bs.slip_onset(p)
@@ -85,7 +91,8 @@ def test_without_friction_per_area_partial_is_complete():
         assert a.complete_slip and math.isinf(a.slip_front)
         assert a.X == b.X and a.F == b.F and np.array_equal(a.Psi, b.Psi)
         assert bs.slip_onset(p) == 0.0
-    assert bs.slip_onset(LARGE.with_(slip="complete")) == 0.0
+    # d* is a property of the sheet: the same whichever branch the problem asks for
+    assert bs.slip_onset(LARGE.with_(slip="complete")) == bs.slip_onset(LARGE) > 0
 
 
 def test_partial_slip_stiffens_the_contact_region():

@@ -15,6 +15,7 @@ import os
 
 import numpy as np
 
+from basestates.cli import EXIT_WRITE
 from basestates.files import check_output, save
 from basestates.state import Unresolved
 from ..modemap import mode_curve, neutral_curve
@@ -35,7 +36,7 @@ def add_parser(sub):
                     "0 (stable > 0), with the neutral curve lambda = 0 and the first "
                     "unstable mode m* marked.")
     add_problem_arguments(p)
-    add_solver_arguments(p, check=False)
+    add_solver_arguments(p, check=False, search=False)
     p.add_argument("--d-range", type=range_type("--d-range", "span"), default=(8.0, 26.0, 19),
                    metavar="START:STOP:COUNT",
                    help="grid of lifts d/h (default 8:26:19)")
@@ -89,17 +90,17 @@ def run(args) -> int:
     fig = plot.stability_map(deltas, modes, lam, title=title)
     fig.axes[0].title.set_fontsize("small")
     fmt = os.path.splitext(args.out)[1].lower()[1:]
-    code = save(args.out, lambda p: fig.savefig(p, dpi=args.dpi, format=fmt),
+    ok = save(args.out, lambda p: fig.savefig(p, dpi=args.dpi, format=fmt),
                 f"(the figure is lost; its data:)\ndeltas = {deltas.tolist()}\n"
                 f"modes = {list(modes)}\nlambda_min = {lam.tolist()}")
-    if args.data and not code:
+    if args.data and ok:
         def write_npz(p):
             with open(p, "wb") as fh:
                 np.savez(fh, deltas=deltas, modes=np.array(modes), lam=lam)
-        code = save(args.data, write_npz, f"deltas = {deltas.tolist()}\nmodes = "
+        ok = save(args.data, write_npz, f"deltas = {deltas.tolist()}\nmodes = "
                     f"{list(modes)}\nlambda_min = {lam.tolist()}", "--data")
-    if code:
-        return code
+    if not ok:
+        return EXIT_WRITE
     dw = neutral_curve(deltas, lam)
     if np.isfinite(dw).any():
         j = int(np.nanargmin(dw))

@@ -85,9 +85,9 @@ def _span_text(modes) -> str:
         else ",".join(map(str, modes))
 
 
-def add_solver_arguments(p, check: bool = True) -> None:
-    """--model --backend --method --N --N-base --modes --table --d-max [--no-check],
-    defaults from Settings."""
+def add_solver_arguments(p, check: bool = True, search: bool = True) -> None:
+    """--model --backend --N --N-base --modes, and for a threshold search (``search``)
+    --method --table --d-max [--no-check]; defaults from Settings."""
     d = DEFAULTS
     g = p.add_argument_group("solver")
     g.add_argument("--model", choices=MODELS, default=d.model,
@@ -99,13 +99,16 @@ def add_solver_arguments(p, check: bool = True) -> None:
                    help=f"Chebyshev points of the mode (default {d.N})")
     g.add_argument("--N-base", type=int, default=d.N_base,
                    help=f"Chebyshev points of the base state (default {d.N_base})")
-    g.add_argument("--method", choices=METHODS, default=d.method,
-                   help=f"'newton' (Newton on the neutral curve, m real) or 'sweep' "
-                        f"(every mode bracketed and rooted) (default {d.method})")
+    if search:
+        g.add_argument("--method", choices=METHODS, default=d.method,
+                       help=f"'newton' (Newton on the neutral curve, m real) or 'sweep' "
+                            f"(every mode bracketed and rooted) (default {d.method})")
     g.add_argument("--modes", type=range_type("--modes", "modes"), default=None,
                    help=f"azimuthal wavenumbers searched, 'first:last' or a list; giving "
                         f"it also prints the per-mode table "
                         f"(default {_span_text(d.modes)})")
+    if not search:
+        return
     g.add_argument("--table", action="store_true",
                    help="compute and print d_w(m) for every searched mode (method newton "
                         "otherwise computes the integers around m_c only)")
@@ -121,7 +124,8 @@ def add_solver_arguments(p, check: bool = True) -> None:
 def settings_from_args(args) -> Settings:
     """The Settings of parsed solver options (validated: ValueError names the field)."""
     modes = DEFAULTS.modes if args.modes is None else args.modes
+    extra = {}
+    if hasattr(args, "method"):
+        extra = dict(method=args.method, delta_max=args.d_max, table=bool(args.table))
     return Settings(model=args.model, backend=args.backend, N=args.N, N_base=args.N_base,
-                    modes=modes, check=not getattr(args, "no_check", False),
-                    method=args.method, delta_max=args.d_max,
-                    table=bool(getattr(args, "table", False)))
+                    modes=modes, check=not getattr(args, "no_check", False), **extra)

@@ -6,7 +6,7 @@ import math
 import sys
 
 import basestates as bs
-from basestates.cli import EXIT_NOT_CONVERGED, EXIT_OK
+from basestates.cli import EXIT_NOT_CONVERGED, EXIT_OK, EXIT_WRITE
 from basestates.files import check_output, save
 from basestates.jsonable import jsonable
 from ..threshold import find_threshold
@@ -38,7 +38,7 @@ def _save(path, out, res) -> int:
                 units="x = r/l_g, W = w/h, stresses in B/(h l_g^2), u_r in h^2/l_g; "
                       "d_w and lengths without _over_ in metres")
     text = json.dumps(jsonable(data))
-    return save(path, lambda p: p.write_text(text), text)
+    return EXIT_OK if save(path, lambda p: p.write_text(text), text) else EXIT_WRITE
 
 
 def _checks(res) -> str:
@@ -68,7 +68,7 @@ def run(args) -> int:
         settings = settings.with_(table=True)      # --modes given: the per-mode table
     res = find_threshold(problem, settings)
     out = res.to_dict()
-    d_star, why = slip_onset_or_none(problem, res.N_base)
+    d_star, why = slip_onset_or_none(problem, res.base_state.N)
     out = dict(d_star_over_h=d_star, **out)
     if sheet is not None:
         out.update(d_w=res.d_w_over_h * sheet.h, h=sheet.h, l_g=sheet.l_g, mu=sheet.mu,

@@ -126,7 +126,7 @@ def solve_point(point: Point, previous_row: dict | None, points, settings: Setti
     d_star = None
     if res is not None:
         try:
-            d_star = bs.slip_onset(point.problem, N=settings.N_base)
+            d_star = bs.slip_onset(point.problem, N=res.base_state.N)
         except ValueError:               # the sheet lifts off before it slides everywhere
             pass
     return schema.row(point, res, continued, error, settings, time.perf_counter() - t0,

@@ -28,7 +28,7 @@ def columns(kind: str, keys: tuple, modes: tuple) -> tuple:
     cols += [("converged", "bool"), ("edge", "bool"), ("drift", "float"),
              ("resolution_change", "float"),
              ("continued", "bool"), ("error", "str"), ("backend", "str"), ("model", "str"),
-             ("N", "int"), ("N_base", "int"), ("seconds", "float")]
+             ("N", "int"), ("N_base", "int"), ("N_base_used", "int"), ("seconds", "float")]
     return tuple(c for c, _ in cols), tuple(t for _, t in cols)
 
 
@@ -71,6 +71,7 @@ def row(point: Point, res, continued: bool, error: str, settings: Settings,
                resolution_change=res.resolution_change if ok else None,
                continued=continued, error=error, backend=settings.backend,
                model=settings.model, N=settings.N, N_base=settings.N_base,
+               N_base_used=res.base_state.N if ok else None,
                seconds=float(seconds))
     if point.sheet is not None:
         out["d_w"] = res.d_w_over_h * point.sheet.h if ok else None

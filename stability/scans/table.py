@@ -33,6 +33,8 @@ continued           the point was started from its neighbour's threshold
 error               empty, or why the point failed (then results are empty)
 backend, model,     the solver settings of the row
 N, N_base
+N_base_used         the base state's N at threshold (method newton raises N_base
+                    up to Settings.N_base_max where the state needs it)
 seconds             wall time of the point [s]; the only run-dependent column
 ==================  =====================================================
 

@@ -339,3 +339,41 @@ def test_edge_of_the_modes_exits_1_and_says_widen(capsys):
     code, out, err = run(st_main, ["threshold", "--modes", "6:9", "--tau", "1.5", "--json"],
                          capsys)
     assert code == 1 and "widen --modes" in err and json.loads(out)["edge"] is True
+
+
+@pytest.mark.parametrize("method", ["newton", "sweep"])
+def test_lift_off_before_wrinkling_is_said_the_same_way(method, capsys):
+    code, _, err = run(st_main, ["threshold", "--a-over-lg", "4", "--method", method], capsys)
+    assert code == 1 and "lift-off" in err and "a/l_g = 4" in err and "Type II" in err
+
+
+def test_a_mode_stable_up_to_the_bound_does_not_abort_newton():
+    """d_w(8) = 17.01 > delta_max = 17: mode 8 is stable there, m* = 7 is not."""
+    a = find_threshold(Problem(nu=0.47, x0=0.3), delta_max=17.0, check=False)
+    b = find_threshold(Problem(nu=0.47, x0=0.3), delta_max=17.0, check=False, method="sweep")
+    assert a.m == b.m == 7 and abs(a.d_w_over_h / b.d_w_over_h - 1) < 1e-9
+
+
+@pytest.mark.parametrize("kw, words", [
+    (dict(N=200), ["N = 200", "3N/2 = 300", "--no-check"]),
+    (dict(N_base=700), ["N_base = 700", "3 N_base/2"]),
+    (dict(N_base_max=5000), ["N_base_max = 5000", "at most 1024"]),
+])
+def test_settings_that_would_fail_later_are_refused_now(kw, words):
+    with pytest.raises(ValueError) as err:
+        Settings(**kw)
+    for w in words:
+        assert w in str(err.value)
+    assert Settings(N=200, check=False).N == 200
+    assert Settings(N_base=300).N_base_max == 300       # the default limit follows N_base
+
+
+def test_basestate_newton_failure_exits_1(capsys, monkeypatch):
+    import basestates.cli as cli
+    from basestates import NewtonError
+
+    def fails(*a, **k):
+        raise NewtonError("Newton did not converge (mocked)")
+    monkeypatch.setattr(cli, "solve", fails)
+    code, _, err = run(bs_main, ["--d-over-h", "4"], capsys)
+    assert code == 1 and "did not converge" in err

@@ -3,8 +3,9 @@
 Dimensionless core (:class:`Problem`), SI edge (:class:`Sheet`).  Modules:
 ``sheet`` (parameters), ``chebyshev`` (collocation core), ``lifted`` (the FvK
 system of the lifted disk and its Newton solve), ``contact`` (the frictional
-contact region and the Robin condition), ``continuation`` (the loading
-branch), ``state`` (the result), ``paper`` (the paper's reference numbers),
+contact region and the Robin condition), ``slipfront`` (partial slip: the
+stuck zone beyond the free front r*), ``continuation`` (the loading branch and
+the slip onset d*), ``state`` (the result), ``paper`` (the paper's reference numbers),
 ``jsonable`` (the JSON convention), ``files`` (result files), ``cli``
 (``python -m basestates``).
 """

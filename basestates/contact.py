@@ -34,7 +34,7 @@ import numpy as np
 
 from .sheet import Problem
 
-from . import slip as partial
+from . import slipfront
 
 __all__ = ["robin", "coefficients", "stresses", "radial_displacement", "LiftOff",
            "outer_hoop", "slip_front", "check_contact"]
@@ -78,7 +78,7 @@ def slip_front(problem: Problem, X, S):
     slides: complete slip asked for, no friction per unit area, or x* >= A)."""
     if problem.outer == "clamped" or problem.slip == "complete" or problem.friction == 0.0:
         return math.inf
-    x_star = partial.front_ratio(problem, X, S) * X
+    x_star = slipfront.front_ratio(problem, X, S) * X
     return math.inf if np.real(x_star) >= problem.A else x_star
 
 
@@ -87,7 +87,7 @@ def outer_hoop(problem: Problem, X, Psi_X):
     function of Psi(X) = X sigma_rr(X), and its derivative in Psi(X).
 
     Clamped or complete slip: the linear Robin condition :func:`robin`;
-    partial slip with its front inside the sheet: :mod:`basestates.slip`
+    partial slip with its front inside the sheet: :mod:`basestates.slipfront`
     (nonlinear through the front x*).  Returns (sigma_tt(X), d / d Psi(X), x*).
     """
     check_contact(problem, X)
@@ -95,7 +95,7 @@ def outer_hoop(problem: Problem, X, Psi_X):
     if np.isinf(np.real(x_star)):
         alpha, beta = robin(problem, X)
         return alpha * Psi_X + beta, alpha, math.inf
-    stt, d = partial.hoop(problem, X, Psi_X / X, x_star / X)
+    stt, d = slipfront.front_hoop(problem, X, Psi_X / X, x_star / X)
     return stt, d / X, x_star
 
 
@@ -122,7 +122,7 @@ def stresses(problem: Problem, X: float, S: float, x):
     if math.isinf(x_star):
         P, Q = coefficients(problem, X, S)
     else:                                   # sliding zone; stuck (unstressed) beyond x*
-        P, Q = partial.coefficients(problem, x_star)
+        P, Q = slipfront.zone_coefficients(problem, x_star)
     body = problem.friction * x / 3.0
     srr = P - Q / x ** 2 - (2.0 + nu) * body
     stt = P + Q / x ** 2 - (1.0 + 2.0 * nu) * body

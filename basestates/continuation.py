@@ -14,7 +14,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from . import chebyshev as cheb
-from . import slip
+from . import slipfront
 from .blas import single_threaded
 from .contact import LiftOff
 from .lifted import N_BASE_DEFAULT, NewtonError, check_points, newton, plate_guess
@@ -138,7 +138,7 @@ def _front_gap(state: BaseState) -> float:
     """x* - A of the partial-slip front implied by the state's sigma_rr(X),
     continued past A (positive once the whole sheet slides)."""
     p = state.problem
-    return float(slip.front_ratio(p, state.X, state.sigma_rr_X) * state.X - p.A)
+    return float(slipfront.front_ratio(p, state.X, state.sigma_rr_X) * state.X - p.A)
 
 
 @single_threaded

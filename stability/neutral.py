@@ -85,7 +85,7 @@ class Family:
     """
 
     def __init__(self, problem: Problem, settings: Settings, N_base: int, start=None):
-        self.problem, self.s, self.N = problem, settings, N_base
+        self.problem, self.s, self.N_base = problem, settings, N_base
         self.states: dict = {}
         self.tangents: dict = {}
         self.largest = 0.0
@@ -95,14 +95,14 @@ class Family:
     def _add(self, st: BaseState) -> BaseState:
         if not st.converged:
             raise Unresolved(f"base state unresolved at d/h = {st.delta:g} with N_base = "
-                             f"{self.N}", st.delta, self.N)
+                             f"{self.N_base}", st.delta, self.N_base)
         self.states[st.delta] = st
         self.largest = max(self.largest, st.delta)
         return st
 
     def first(self, delta: float) -> BaseState:
         """The state at delta by continuation from the small-lift plate (as the sweep)."""
-        return self._add(bs.branch(self.problem, [delta], N=self.N, max_ratio=3.0)[0])
+        return self._add(bs.branch(self.problem, [delta], N=self.N_base, max_ratio=3.0)[0])
 
     def reach(self, delta: float) -> BaseState:
         """The state at delta, stepping up from the largest state below it by at
@@ -124,7 +124,7 @@ class Family:
         near = min(self.states.values(), key=lambda t: abs(math.log(t.delta / delta)))
         guess = near.vector + self.tangent(near) * (delta - near.delta)
         try:
-            return self._add(bs.solve(self.problem, delta, N=self.N, start=guess))
+            return self._add(bs.solve(self.problem, delta, N=self.N_base, start=guess))
         except bs.NewtonError:
             if depth > 6:
                 raise

@@ -16,6 +16,7 @@ import basestates as bs
 from basestates import MATERIALS, Problem, Sheet
 from basestates import paper as reference
 
+from .settings import DEFAULTS
 from .threshold import find_threshold
 
 START, END = "<!-- validation:start -->", "<!-- validation:end -->"
@@ -296,7 +297,7 @@ def render() -> str:
              _table(("quantity", "paper", "computed", "difference"), base_state_rows()),
              "",
              "Wrinkling threshold (`stability threshold`), default model `coupled` beside the "
-             "paper's Eq. 29 (`paper`); N = 48, N_base = 96, modes 3..14.",
+             f"paper's Eq. 29 (`paper`); N = {DEFAULTS.N}, N_base = {DEFAULTS.N_base}, modes 3..14.",
              "",
              _table(("case", "paper (FES)", "coupled (default)", "paper model, Eq. 29"),
                     threshold_rows() + elite_rows()),

@@ -44,7 +44,7 @@ import numpy as np
 
 from .sheet import Problem
 
-__all__ = ["front_ratio", "hoop", "coefficients"]
+__all__ = ["front_ratio", "front_hoop", "zone_coefficients"]
 
 
 def _cubic(xi, nu):
@@ -72,7 +72,7 @@ def front_ratio(problem: Problem, X, S):
     return xi
 
 
-def hoop(problem: Problem, X, S, xi):
+def front_hoop(problem: Problem, X, S, xi):
     """sigma_tt(X) and d sigma_tt(X) / d S of the partial-slip solution with front xi."""
     nu, f = problem.nu, problem.friction
     stt = f * X * ((1.0 + nu) * xi / 2.0 - (1.0 - nu) * xi ** 3 / 6.0 - (1.0 + 2.0 * nu) / 3.0)
@@ -80,7 +80,7 @@ def hoop(problem: Problem, X, S, xi):
     return stt, d
 
 
-def coefficients(problem: Problem, x_star):
+def zone_coefficients(problem: Problem, x_star):
     """(P, Q) of the sliding zone whose stresses vanish at the front x*."""
     nu, f = problem.nu, problem.friction
     return (1.0 + nu) * f * x_star / 2.0, -(1.0 - nu) * f * x_star ** 3 / 6.0

@@ -1,5 +1,5 @@
 """Partial slip: the stuck zone beyond r*, the onset of complete slip d*, and
-thresholds on a partially sliding sheet (basestates.slip, docs/derivation.md
+thresholds on a partially sliding sheet (basestates.slipfront, docs/derivation.md
 sections 3 and 4)."""
 import json
 import math
@@ -9,7 +9,7 @@ import pytest
 import scipy.linalg as sla
 
 import basestates as bs
-from basestates import Problem, contact, slip
+from basestates import Problem, contact, slipfront
 from stability import assemble, eigen, find_threshold, smallest
 from stability import operator as op
 
@@ -28,7 +28,7 @@ def test_closed_form_solves_S34_with_a_stuck_front():
     d = np.gradient(srr, x, edge_order=2)
     assert np.abs(d + (srr - stt) / x + f).max() < 1e-5      # Eq. S34 in the sliding zone
     assert abs(srr[0] - S) < 1e-12
-    P, Q = slip.coefficients(p, x_star)                        # the front: unstressed
+    P, Q = slipfront.zone_coefficients(p, x_star)                        # the front: unstressed
     assert abs(P - Q / x_star ** 2 - (2 + p.nu) * f * x_star / 3) < 1e-12
     assert abs(P + Q / x_star ** 2 - (1 + 2 * p.nu) * f * x_star / 3) < 1e-12
     beyond = np.linspace(x_star * 1.0001, p.A, 50)
@@ -56,9 +56,9 @@ def test_outer_hoop_and_its_derivative():
                - contact.outer_hoop(p, X - 1e-6, Psi)[0]) / 2e-6
         assert abs(cs - fdx) < 1e-6 * max(1, abs(cs))
     # the slope of sigma_tt(X) in sigma_rr(X) runs from nu (no sliding zone) to -1
-    _, d_small = slip.hoop(p, X, 1e-9, slip.front_ratio(p, X, 1e-9))
+    _, d_small = slipfront.front_hoop(p, X, 1e-9, slipfront.front_ratio(p, X, 1e-9))
     assert abs(d_small - p.nu) < 1e-6
-    _, d_big = slip.hoop(p, X, 1e9, slip.front_ratio(p, X, 1e9))
+    _, d_big = slipfront.front_hoop(p, X, 1e9, slipfront.front_ratio(p, X, 1e9))
     assert abs(d_big + 1) < 1e-3
 
 

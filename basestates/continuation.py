@@ -143,7 +143,7 @@ def _front_gap(state: BaseState) -> float:
 
 @single_threaded
 def slip_onset(problem: Problem, N: int = N_BASE_DEFAULT, delta_max: float = 1e3,
-               ratio: float = 1.5) -> float:
+               ratio: float = 2.0) -> float:
     """d* / h: the lift at which the slip front r* of the loading branch reaches a.
 
     Computed on the partial-slip branch of ``problem`` whatever its ``slip``
@@ -180,12 +180,19 @@ def slip_onset(problem: Problem, N: int = N_BASE_DEFAULT, delta_max: float = 1e3
     if _front_gap(prev) >= 0:
         raise ValueError(f"the whole sheet slides already at d/h = {DELTA_START:g}: d* is "
                          "below it (a very small sheet or little friction)")
+    step = ratio
     while True:
-        d = prev.delta * ratio
+        d = prev.delta * step
         if d > delta_max:
             raise ValueError(f"the slip front r* stays inside the sheet up to d/h = "
                              f"{delta_max:g} (raise delta_max)")
-        st = state(d, prev)
+        try:
+            st = state(d, prev)
+        except ValueError:
+            if step < 1.05:
+                raise
+            step = math.sqrt(step)          # overshot into unresolved states: shorter steps
+            continue
         if _front_gap(st) >= 0:
             break
         prev = st

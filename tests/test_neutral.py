@@ -8,7 +8,6 @@ from basestates import Problem, Sheet, branch, solve
 from stability import assemble, find_threshold, smallest
 from stability import sensitivity as S
 from stability.spectrum import smallest_of
-from stability.validate import threshold_rows  # noqa: F401  (the cases below are its cases)
 
 P0 = Problem(nu=0.47, x0=0.3)
 

@@ -1,7 +1,5 @@
 """stability.plot: each function returns a Figure with the expected artists,
 on small synthetic data; the ``map`` subcommand writes a non-empty PNG."""
-import argparse
-import math
 from types import SimpleNamespace
 
 import numpy as np

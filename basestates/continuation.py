@@ -143,17 +143,21 @@ def _front_gap(state: BaseState) -> float:
 
 @single_threaded
 def slip_onset(problem: Problem, N: int = N_BASE_DEFAULT, delta_max: float = 1e3,
-               ratio: float = 2.0) -> float:
+               ratio: float = 2.0, states=()) -> float:
     """d* / h: the lift at which the slip front r* of the loading branch reaches a.
 
     Computed on the partial-slip branch of ``problem`` whatever its ``slip``
     (d* is a property of the sheet): r* grows with d (S36), and d* is the root
-    of r*(d) = a, bracketed on a geometric grid of continued states (factor
-    ``ratio``) and refined by Brent's method.  Returns 0.0 when the sheet
-    slides everywhere from the start (tau = 0, or A = inf at fixed tau).
-    Raises ValueError (with the reason) when the sheet lifts off first, the
-    front stays inside up to ``delta_max``, a base state does not converge or
-    is not resolved at N.
+    of r*(d) = a, bracketed on continued states and refined by Brent's method.
+    ``states``: resolved base states of the partial-slip problem at N already
+    at hand (e.g. those of a threshold search); the bracket is taken from them
+    where they straddle d*, else the march continues from the largest one
+    below it (steps of ``ratio``, shortened where they overshoot into
+    unresolved states), else from the small-lift plate.
+    Returns 0.0 when the sheet slides everywhere from the start (tau = 0, or
+    A = inf at fixed tau).  Raises ValueError (with the reason) when the
+    sheet lifts off first, the front stays inside up to ``delta_max``, a base
+    state does not converge or is not resolved at N.
     """
     check_points(N)
     p = problem.with_(slip="partial")
@@ -176,12 +180,17 @@ def slip_onset(problem: Problem, N: int = N_BASE_DEFAULT, delta_max: float = 1e3
                              f"N = {N} (raise N)")
         return s
 
-    prev = state(DELTA_START)
+    known = sorted((s for s in states if s.N == N and s.converged and s.problem == p),
+                   key=lambda s: s.delta)              # states of the partial branch only
+    below = [s for s in known if _front_gap(s) < 0]
+    above = [s for s in known if _front_gap(s) >= 0]
+    prev = below[-1] if below else state(DELTA_START)
     if _front_gap(prev) >= 0:
         raise ValueError(f"the whole sheet slides already at d/h = {DELTA_START:g}: d* is "
                          "below it (a very small sheet or little friction)")
+    nxt = min((s for s in above if s.delta > prev.delta), key=lambda s: s.delta, default=None)
     step = ratio
-    while True:
+    while nxt is None:
         d = prev.delta * step
         if d > delta_max:
             raise ValueError(f"the slip front r* stays inside the sheet up to d/h = "
@@ -194,14 +203,15 @@ def slip_onset(problem: Problem, N: int = N_BASE_DEFAULT, delta_max: float = 1e3
             step = math.sqrt(step)          # overshot into unresolved states: shorter steps
             continue
         if _front_gap(st) >= 0:
-            break
-        prev = st
-    states = {prev.delta: prev, st.delta: st}
+            nxt = st
+        else:
+            prev = st
+    pool = {prev.delta: prev, nxt.delta: nxt}
 
     def gap(delta):
-        near = min(states.values(), key=lambda s: abs(s.delta - delta))
+        near = min(pool.values(), key=lambda s: abs(s.delta - delta))
         s = state(delta, near)
-        states[delta] = s
+        pool[delta] = s
         return _front_gap(s)
 
-    return float(brentq(gap, prev.delta, st.delta, xtol=1e-10 * st.delta, rtol=1e-12))
+    return float(brentq(gap, prev.delta, nxt.delta, xtol=1e-10 * nxt.delta, rtol=1e-12))

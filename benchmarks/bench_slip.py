@@ -4,8 +4,11 @@ A partial-slip threshold against the complete-slip one of the same problem,
 measured in one run (target: at most 1.2x), on a sheet where the two differ
 (a/l_g = 100, tau = 1: the sheet wrinkles before it slides everywhere) and on
 the Fig. 2 sheet (complete slip at threshold: the partial branch only adds the
-front solve while r* < a).  Also the slip onset d* itself.  Timings are
-medians; nothing is asserted: a missed target is printed MISSED.
+front solve while r* < a).  Both include the slip onset d*, which
+find_threshold takes from the states of its own search on the partial
+branch (a complete-slip problem has to continue the partial branch from the
+plate for it).  Also d* alone, from the plate.  Timings are medians; nothing
+is asserted: a missed target is printed MISSED.
 
 Run: ``.venv/bin/python benchmarks/bench_slip.py [--quick]``; writes
 ``benchmarks/results/bench_slip.json``.

@@ -80,6 +80,10 @@ class ThresholdResult(SettingsView):
     edge : bool             m* is an end of the searched modes: the minimum
                             may lie beyond them (then never ``converged``)
     d_w_continuous : float or None  d_w(m_c) / h (method 'newton')
+    d_star_over_h : float or None  d*/h, where the slip front of the loading
+                            branch reaches the edge (0: slides from the start;
+                            None: not found, see ``d_star_note``)
+    d_star_note : str       why d* was not found ('' when it was)
     """
 
     problem: Problem
@@ -96,6 +100,8 @@ class ThresholdResult(SettingsView):
     continued: bool = False
     edge: bool = False
     d_w_continuous: float | None = None
+    d_star_over_h: float | None = None
+    d_star_note: str = ""
 
     @property
     def checked(self) -> bool:
@@ -129,7 +135,7 @@ class ThresholdResult(SettingsView):
             delta_searched=self.delta_searched, continued=self.continued,
             checked=self.checked, converged=self.converged, N_base=self.N_base,
             N_base_used=self.base_state.N, method=self.method, edge=self.edge,
-            d_w_continuous=self.d_w_continuous,
+            d_w_continuous=self.d_w_continuous, d_star_over_h=self.d_star_over_h,
             m_continuous=self.m_continuous, model=self.model, backend=self.backend,
             N=self.N, m=self.m, d_w_over_h=self.d_w_over_h))
 
@@ -269,6 +275,7 @@ def _sweep(problem, s, start, progress) -> ThresholdResult:
     first, deltas, continued, prev_lam = _first_state(problem, s, start)
     pending = set(s.modes)
     prev_state = first
+    grid_states = [first]
     brackets = {}
     stopped = f"the bound delta_max = {s.delta_max:g} (--d-max)"
     for d in deltas[1:]:
@@ -294,6 +301,7 @@ def _sweep(problem, s, start, progress) -> ThresholdResult:
                 brackets[m] = ((prev_state, prev_lam[m]), (st, lam[m]))
                 pending.discard(m)
         prev_state, prev_lam = st, lam
+        grid_states.append(st)
         if progress:
             progress(d)
     roots, states = {}, {}
@@ -317,14 +325,25 @@ def _sweep(problem, s, start, progress) -> ThresholdResult:
     if 0 < i < len(s.modes) - 1 and all(s.modes[k] in roots for k in (i - 1, i, i + 1)):
         trio = s.modes[i - 1:i + 2]
         mc = _parabola_min(trio, [roots[k][0] for k in trio])
+    d_star, note = _onset(problem, grid_states + list(states.values()), s.N_base)
     return ThresholdResult(problem=problem, m=m_star, d_w_over_h=float(d_w), modes=table,
                            eigenpair=pair, base_state=base, settings=s, drift=drift,
                            resolution_change=change, m_continuous=mc,
                            delta_searched=float(searched), continued=continued,
-                           edge=m_star in (s.modes[0], s.modes[-1]))
+                           edge=m_star in (s.modes[0], s.modes[-1]), d_star_over_h=d_star,
+                           d_star_note=note)
 
 
 # ------------------------------------------------------------- newton ----
+
+def _onset(problem, states, N):
+    """(d*/h, '') from the states of the search (basestates.slip_onset), or
+    (None, why) when it is not found."""
+    try:
+        return bs.slip_onset(problem, N=N, states=states), ""
+    except ValueError as exc:
+        return None, str(exc)
+
 
 def _lift_off(problem, where: str = "") -> str:
     """Why a search ended where the lifted disk reached the sheet edge."""
@@ -412,9 +431,11 @@ def _newton(problem, s, start, guess) -> ThresholdResult:
     if s.check:
         drift, change = _newton_check(problem, s, found)
     star = found.star
+    d_star, note = _onset(problem, found.family.states.values(), star.state.N)
     return ThresholdResult(problem=problem, m=found.m, d_w_over_h=float(star.delta),
                            modes=table, eigenpair=star.pair, base_state=star.state,
                            settings=s, drift=drift, resolution_change=change,
                            m_continuous=found.m_c, delta_searched=float(found.family.largest),
                            continued=found.continued, edge=found.edge,
-                           d_w_continuous=found.d_c)
+                           d_w_continuous=found.d_c, d_star_over_h=d_star,
+                           d_star_note=note)

@@ -5,7 +5,6 @@ import json
 import math
 import sys
 
-import basestates as bs
 from basestates.cli import EXIT_NOT_CONVERGED, EXIT_OK, EXIT_WRITE
 from basestates.files import check_output, save
 from basestates.jsonable import jsonable
@@ -68,8 +67,7 @@ def run(args) -> int:
         settings = settings.with_(table=True)      # --modes given: the per-mode table
     res = find_threshold(problem, settings)
     out = res.to_dict()
-    d_star, why = slip_onset_or_none(problem, res.base_state.N)
-    out = dict(d_star_over_h=d_star, **out)
+    d_star, why = res.d_star_over_h, res.d_star_note
     if sheet is not None:
         out.update(d_w=res.d_w_over_h * sheet.h, h=sheet.h, l_g=sheet.l_g, mu=sheet.mu,
                    R=res.base_state.X * sheet.l_g)
@@ -111,15 +109,6 @@ def run(args) -> int:
         val = "   stable" if t.d_w_over_h is None else f"{t.d_w_over_h:9.4f}"
         print(f"  {t.m:4d} {val}{mark}")
     return _verdict(res)
-
-
-def slip_onset_or_none(problem, N_base):
-    """(d*/h, None), or (None, why) when the sheet lifts off before it slides
-    everywhere; 0.0 when it slides everywhere from the start."""
-    try:
-        return bs.slip_onset(problem, N=N_base), None
-    except ValueError as exc:
-        return None, str(exc)
 
 
 def _verdict(res) -> int:

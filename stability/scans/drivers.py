@@ -123,14 +123,7 @@ def solve_point(point: Point, previous_row: dict | None, points, settings: Setti
         else:
             start = _start_state(points[point.previous], previous_row, settings)
     res, continued, error = _threshold(point, start, settings, guess)
-    d_star = None
-    if res is not None:
-        try:
-            d_star = bs.slip_onset(point.problem, N=res.base_state.N)
-        except ValueError:               # the sheet lifts off before it slides everywhere
-            pass
-    return schema.row(point, res, continued, error, settings, time.perf_counter() - t0,
-                      d_star)
+    return schema.row(point, res, continued, error, settings, time.perf_counter() - t0)
 
 
 # ---------------------------------------------------------------- output ----

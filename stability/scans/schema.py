@@ -47,9 +47,8 @@ def template(base, sheet, items: tuple, settings: Settings, chain: int) -> ScanT
 
 
 def row(point: Point, res, continued: bool, error: str, settings: Settings,
-        seconds: float, d_star: float | None = None) -> dict:
-    """The row of one point from its ThresholdResult (None if it failed) and
-    its slip onset d*/h (None if not found)."""
+        seconds: float) -> dict:
+    """The row of one point from its ThresholdResult (None if it failed)."""
     p = point.problem
     out = dict(point.values)
     out.update(tau=p.tau, A=p.A, nu=p.nu, x0=p.x0)
@@ -64,7 +63,7 @@ def row(point: Point, res, continued: bool, error: str, settings: Settings,
                slip_front_over_lg=(None if not ok or res.base_state.complete_slip
                                    else res.base_state.slip_front),
                complete_slip=res.base_state.complete_slip if ok else None,
-               d_star_over_h=d_star,
+               d_star_over_h=res.d_star_over_h if ok else None,
                converged=res.converged if ok else False,
                edge=res.edge if ok else False,
                drift=res.drift if ok else None,

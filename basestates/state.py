@@ -195,6 +195,11 @@ class BaseState:
         """The whole contact region slides (r* = inf)."""
         return math.isinf(self.slip_front)
 
+    @property
+    def slip_front_over_lg(self) -> float | None:
+        """r* / l_g for the result files: None when the whole sheet slides."""
+        return None if self.complete_slip else self.slip_front
+
     def profile(self, n_lifted: int = 201, n_contact: int = 201,
                 x_max: float | None = None) -> RadialProfile:
         """The radial profile from the indenter edge to the sheet edge.
@@ -229,7 +234,7 @@ class BaseState:
                     converged=self.converged, nu=self.problem.nu, x0=self.problem.x0,
                     A=self.problem.A, tau=self.problem.tau, outer=self.problem.outer,
                     slip=self.problem.slip,
-                    slip_front_over_lg=None if self.complete_slip else self.slip_front,
+                    slip_front_over_lg=self.slip_front_over_lg,
                     complete_slip=self.complete_slip)
 
     def to_si(self, sheet: Sheet) -> dict:

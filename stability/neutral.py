@@ -41,8 +41,8 @@ from basestates.contact import LiftOff
 from basestates.state import Unresolved
 from .operator import assemble
 from .sensitivity import eigenvalue_derivative, left_vector, pencil_derivative, tangent
-from .settings import Settings
-from .spectrum import Eigenpair, smallest_of
+from .settings import MIN_MODE, Settings
+from .spectrum import Eigenpair, lambda_min, smallest_of
 
 __all__ = ["Evaluation", "Neutral", "Family", "NoInstability", "evaluate",
            "derivatives_of", "neutral_delta", "neutral_minimum", "search"]
@@ -393,14 +393,6 @@ class Search:
     family: Family
 
 
-def _model_low(settings):
-    return 2.0 if settings.model == "coupled" else 0.0
-
-
-def _lam(st, k, s):
-    return smallest_of(assemble(st, k, model=s.model, N=s.N), s.backend)[0].value
-
-
 def search(problem: Problem, settings: Settings, *, start: BaseState | None = None,
            guess: tuple | None = None, N_base: int | None = None) -> Search:
     """m*, d_w and m_c of ``problem`` by Newton on the neutral curve.
@@ -413,7 +405,7 @@ def search(problem: Problem, settings: Settings, *, start: BaseState | None = No
     s = settings
     modes = s.modes
     N = s.N_base if N_base is None else N_base
-    m_range = (max(_model_low(s), modes[0] - 3.0), modes[-1] + 3.0)
+    m_range = (max(float(MIN_MODE[s.model]), modes[0] - 3.0), modes[-1] + 3.0)
     middle = 0.5 * (modes[0] + modes[-1])
     continued = False
     e = None
@@ -438,7 +430,7 @@ def search(problem: Problem, settings: Settings, *, start: BaseState | None = No
             e = neutral_delta(fam, middle, s.delta_lo, low=s.delta_lo).e
         except NoInstability:               # the middle mode stays stable: another may not
             top = fam.states[fam.largest]
-            lams = {k: _lam(top, k, s) for k in modes}
+            lams = {k: lambda_min(top, k, s) for k in modes}
             k = min(lams, key=lams.get)
             if lams[k] > 0:
                 raise
@@ -454,7 +446,7 @@ def search(problem: Problem, settings: Settings, *, start: BaseState | None = No
         for k in modes:
             if k in known:
                 continue
-            v = _lam(star.state, k, s)
+            v = lambda_min(star.state, k, s)
             if v <= 0 and (earlier is None or v < earlier[1]):
                 earlier = (k, v)
         if earlier is None or earlier[0] in tried:

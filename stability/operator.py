@@ -76,7 +76,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from basestates import chebyshev as cheb
-from .settings import DEFAULTS, MODELS, N_MODE_MIN
+from .settings import DEFAULTS, MIN_MODE, MODELS, N_MODE_MIN
 
 __all__ = ["MODELS", "Pencil", "ModeGrid", "Blocks", "discretise", "blocks", "reduce",
            "assemble", "pencil", "mode_number"]
@@ -441,9 +441,9 @@ def _check(m, model, N, disk):
                          "(-1)^m of its continuation to x < 0)")
     if model not in MODELS:
         raise ValueError(f"model = {model!r}: choose one of {MODELS}")
-    if model == "coupled" and m < 2:
-        raise ValueError(f"m = {m}: the coupled model needs m >= 2 (m = 0, 1 carry rigid "
-                         "in-plane gauges of phi); use model='paper'")
+    if m < MIN_MODE[model]:
+        raise ValueError(f"m = {m}: the {model} model needs m >= {MIN_MODE[model]} (m = 0, 1 "
+                         "carry rigid in-plane gauges of phi); use model='paper'")
     if not (isinstance(N, (int, np.integer)) and N >= N_MODE_MIN):
         raise ValueError(f"N = {N}: the fourth-order operator with 4 boundary rows per "
                          f"field needs N >= {N_MODE_MIN}")

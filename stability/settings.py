@@ -18,12 +18,15 @@ import numpy as np
 
 from basestates import N_BASE_DEFAULT, N_BASE_MAX, N_BASE_MIN
 
-__all__ = ["Settings", "DEFAULTS", "MODELS", "BACKENDS", "METHODS", "N_MODE_MIN",
+__all__ = ["Settings", "DEFAULTS", "MODELS", "MIN_MODE", "BACKENDS", "METHODS", "N_MODE_MIN",
            "N_MODE_MAX", "SettingsView"]
 
 #: the two linearisations (docs/derivation.md sections 4 and 6): the paper's
 #: Eq. 29 and the fully coupled one, which is the default
 MODELS = ("paper", "coupled")
+#: the smallest azimuthal wavenumber of each model (the coupled model's phi
+#: carries rigid in-plane gauges for m = 0, 1)
+MIN_MODE = {"paper": 0, "coupled": 2}
 #: the eigen solvers of :mod:`stability.eigen`
 BACKENDS = ("dense", "sparse", "slepc")
 #: the threshold algorithms: Newton on the neutral curve (stability.neutral)
@@ -69,7 +72,7 @@ def _modes(modes, model) -> tuple:
     if len(set(out)) != len(out):
         dup = sorted({m for m in out if out.count(m) > 1})
         raise ValueError(f"modes: m = {', '.join(map(str, dup))} given more than once")
-    low = 2 if model == "coupled" else 0
+    low = MIN_MODE[model]
     if min(out) < low:
         raise ValueError(f"modes: m = {min(out)}: the azimuthal wavenumber must be >= {low} "
                          f"for model {model!r}"

@@ -9,7 +9,7 @@ from . import eigen
 from .operator import assemble
 from .settings import DEFAULTS
 
-__all__ = ["Eigenpair", "smallest", "smallest_of", "MODE_TAIL_TOL"]
+__all__ = ["Eigenpair", "smallest", "smallest_of", "lambda_min", "MODE_TAIL_TOL"]
 
 #: an eigenfunction whose Chebyshev tail exceeds this is unresolved (spurious)
 MODE_TAIL_TOL = 1e-3
@@ -61,3 +61,10 @@ def smallest(base, m: float, model: str = DEFAULTS.model, N: int = DEFAULTS.N,
     (:func:`smallest_of` of :func:`stability.operator.assemble`)."""
     P = assemble(base, m, model=model, N=N)
     return smallest_of(P, backend, k, target, options)[0]
+
+
+def lambda_min(base, m, settings) -> float:
+    """The smallest resolved eigenvalue of mode m about ``base`` with a Settings'
+    model, N and backend."""
+    return smallest(base, m, model=settings.model, N=settings.N,
+                    backend=settings.backend).value

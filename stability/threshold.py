@@ -41,7 +41,7 @@ from . import eigen
 from . import neutral
 from .operator import assemble
 from .settings import Settings, SettingsView
-from .spectrum import Eigenpair, smallest
+from .spectrum import Eigenpair, lambda_min, smallest
 
 __all__ = ["ModeThreshold", "ThresholdResult", "lambda_min", "find_threshold"]
 
@@ -128,8 +128,8 @@ class ThresholdResult(SettingsView):
         return jsonable(dict(
             modes=[dict(m=t.m, d_w_over_h=t.d_w_over_h) for t in self.modes],
             nu=p.nu, x0=p.x0, A=p.A, tau=p.tau, slip=p.slip,
-            slip_front_over_lg=None if self.base_state.complete_slip
-            else self.base_state.slip_front, complete_slip=self.base_state.complete_slip,
+            slip_front_over_lg=self.base_state.slip_front_over_lg,
+            complete_slip=self.base_state.complete_slip,
             R_over_lg=self.base_state.X, F_tilde=self.base_state.F,
             drift=self.drift, resolution_change=self.resolution_change,
             delta_searched=self.delta_searched, continued=self.continued,
@@ -138,12 +138,6 @@ class ThresholdResult(SettingsView):
             d_w_continuous=self.d_w_continuous, d_star_over_h=self.d_star_over_h,
             m_continuous=self.m_continuous, model=self.model, backend=self.backend,
             N=self.N, m=self.m, d_w_over_h=self.d_w_over_h))
-
-
-def lambda_min(base: BaseState, m: int, settings: Settings) -> float:
-    """The smallest resolved eigenvalue of mode m about ``base``."""
-    return smallest(base, m, model=settings.model, N=settings.N,
-                    backend=settings.backend).value
 
 
 def _grid(delta_lo, delta_hi, ratio):

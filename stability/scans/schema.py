@@ -7,7 +7,7 @@ import numpy as np
 
 import basestates as bs
 from ..settings import Settings
-from .grid import Point
+from .grid import PROBLEM_KEYS, Point
 from .table import ScanTable
 
 __all__ = ["columns", "template", "row"]
@@ -16,7 +16,7 @@ __all__ = ["columns", "template", "row"]
 def columns(kind: str, keys: tuple, modes: tuple) -> tuple:
     """(names, types) of the table of a ``kind`` scan over ``keys``."""
     params = list(keys)
-    extra = ("tau", "A", "nu", "x0") + (("l_g",) if kind == "sheet" else ())
+    extra = PROBLEM_KEYS + (("l_g",) if kind == "sheet" else ())
     params += [k for k in extra if k not in params]
     cols = [(p, "float") for p in params]
     cols += [("m", "int"), ("d_w_over_h", "float")]
@@ -60,8 +60,7 @@ def row(point: Point, res, continued: bool, error: str, settings: Settings,
     out.update(m=res.m if ok else None, d_w_over_h=res.d_w_over_h if ok else None,
                m_continuous=res.m_continuous if ok else None,
                R_over_lg=res.base_state.X if ok else None,
-               slip_front_over_lg=(None if not ok or res.base_state.complete_slip
-                                   else res.base_state.slip_front),
+               slip_front_over_lg=res.base_state.slip_front_over_lg if ok else None,
                complete_slip=res.base_state.complete_slip if ok else None,
                d_star_over_h=res.d_star_over_h if ok else None,
                converged=res.converged if ok else False,

@@ -10,7 +10,7 @@ from . import chebyshev as cheb
 from . import contact
 from .sheet import Problem, Sheet
 
-__all__ = ["BaseState", "RadialProfile", "BASE_TAIL_TOL", "Unresolved"]
+__all__ = ["BaseState", "RadialProfile", "BASE_TAIL_TOL", "Unresolved", "lifted_fields"]
 
 #: Chebyshev coefficient tail above which a base state is flagged unresolved.
 BASE_TAIL_TOL = 1e-7
@@ -24,6 +24,25 @@ class Unresolved(ValueError):
     def __init__(self, message: str, delta: float | None = None, N: int | None = None):
         super().__init__(message)
         self.delta, self.N = delta, N
+
+
+def lifted_fields(N, W, Psi, x0, X, x) -> dict:
+    """W, W', W'', Psi, Psi', sigma_rr, sigma_tt at the points x of [x0, X] from
+    the values W, Psi on the N Chebyshev nodes (barycentric interpolation).
+
+    Holomorphic in W, Psi and X: with a complex X (a complex-step
+    perturbation) the points x = x0 + (X - x0)(s + 1)/2 are complex and the
+    reference points s their real parts.
+    """
+    x = np.asarray(x)
+    s = np.real(2.0 * (x - x0) / (X - x0) - 1.0)
+    E = cheb.interp(N, s)
+    c = 2.0 / (X - x0)
+    D1, D2 = cheb.diff(N, 1), cheb.diff(N, 2)
+    Psi_x = E @ Psi
+    dPsi = c * (E @ (D1 @ Psi))
+    return dict(x=x, W=E @ W, slope=c * (E @ (D1 @ W)), curvature=c * c * (E @ (D2 @ W)),
+                Psi=Psi_x, dPsi=dPsi, sigma_rr=Psi_x / x, sigma_tt=dPsi)
 
 
 def _frozen_array(a) -> np.ndarray:
@@ -168,15 +187,7 @@ class BaseState:
         x = np.asarray(x, dtype=float)
         if np.any(x < self.problem.x0 - 1e-12) or np.any(x > self.X + 1e-12):
             raise ValueError("lifted(x) takes x in [x0, X]; use profile() for the contact region")
-        s = 2.0 * (x - self.problem.x0) / (self.X - self.problem.x0) - 1.0
-        E = cheb.interp(self.N, s)
-        c = 2.0 / (self.X - self.problem.x0)
-        D1, D2 = cheb.diff(self.N, 1), cheb.diff(self.N, 2)
-        Psi = E @ self.Psi
-        dPsi = c * (E @ (D1 @ self.Psi))
-        return dict(x=x, W=E @ self.W, slope=c * (E @ (D1 @ self.W)),
-                    curvature=c * c * (E @ (D2 @ self.W)), Psi=Psi, dPsi=dPsi,
-                    sigma_rr=Psi / x, sigma_tt=dPsi)
+        return lifted_fields(self.N, self.W, self.Psi, self.problem.x0, self.X, x)
 
     @property
     def sigma_rr_X(self) -> float:

@@ -26,8 +26,8 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
-from basestates import chebyshev as cheb
 from basestates import contact
+from basestates.state import lifted_fields
 from basestates.lifted import jacobian
 from .operator import pencil
 
@@ -63,13 +63,8 @@ class SteppedState:
     def sample(self, x) -> dict:
         """sigma_rr = Psi/x, sigma_tt = Psi', slope W', curvature W'' at the
         (complex) points x = x0 + (X - x0)(s + 1)/2, s real (as BaseState.lifted)."""
-        x = np.asarray(x)
-        s = np.real(2.0 * (x - self.x_in) / (self.X - self.x_in) - 1.0)
-        E = cheb.interp(self.N, s)
-        c = 2.0 / (self.X - self.x_in)
-        D1, D2 = cheb.diff(self.N, 1), cheb.diff(self.N, 2)
-        return dict(sigma_rr=(E @ self.Psi) / x, sigma_tt=c * (E @ (D1 @ self.Psi)),
-                    slope=c * (E @ (D1 @ self.W)), curvature=c * c * (E @ (D2 @ self.W)))
+        d = lifted_fields(self.N, self.W, self.Psi, self.x_in, self.X, x)
+        return {k: d[k] for k in ("sigma_rr", "sigma_tt", "slope", "curvature")}
 
 
 def tangent(state) -> np.ndarray:

@@ -41,7 +41,7 @@ from . import eigen
 from . import neutral
 from .operator import assemble
 from .settings import Settings, SettingsView
-from .spectrum import Eigenpair, lambda_min, smallest
+from .spectrum import Eigenpair, lambda_min, smallest, smallest_of
 
 __all__ = ["ModeThreshold", "ThresholdResult", "lambda_min", "find_threshold"]
 
@@ -213,16 +213,23 @@ def _first_state(problem, settings, start):
     return st, _grid(s.delta_lo, s.delta_max, s.ratio), False, lam
 
 
+def _drift(base, base2, m, settings, fine, value, P1=None):
+    """eigentools' drift ratio of the eigenvalue ``value`` between the pencil
+    about ``base`` at (N, settings) and about ``base2`` at the refined N, and
+    the refined pencil (for reuse)."""
+    P1 = assemble(base, m, model=settings.model, N=settings.N) if P1 is None else P1
+    P2 = assemble(base2, m, model=settings.model, N=fine.N)
+    v1 = eigen.solve(P1.lhs, P1.rhs).values
+    v2 = eigen.solve(P2.lhs, P2.rhs).values
+    j = int(np.argmin(np.abs(v1 - value)))
+    return float(eigen.drift(v1, v2)[j]), P2
+
+
 def _check(problem, settings, m_star, d_w, base, pair, bracket):
     """(drift ratio, relative change of d_w) between (N, N_base) and 3/2 of both."""
     fine = settings.refined()
     base2 = bs.solve(problem, d_w, N=fine.N_base, start=base)
-    P1 = assemble(base, m_star, model=settings.model, N=settings.N)
-    P2 = assemble(base2, m_star, model=settings.model, N=fine.N)
-    v1 = eigen.solve(P1.lhs, P1.rhs).values
-    v2 = eigen.solve(P2.lhs, P2.rhs).values
-    j = int(np.argmin(np.abs(v1 - pair.value)))
-    drift = float(eigen.drift(v1, v2)[j])
+    drift, _ = _drift(base, base2, m_star, settings, fine, pair.value)
     ends = [bs.solve(problem, s.delta, N=fine.N_base, start=s) for s in bracket]
     bracket2 = [(s, lambda_min(s, m_star, fine)) for s in ends]
     d_w2, _ = _root(problem, m_star, bracket2, fine)
@@ -375,21 +382,12 @@ def _newton_check(problem, s, found):
     coarse lambda_delta: the change is ~1e-8, so the step's error (quadratic in
     it, and of relative order of the lambda_delta change) is far below it."""
     star, m = found.star, found.m
-    N_base = (3 * star.state.N) // 2
     fine = s.refined()
-    base2 = bs.solve(problem, star.delta, N=N_base, start=star.state)
-    v1 = eigen.solve(*_lr(assemble(star.state, m, model=s.model, N=s.N))).values
-    P2 = assemble(base2, m, model=s.model, N=fine.N)
-    spec2 = eigen.solve(P2.lhs, P2.rhs)
-    j = int(np.argmin(np.abs(v1 - star.pair.value)))
-    drift = float(eigen.drift(v1, spec2.values)[j])
-    lam2 = smallest(base2, m, model=s.model, N=fine.N, backend=s.backend).value
+    base2 = bs.solve(problem, star.delta, N=(3 * star.state.N) // 2, start=star.state)
+    drift, P2 = _drift(star.state, base2, m, s, fine, star.pair.value, star.pencil)
+    lam2 = smallest_of(P2, s.backend)[0].value
     lam_delta = neutral.derivatives_of(found.family, star, ("delta",)).lam_delta
     return drift, abs(lam2 / lam_delta) / star.delta
-
-
-def _lr(P):
-    return P.lhs, P.rhs
 
 
 def _newton_table(found, s):

@@ -21,10 +21,13 @@ from .lifted import N_BASE_DEFAULT, NewtonError, check_points, newton, plate_gue
 from .sheet import Problem
 from .state import BaseState
 
-__all__ = ["solve", "branch", "solve_fixed_radius", "slip_onset", "DELTA_START"]
+__all__ = ["solve", "branch", "solve_fixed_radius", "slip_onset", "DELTA_START",
+           "PLATE_RATIO"]
 
 #: First lift of a continuation: nearly linear plate, so the plate guess converges.
 DELTA_START = 0.05
+#: largest continuation step (factor in d/h) in the nearly linear plate regime d/h <~ 2
+PLATE_RATIO = 3.0
 
 
 def _state(problem, delta, N, u, its, res, X_fixed=None) -> BaseState:

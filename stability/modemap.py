@@ -20,16 +20,14 @@ __all__ = ["mode_curve", "neutral_curve"]
 
 
 @single_threaded
-def mode_curve(problem, deltas=None, settings: Settings | None = None, **overrides):
+def mode_curve(problem, deltas, settings: Settings | None = None, **overrides):
     """lambda_min(delta, m) on a grid: (deltas, states, array [len(deltas), len(modes)]).
 
-    ``deltas`` default: a geometric grid from 2 to 40 (ratio 1.15); the modes
-    and solver are ``settings.modes`` etc. (``overrides`` replace fields).
+    ``deltas`` the increasing lifts d/h (the command line's --d-range); the
+    modes and solver are ``settings.modes`` etc. (``overrides`` replace fields).
     """
     s = Settings.make(settings, **overrides)
     eigen.require_backend(s.backend)
-    if deltas is None:
-        deltas = np.geomspace(2.0, 40.0, 23)
     states = bs.branch(problem, deltas, N=s.N_base)
     lam = np.array([[lambda_min(st, m, s) for m in s.modes] for st in states])
     return np.asarray(deltas), states, lam

@@ -38,6 +38,7 @@ import numpy as np
 import basestates as bs
 from basestates import BaseState, Problem
 from basestates.contact import LiftOff
+from basestates.continuation import PLATE_RATIO
 from basestates.state import Unresolved
 from .operator import assemble
 from .sensitivity import eigenvalue_derivative, left_vector, pencil_derivative, tangent
@@ -102,7 +103,8 @@ class Family:
 
     def first(self, delta: float) -> BaseState:
         """The state at delta by continuation from the small-lift plate (as the sweep)."""
-        return self._add(bs.branch(self.problem, [delta], N=self.N_base, max_ratio=3.0)[0])
+        return self._add(bs.branch(self.problem, [delta], N=self.N_base,
+                                   max_ratio=PLATE_RATIO)[0])
 
     def reach(self, delta: float) -> BaseState:
         """The state at delta, stepping up from the largest state below it by at

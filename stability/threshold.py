@@ -35,6 +35,7 @@ import basestates as bs
 from basestates import BaseState, Problem
 from basestates.blas import single_threaded
 from basestates.contact import LiftOff
+from basestates.continuation import PLATE_RATIO
 from basestates.jsonable import jsonable
 from basestates.state import Unresolved
 from . import eigen
@@ -204,7 +205,7 @@ def _first_state(problem, settings, start):
                 st = bs.solve(problem, d0, N=s.N_base, start=st)
         except (bs.NewtonError, LiftOff):
             pass        # too far from the neighbour: start afresh (result.continued = False)
-    st = bs.branch(problem, [s.delta_lo], N=s.N_base, max_ratio=3.0)[0]   # easy plate regime
+    st = bs.branch(problem, [s.delta_lo], N=s.N_base, max_ratio=PLATE_RATIO)[0]
     lam = {m: lambda_min(st, m, s) for m in modes}
     unstable = [m for m in modes if lam[m] <= 0]
     if unstable:

@@ -1,0 +1,76 @@
+"""The axisymmetric branch of the 2-D discretisation (theta-dependence off).
+
+Starts from the small-lift plate (Eqs. 15-17: W = delta (1 - xi^4 +
+4 xi^2 ln xi), X = 2^(3/2) delta^(1/4), Phi = 0), independently of
+:mod:`basestates`, and continues in delta with a secant predictor.  The
+state of one angular point (``n_theta = 1``) is exact for any number of
+angular points (:func:`spread`).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from basestates import chebyshev
+
+from .fvk import Discretisation, Fields
+from .newton import NewtonError, Solution, solve
+
+__all__ = ["plate_guess", "axisymmetric_branch", "spread", "DELTA_PLATE"]
+
+#: the lift of the plate start
+DELTA_PLATE = 0.05
+#: the continuation's largest ratio of consecutive lifts
+GROWTH = 1.35
+
+
+def plate_guess(disc: Discretisation, delta: float) -> np.ndarray:
+    """The linear plate's solution as a starting guess (Eqs. 15-17)."""
+    X = max(2 ** 1.5 * delta ** 0.25, 2 * disc.problem.x0)
+    R = np.full(disc.n_theta, X)
+    inner, _ = disc.patches(R)
+    xi = inner.x / X
+    W = delta * (1 - xi ** 4 + 4 * xi ** 2 * np.log(xi))
+    return disc.pack(Fields(W, 0 * W, np.zeros((disc.n_out, disc.n_theta)), R))
+
+
+def spread(disc: Discretisation, q_axi) -> np.ndarray:
+    """An axisymmetric state of ``n_theta = 1`` on the angular grid of ``disc``."""
+    one = Discretisation(disc.problem, disc.m, disc.n_in, disc.n_out, 1)
+    f = one.unpack(q_axi)
+    t = disc.n_theta
+    return disc.pack(Fields(np.repeat(f.W, t, 1), np.repeat(f.phi_in, t, 1),
+                            np.repeat(f.phi_out, t, 1), np.repeat(f.R, t)))
+
+
+def axisymmetric_branch(disc: Discretisation, deltas, start: Solution | None = None):
+    """Axisymmetric states at increasing ``deltas`` (n_theta of ``disc`` must be 1).
+
+    Intermediate lifts are inserted so that consecutive lifts differ by at
+    most the factor GROWTH.  Returns the Solutions at ``deltas``.
+    """
+    if disc.n_theta != 1:
+        raise ValueError("axisymmetric_branch needs n_theta = 1 (use spread())")
+    deltas = [float(d) for d in np.atleast_1d(deltas)]
+    if start is None:
+        d0 = min(DELTA_PLATE, deltas[0])
+        prev = None
+        cur = solve(disc, plate_guess(disc, d0), d0)
+    else:
+        prev, cur = None, start
+    out = []
+    for target in deltas:
+        while cur.delta < target * (1 - 1e-14):
+            nxt = min(target, cur.delta * GROWTH) if cur.delta > 0 else target
+            if prev is not None:
+                w = (nxt - cur.delta) / (cur.delta - prev.delta)
+                guess = cur.q + w * (cur.q - prev.q)
+            else:
+                guess = cur.q.copy()
+                guess[disc.delta_rows[0] - (disc.n_in - 4)] = nxt
+            try:
+                new = solve(disc, guess, nxt)
+            except NewtonError:
+                new = solve(disc, cur.q, nxt)
+            prev, cur = cur, new
+        out.append(cur)
+    return out

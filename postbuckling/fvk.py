@@ -1,0 +1,245 @@
+"""The discrete Foppl-von Karman equations of the lifted sheet (stage 1).
+
+Unknowns (docs/postbuckling.md section 2): the deflection W and the Airy
+function Phi on the lifted patch x0 < x < R(theta), Phi on the flat patch
+R(theta) < x < A (where W = 0), and the detachment line R(theta) itself,
+all at the angular collocation points.  The equations, in the toolkit's
+units (docs/derivation.md section 1):
+
+    lifted:  grad^4 W - [Phi, W] + 1 = 0,   grad^4 Phi + 6 (1 - nu^2) [W, W] = 0
+    flat:    grad^4 Phi = 0                (W = 0, frictionless: p = 1 > 0)
+
+with [a, b] the bracket of Eqs. 4-5 (sigma_rr = Phi_r / r + Phi_tt / r^2,
+sigma_tt = Phi_rr), collocated on the n - 4 first-kind points of each patch
+(rectangular collocation), and the boundary rows
+
+    x = x0:       W = delta, W_x = 0;  (Phi, x0 Phi_x, x0^2 Phi_xx, x0^3 Phi_xxx)
+                  in the span of the regular punch solutions x^n, x^(n+2) of
+                  each harmonic n (the Dirichlet-to-Neumann condition)
+    x = R(theta): W = W_x = W_xx = 0 (contact, slope and moment continuous);
+                  Phi, Phi_x, Phi_xx, Phi_xxx continuous (same material)
+    x = A:        Phi = Phi_x = 0 (sigma_rr = sigma_rtheta = 0, gauge).
+
+The unilateral contact is carried by the topology (lifted inside R(theta),
+resting outside); :mod:`postbuckling.contact` checks the complementarity
+conditions on every converged state.  The Jacobian is analytic in the fields
+(the same operator functions applied to the identity) and exact in R(theta)
+by complex step.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from basestates import Problem, chebyshev
+
+from .angular import Sector
+from .mapped import Patch
+
+__all__ = ["Discretisation", "Fields", "residual", "jacobian", "harmonic_rows"]
+
+_STEP = 1e-30          # complex step in R
+
+
+@dataclass(frozen=True)
+class Fields:
+    """One state's unknowns as arrays: W, Phi on the lifted patch, Phi on the
+    flat patch (each (n_s, n_theta)) and R at the angular points."""
+
+    W: np.ndarray
+    phi_in: np.ndarray
+    phi_out: np.ndarray
+    R: np.ndarray
+
+
+@dataclass(frozen=True)
+class Discretisation:
+    """The discrete problem: a Problem, the symmetry m and the resolution.
+
+    Parameters
+    ----------
+    problem : Problem     frictionless, finite sheet (tau = 0, A < inf)
+    m : int               m-fold symmetry (the sector 0 < theta < pi / m)
+    n_in, n_out : int     Chebyshev points on the lifted and the flat patch
+    n_theta : int         angular points (harmonics 0, m, ..., (n_theta - 1) m);
+                          1 is the axisymmetric problem
+    """
+
+    problem: Problem
+    m: int
+    n_in: int
+    n_out: int
+    n_theta: int
+
+    @cached_property
+    def basis(self) -> Sector:
+        return Sector(self.m, self.n_theta)
+
+    @cached_property
+    def sizes(self) -> tuple:
+        t = self.n_theta
+        return (self.n_in * t, self.n_in * t, self.n_out * t, t)
+
+    @property
+    def size(self) -> int:
+        return sum(self.sizes)
+
+    def unpack(self, q) -> Fields:
+        a, b, c, _ = np.cumsum(self.sizes)
+        t = self.n_theta
+        return Fields(q[:a].reshape(self.n_in, t), q[a:b].reshape(self.n_in, t),
+                      q[b:c].reshape(self.n_out, t), q[c:])
+
+    def pack(self, fields: Fields) -> np.ndarray:
+        return np.concatenate([np.ravel(fields.W), np.ravel(fields.phi_in),
+                               np.ravel(fields.phi_out), np.ravel(fields.R)])
+
+    def patches(self, R) -> tuple:
+        x0 = np.full(self.n_theta, self.problem.x0)
+        A = np.full(self.n_theta, self.problem.A)
+        return (Patch(self.n_in, self.basis, x0 + 0 * R, R),
+                Patch(self.n_out, self.basis, R, A + 0 * R))
+
+    @cached_property
+    def punch_rows(self) -> np.ndarray:
+        """(n_theta, 2, 4): the rows whose null space is spanned by the scaled
+        jets (1, p, p(p-1), p(p-1)(p-2)) of (x/x0)^p, p = n, n + 2."""
+        rows = []
+        for n in self.basis.wavenumbers:
+            p = np.array([n, n + 2.0])
+            jets = np.stack([np.ones(2), p, p * (p - 1), p * (p - 1) * (p - 2)])
+            u, _, _ = np.linalg.svd(jets)
+            rows.append(u[:, 2:].T)
+        return np.array(rows)
+
+    @cached_property
+    def delta_rows(self) -> np.ndarray:
+        """Indices of the rows W(x0) - delta (the only delta-dependence)."""
+        t = self.n_theta
+        start = (self.n_in - 4) * t
+        return np.arange(start, start + t)
+
+    @cached_property
+    def row_spaces(self) -> list:
+        """(number of rows over theta, 'value' | 'coefficient') of each row block."""
+        ni, no = self.n_in, self.n_out
+        return [(ni - 4, "value"), (5, "value"), (ni - 4, "value"), (2, "coefficient"),
+                (no - 4, "value"), (4, "value"), (2, "value")]
+
+
+def _project(n):
+    return chebyshev.resample(n, n - 4)
+
+
+def _batch(a, like):
+    """a (n_s, n_theta) broadcast against a field ``like`` with batch axes."""
+    return a.reshape(a.shape + (1,) * (like.ndim - a.ndim))
+
+
+def _per_theta(a, like):
+    """a (n_theta,) broadcast against ``like[i]`` (a row of a field)."""
+    return a.reshape((-1,) + (1,) * (like.ndim - 2))
+
+
+def _blocks(disc, f: Fields, delta, d: Fields | None = None) -> list:
+    """The row blocks: the residual at f (d None), or its linearisation at f
+    in the field directions d (batched, R held fixed)."""
+    pr = disc.problem
+    inner, outer = disc.patches(f.R)
+    kappa = pr.kappa / 2
+    lin = d is not None
+    W, Pi, Po = (d.W, d.phi_in, d.phi_out) if lin else (f.W, f.phi_in, f.phi_out)
+    sc_in = _per_theta((inner.length / 2) ** 4, W)
+    sc_out = _per_theta((outer.length / 2) ** 4, W)
+    P_in, P_out = _project(disc.n_in), _project(disc.n_out)
+
+    dW0 = inner.derivatives(f.W)
+    dP0 = inner.derivatives(f.phi_in)
+    if lin:
+        dW0 = {k: _batch(v, W) for k, v in dW0.items()}
+        dP0 = {k: _batch(v, W) for k, v in dP0.items()}
+        dW, dP = inner.derivatives(W), inner.derivatives(Pi)
+        eq_w = inner.biharmonic(W) - inner.bracket(dP0, dW, W) - inner.bracket(dP, dW0, W)
+        eq_p = inner.biharmonic(Pi) + 2 * kappa * inner.bracket(dW0, dW, W)
+    else:
+        eq_w = inner.biharmonic(W) - inner.bracket(dP0, dW0, W) + pr.gravity
+        eq_p = inner.biharmonic(Pi) + kappa * inner.bracket(dW0, dW0, W)
+    eq_w = sc_in * np.tensordot(P_in, eq_w, axes=(1, 0))
+    eq_p = sc_in * np.tensordot(P_in, eq_p, axes=(1, 0))
+
+    h_in = _per_theta(inner.length / 2, W)
+    Wx = inner.dx(W)
+    Wxx = inner.dx(Wx)
+    w_bc = np.stack([W[0] - (0 if lin else delta), h_in * Wx[0], W[-1], h_in * Wx[-1],
+                     h_in ** 2 * Wxx[-1]])
+
+    jets_in = [Pi]
+    for _ in range(3):
+        jets_in.append(inner.dx(jets_in[-1]))
+    x0 = pr.x0
+    punch = np.stack([x0 ** j * jets_in[j][0] for j in range(4)])      # (4, t, ...)
+    coeff = np.tensordot(disc.basis.to_coefficients, punch, axes=(1, 1))  # (t, 4, ...)
+    punch_rows = np.einsum("kij,kj...->ik...", disc.punch_rows, coeff)
+
+    eq_o = outer.biharmonic(Po)
+    eq_o = sc_out * np.tensordot(P_out, eq_o, axes=(1, 0))
+    jets_out = [Po]
+    for _ in range(3):
+        jets_out.append(outer.dx(jets_out[-1]))
+    iface = np.stack([h_in ** j * (jets_in[j][-1] - jets_out[j][0]) for j in range(4)])
+    h_out = _per_theta(outer.length / 2, W)
+    edge = np.stack([Po[-1], h_out * jets_out[1][-1]])
+    return [eq_w, w_bc, eq_p, punch_rows, eq_o, iface, edge]
+
+
+def _flat(blocks, batch: bool):
+    if batch:
+        return np.concatenate([b.reshape(-1, b.shape[-1]) for b in blocks])
+    return np.concatenate([np.ravel(b) for b in blocks])
+
+
+def residual(disc: Discretisation, q, delta: float) -> np.ndarray:
+    """The residual G(q; delta) of the discrete equations (module docstring)."""
+    return _flat(_blocks(disc, disc.unpack(q), delta), False)
+
+
+def jacobian(disc: Discretisation, q, delta: float) -> np.ndarray:
+    """dG/dq: analytic in the fields, complex step in R(theta)."""
+    f = disc.unpack(q)
+    inner, outer = disc.patches(f.R)
+    t = disc.n_theta
+    n_w, n_p, n_o, n_r = disc.sizes
+    cols = []
+    for k, (n, patch) in enumerate([(disc.n_in, inner), (disc.n_in, inner),
+                                    (disc.n_out, outer)]):
+        eye = patch.identity()
+        zero = {0: np.zeros((disc.n_in, t, eye.shape[-1])),
+                2: np.zeros((disc.n_out, t, eye.shape[-1]))}
+        parts = [zero[0], zero[0], zero[2]]
+        parts[k] = eye
+        d = Fields(parts[0], parts[1], parts[2], None)
+        cols.append(_flat(_blocks(disc, f, delta, d), True))
+    J = np.hstack(cols + [np.zeros((disc.size, n_r))])
+    start = n_w + n_p + n_o
+    for j in range(n_r):
+        qc = np.asarray(q, dtype=complex).copy()
+        qc[start + j] += 1j * _STEP
+        J[:, start + j] = residual(disc, qc, delta).imag / _STEP
+    return J
+
+
+def harmonic_rows(disc: Discretisation, matrix, k: int = 1) -> np.ndarray:
+    """The rows of ``matrix`` (rows ordered as the residual) projected on the
+    k-th angular harmonic: cosine coefficient k of every value row block,
+    coefficient k of the coefficient blocks."""
+    t = disc.n_theta
+    out, start = [], 0
+    to_coef = disc.basis.to_coefficients[k]
+    for count, space in disc.row_spaces:
+        block = matrix[start:start + count * t].reshape((count, t) + matrix.shape[1:])
+        out.append(np.tensordot(to_coef, block, axes=(0, 1)) if space == "value"
+                   else block[:, k])
+        start += count * t
+    return np.concatenate(out)

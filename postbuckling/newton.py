@@ -1,0 +1,104 @@
+"""Newton's method on the discrete equations, with an optional bordering row.
+
+The corrector of every continuation step: plain Newton at fixed delta, or
+with delta an unknown and one extra linear row (pseudo-arclength, or an
+amplitude constraint at branch switching).  Convergence is judged on the
+update, block by block relative to each block's size, and on the residual.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+
+from .fvk import Discretisation, jacobian, residual
+
+__all__ = ["NewtonError", "Solution", "solve", "solve_bordered"]
+
+
+class NewtonError(RuntimeError):
+    """Newton's method did not converge (the message says how far it got)."""
+
+
+@dataclass(frozen=True)
+class Solution:
+    q: np.ndarray
+    delta: float
+    iterations: int
+    residual: float
+    jacobian: np.ndarray
+
+
+def _scale(disc, q):
+    """Per-unknown scale: each field block's max modulus (at least 1)."""
+    out = np.empty(disc.size)
+    start = 0
+    for n in disc.sizes:
+        out[start:start + n] = max(1.0, float(np.abs(q[start:start + n]).max()))
+        start += n
+    return out
+
+
+#: updates below this (relative) that no longer shrink are rounding noise
+STAGNATION = 1e-7
+
+
+def _converged(dx, scale, tol, previous):
+    """Below tol, or at the rounding floor (below STAGNATION and no longer
+    shrinking by a factor 3, as the fourth derivatives' rounding grows as n^8)."""
+    size = float(np.max(np.abs(dx) / scale))
+    return size < tol or (size < STAGNATION and size > previous / 3), size
+
+
+def solve(disc: Discretisation, q0, delta: float, tol: float = 1e-10,
+          max_iter: int = 12) -> Solution:
+    """Newton at fixed delta from q0."""
+    q = np.array(q0, dtype=float)
+    scale = _scale(disc, q)
+    previous = np.inf
+    for it in range(1, max_iter + 1):
+        G = residual(disc, q, delta)
+        J = jacobian(disc, q, delta)
+        dq = sla.lu_solve(sla.lu_factor(J, check_finite=False), -G, check_finite=False)
+        if not np.all(np.isfinite(dq)):
+            break
+        q = q + dq
+        done, previous = _converged(dq, scale, tol, previous)
+        if done:
+            G = residual(disc, q, delta)
+            return Solution(q, float(delta), it, float(np.abs(G).max()), J)
+    raise NewtonError(f"Newton did not converge at d/h = {delta:.6g} in {max_iter} "
+                      f"iterations (last update {previous:.2e} of the "
+                      "unknowns' size): reduce the step or raise the resolution")
+
+
+def solve_bordered(disc: Discretisation, q0, delta0: float, row, row_delta: float,
+                   target: float, tol: float = 1e-10, max_iter: int = 12) -> Solution:
+    """Newton on G(q, delta) = 0 and row . q + row_delta delta = target.
+
+    G depends on delta only through the rows W(x0) - delta, so
+    dG/d delta = -1 there.
+    """
+    q = np.array(q0, dtype=float)
+    delta = float(delta0)
+    scale = np.append(_scale(disc, q), max(1.0, abs(delta)))
+    g_delta = np.zeros(disc.size)
+    g_delta[disc.delta_rows] = -1.0
+    previous = np.inf
+    for it in range(1, max_iter + 1):
+        G = residual(disc, q, delta)
+        J = jacobian(disc, q, delta)
+        K = np.block([[J, g_delta[:, None]], [np.asarray(row)[None, :], [[row_delta]]]])
+        rhs = -np.append(G, row @ q + row_delta * delta - target)
+        dz = sla.lu_solve(sla.lu_factor(K, check_finite=False), rhs, check_finite=False)
+        if not np.all(np.isfinite(dz)):
+            break
+        q = q + dz[:-1]
+        delta = delta + dz[-1]
+        done, previous = _converged(dz, scale, tol, previous)
+        if done:
+            G = residual(disc, q, delta)
+            return Solution(q, float(delta), it, float(np.abs(G).max()), J)
+    raise NewtonError(f"Newton (continuation step) did not converge near d/h = "
+                      f"{delta:.6g} in {max_iter} iterations: reduce the step")

@@ -89,7 +89,7 @@ def solve_bordered(disc: Discretisation, q0, delta0: float, row, row_delta: floa
     for it in range(1, max_iter + 1):
         G = residual(disc, q, delta)
         J = jacobian(disc, q, delta)
-        K = np.block([[J, g_delta[:, None]], [np.asarray(row)[None, :], [[row_delta]]]])
+        K = np.block([[J, g_delta[:, None]], [np.asarray(row)[None, :], np.array([[row_delta]])]])
         rhs = -np.append(G, row @ q + row_delta * delta - target)
         dz = sla.lu_solve(sla.lu_factor(K, check_finite=False), rhs, check_finite=False)
         if not np.all(np.isfinite(dz)):

@@ -1,0 +1,137 @@
+"""The results of :func:`postbuckling.follow`: frozen steps and a branch."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from basestates import Problem
+
+from .settings import Settings
+
+__all__ = ["Step", "PathPoint", "Branch", "STEP_KEYS", "STORED_KEYS"]
+
+#: the scalar fields of a Step, in file and JSON order
+STEP_KEYS = ("d_over_h", "F_tilde", "F_axisymmetric", "amplitude_over_h",
+             "peak_to_peak_over_h", "R_mean_over_lg", "R_min_over_lg", "R_max_over_lg",
+             "energy", "iterations", "converged", "wrinkled", "feasible")
+#: the scalar fields of a Step as stored (the R_ keys are derived from R_over_lg)
+STORED_KEYS = tuple(k for k in STEP_KEYS if not k.startswith("R_"))
+
+
+def _frozen(a):
+    a = np.array(a, dtype=float)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True)
+class Step:
+    """One state of the branch at a requested lift.
+
+    d_over_h : lift d / h;  F_tilde : indenter force F / (rho g h l_g^2)
+    F_axisymmetric : the force of the axisymmetric state at the same lift
+    amplitude_over_h : |cos(m theta) coefficient| of w / h on r = circle <R>
+    peak_to_peak_over_h : max - min of w / h on that circle
+    R_over_lg : the detachment line at the angular points (``theta``)
+    energy : total potential energy in B h^2 / l_g^2
+    iterations : Newton iterations;  converged : Newton converged
+    wrinkled : on the wrinkled branch (False: axisymmetric)
+    feasible : the contact conditions hold (postbuckling.contact)
+    q : the discrete unknowns (postbuckling.fvk.Discretisation.unpack)
+    """
+
+    d_over_h: float
+    F_tilde: float
+    F_axisymmetric: float
+    amplitude_over_h: float
+    peak_to_peak_over_h: float
+    R_over_lg: np.ndarray
+    theta: np.ndarray
+    energy: float
+    iterations: int
+    converged: bool
+    wrinkled: bool
+    feasible: bool
+    q: np.ndarray = field(repr=False)
+
+    def __post_init__(self):
+        for name in ("R_over_lg", "theta", "q"):
+            object.__setattr__(self, name, _frozen(getattr(self, name)))
+
+    @property
+    def R_mean_over_lg(self) -> float:
+        return float(np.mean(self.R_over_lg))
+
+    @property
+    def R_min_over_lg(self) -> float:
+        return float(np.min(self.R_over_lg))
+
+    @property
+    def R_max_over_lg(self) -> float:
+        return float(np.max(self.R_over_lg))
+
+    def to_dict(self) -> dict:
+        d = {k: getattr(self, k) for k in STEP_KEYS}
+        d["R_over_lg"] = [float(r) for r in self.R_over_lg]
+        return d
+
+
+@dataclass(frozen=True)
+class PathPoint:
+    """A converged point of the arclength path: lift, amplitude coordinate
+    (the projection on the bifurcating mode, in h) and unknowns."""
+
+    delta: float
+    epsilon: float
+    q: np.ndarray = field(repr=False)
+
+    def __post_init__(self):
+        object.__setattr__(self, "q", _frozen(self.q))
+
+
+@dataclass(frozen=True)
+class Branch:
+    """A followed branch: axisymmetric up to d_w, then m-fold wrinkled.
+
+    problem, m, settings : what was computed;  d_range : the requested lifts
+    d_w_over_h : where the wrinkled branch leaves the axisymmetric one (None:
+        no bifurcation of this m in the range)
+    supercritical : the lift grows with the amplitude off the bifurcation
+        (None when there is no bifurcation)
+    curvature : kappa of delta - d_w = kappa eps^2 off the bifurcation
+        (eps: the amplitude coordinate, in h)
+    amplitude_coefficient : C of a = C (d/h - d_w/h)^(1/2), fitted to the
+        steps within 5 % above d_w (None when fewer than two)
+    steps : Step at each requested lift reached, in path order
+    path : the arclength points of the wrinkled branch (for resume)
+    complete : every requested lift was reached
+    message : why the path stopped early ('' when complete)
+    """
+
+    problem: Problem
+    m: int
+    settings: Settings
+    d_range: tuple
+    d_w_over_h: float | None
+    supercritical: bool | None
+    curvature: float | None
+    amplitude_coefficient: float | None
+    steps: tuple
+    path: tuple = ()
+    complete: bool = True
+    message: str = ""
+
+    @property
+    def converged(self) -> bool:
+        return self.complete and all(s.converged and s.feasible for s in self.steps)
+
+    def column(self, key: str) -> np.ndarray:
+        return np.array([getattr(s, key) for s in self.steps], dtype=float)
+
+    def to_dict(self) -> dict:
+        return {"m": self.m, "d_w_over_h": self.d_w_over_h,
+                "supercritical": self.supercritical, "curvature": self.curvature,
+                "amplitude_coefficient": self.amplitude_coefficient,
+                "converged": self.converged, "complete": self.complete,
+                "message": self.message, "steps": [s.to_dict() for s in self.steps]}

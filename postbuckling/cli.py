@@ -1,0 +1,200 @@
+"""Command line: ``python -m postbuckling`` (installed as ``sheet-postbuckling``).
+
+``follow``: the branch from the axisymmetric state into the m-fold wrinkled
+one over a range of lifts, saved step by step (``--out``, HDF5), resumable
+(``--resume``), with progress on stderr; ``--json`` prints m, d_w_over_h,
+supercritical and the steps.  ``axisymmetric``: one axisymmetric state of
+the same discretisation (R_over_lg, F_tilde).  Problem options and exit codes
+are the toolkit's (README, "Exit codes").
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from basestates.cli import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK,
+                            EXIT_WRITE, add_problem_arguments, fail, parse_args, parse_float,
+                            problem_from_args)
+from basestates.files import OutputError, check_output, save
+from basestates.jsonable import jsonable
+from stability.cli.options import range_type
+
+from .axisymmetric import axisymmetric_branch
+from .branch import Branch
+from .continuation import check_problem, discretisation, follow
+from .newton import NewtonError
+from .observables import energy, force
+from .settings import DEFAULTS, Settings
+from . import store
+
+__all__ = ["main"]
+
+EXIT_CODES = ("exit codes: 0 done, 1 computed but not converged (the path stopped early "
+              "or a step failed), 2 bad input (refused before computing), 3 the file could "
+              "not be written (the result is printed instead), 130 interrupted (the file "
+              "keeps the steps done; --resume continues it)")
+
+
+def _resolution(p) -> None:
+    g = p.add_argument_group("resolution (docs/postbuckling.md section 5)")
+    g.add_argument("--n-in", type=int, default=DEFAULTS.n_in,
+                   help=f"Chebyshev points on the lifted patch (default {DEFAULTS.n_in})")
+    g.add_argument("--n-out", type=int, default=DEFAULTS.n_out,
+                   help=f"Chebyshev points on the flat patch (default {DEFAULTS.n_out})")
+    g.add_argument("--n-theta", type=int, default=DEFAULTS.n_theta,
+                   help=f"angular points on the sector (default {DEFAULTS.n_theta})")
+
+
+def _settings(args) -> Settings:
+    return Settings(n_in=args.n_in, n_out=args.n_out, n_theta=args.n_theta)
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="python -m postbuckling", epilog=EXIT_CODES,
+        description="The lifted sheet past the wrinkling threshold: nonlinear 2-D FvK "
+                    "states with unilateral contact (stage 1: frictionless, m-fold).")
+    sub = p.add_subparsers(dest="command", required=True)
+    f = sub.add_parser(
+        "follow", help="follow the branch through the m-fold wrinkling bifurcation",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="States at every requested lift d/h: axisymmetric below d_w, "
+                    "m-fold wrinkled above (pseudo-arclength from the bifurcation).",
+        epilog="example:\n  python -m postbuckling follow --m 7 --nu 0.47 --x0 0.32 "
+               "--a-over-lg 33.5 --tau 0 --d-range 12:30:37 --out branch.h5\n" + EXIT_CODES)
+    f.add_argument("--m", type=int, required=True, help="number of folds (>= 2)")
+    f.add_argument("--d-range", type=range_type("--d-range"), required=True,
+                   metavar="START:STOP:COUNT",
+                   help="the lifts d/h to report: start:stop:count or a comma list")
+    add_problem_arguments(f, outer=False)
+    _resolution(f)
+    o = f.add_argument_group("output")
+    o.add_argument("--out", metavar="FILE.h5", help="write the branch (HDF5) after every step")
+    o.add_argument("--resume", action="store_true", help="continue FILE: keep its steps")
+    o.add_argument("--overwrite", action="store_true", help="replace an existing FILE")
+    o.add_argument("--json", action="store_true", help="print the branch as JSON")
+    o.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    f.set_defaults(run=_follow)
+    a = sub.add_parser("axisymmetric", help="one axisymmetric state of the 2-D discretisation")
+    a.add_argument("--d-over-h", type=parse_float, required=True, help="the lift d/h (> 0)")
+    add_problem_arguments(a, outer=False)
+    _resolution(a)
+    a.add_argument("--json", action="store_true", help="print the state as JSON")
+    a.set_defaults(run=_axisymmetric)
+    return p
+
+
+def _si(sheet, step: dict) -> dict:
+    return {"d_m": step["d_over_h"] * sheet.h, "F_N": step["F_tilde"] * sheet.force_unit,
+            "R_mean_m": step["R_mean_over_lg"] * sheet.l_g}
+
+
+def _text(branch: Branch) -> str:
+    lines = []
+    if branch.d_w_over_h is None:
+        lines.append(f"m = {branch.m}: no bifurcation in d/h = {branch.d_range[0]:g} .. "
+                     f"{branch.d_range[-1]:g} (axisymmetric throughout)")
+    else:
+        kind = "supercritical" if branch.supercritical else "subcritical"
+        coef = ("" if branch.amplitude_coefficient is None else
+                f", a = {branch.amplitude_coefficient:.4f} (d/h - d_w/h)^(1/2) h")
+        lines.append(f"m = {branch.m}: the wrinkled branch leaves the axisymmetric one at "
+                     f"d_w/h = {branch.d_w_over_h:.6g} ({kind}{coef})")
+    lines.append(f"{'d/h':>8} {'F~':>10} {'F~ axisym':>10} {'a/h':>8} {'ptp/h':>8} "
+                 f"{'R_min':>8} {'R_max':>8} {'its':>4} {'ok':>3}")
+    for s in branch.steps:
+        ok = "yes" if s.converged and s.feasible else "no"
+        lines.append(f"{s.d_over_h:8.4g} {s.F_tilde:10.5g} {s.F_axisymmetric:10.5g} "
+                     f"{s.amplitude_over_h:8.4f} {s.peak_to_peak_over_h:8.4f} "
+                     f"{s.R_min_over_lg:8.4f} {s.R_max_over_lg:8.4f} {s.iterations:4d} {ok:>3}")
+    if branch.message:
+        lines.append(f"stopped: {branch.message}")
+    return "\n".join(lines)
+
+
+def _json(branch: Branch, sheet) -> str:
+    d = branch.to_dict()
+    if sheet is not None:
+        for step in d["steps"]:
+            step["si"] = _si(sheet, step)
+    return json.dumps(jsonable(d), indent=1)
+
+
+def _follow(args) -> int:
+    problem, sheet = problem_from_args(args)
+    settings = _settings(args)
+    check_problem(problem, args.m)
+    resume = None
+    if args.resume:
+        if not args.out:
+            raise ValueError("--resume needs --out FILE.h5 (the file to continue)")
+        path = check_output(args.out, overwrite=True, suffixes=store.SUFFIXES)
+        if not path.exists():
+            raise OutputError(f"--resume: {args.out!r} does not exist (drop --resume to "
+                              "start it)")
+        resume = store.read(path)
+    elif args.out:
+        check_output(args.out, overwrite=args.overwrite, suffixes=store.SUFFIXES)
+    bar = None
+    if not args.no_progress:
+        from tqdm import tqdm
+        bar = tqdm(total=len(args.d_range), desc=f"m = {args.m}", unit="lift",
+                   file=sys.stderr)
+
+    def progress(n):
+        if bar is not None:
+            bar.n = n
+            bar.refresh()
+
+    def on_step(partial):
+        if args.out:
+            store.write(args.out, partial)
+    try:
+        branch = follow(problem, args.m, args.d_range, settings, progress=progress,
+                        on_step=on_step, resume=resume)
+    finally:
+        if bar is not None:
+            bar.close()
+    text = _json(branch, sheet) if args.json else _text(branch)
+    if args.out and not save(args.out, lambda tmp: store._write(tmp, branch), text):
+        return EXIT_WRITE
+    print(text)
+    return EXIT_OK if branch.converged else EXIT_NOT_CONVERGED
+
+
+def _axisymmetric(args) -> int:
+    problem, sheet = problem_from_args(args)
+    check_problem(problem, 2)
+    if not args.d_over_h > 0:
+        raise ValueError(f"--d-over-h {args.d_over_h:g}: the lift must be > 0")
+    settings = _settings(args)
+    one = discretisation(problem, 2, settings, 1)
+    s = axisymmetric_branch(one, [args.d_over_h])[0]
+    R = float(one.unpack(s.q).R[0])
+    out = {"d_over_h": args.d_over_h, "R_over_lg": R, "F_tilde": force(one, s.q),
+           "energy": energy(one, s.q, s.delta), "iterations": s.iterations,
+           "converged": True, "n_in": settings.n_in, "n_out": settings.n_out}
+    if sheet is not None:
+        out["si"] = {"d_m": args.d_over_h * sheet.h, "R_m": R * sheet.l_g,
+                     "F_N": out["F_tilde"] * sheet.force_unit}
+    if args.json:
+        print(json.dumps(jsonable(out), indent=1))
+    else:
+        print(f"d/h = {args.d_over_h:g}: R/l_g = {R:.8g}, F~ = {out['F_tilde']:.8g} "
+              f"(n_in = {settings.n_in}, n_out = {settings.n_out})")
+    return EXIT_OK
+
+
+def main(argv=None) -> int:
+    args = parse_args(_parser(), argv)
+    try:
+        return args.run(args)
+    except NewtonError as exc:
+        fail(str(exc), EXIT_NOT_CONVERGED)
+    except ValueError as exc:
+        fail(str(exc), EXIT_BAD_INPUT)
+    except KeyboardInterrupt:
+        print("interrupted" + (f": {args.out} keeps the steps done (--resume continues)"
+                               if getattr(args, "out", None) else ""), file=sys.stderr)
+        return EXIT_INTERRUPTED

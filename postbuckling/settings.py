@@ -1,0 +1,103 @@
+"""How a postbuckling branch is computed: one frozen :class:`Settings`.
+
+Every default and every limit of the 2-D solver lives here: the resolution
+(Chebyshev points on the lifted and on the flat patch, angular points), the
+Newton tolerance, the branch-switching amplitude, the arclength step control
+and the circle on which the wrinkle amplitude is measured.  The defaults were
+chosen by the convergence study of docs/postbuckling.md section 5.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields, replace
+
+__all__ = ["Settings", "DEFAULTS", "LIMITS"]
+
+#: (low, high) of every setting; integers for the counts
+LIMITS = {
+    "n_in": (16, 160),        # a fourth-order pair: 4 boundary rows each, n - 4 interior
+    "n_out": (8, 96),
+    "n_theta": (1, 32),       # 1: axisymmetric
+    "tol": (1e-14, 1e-4),
+    "max_iter": (2, 50),
+    "seed": (1e-4, 1.0),      # first wrinkle amplitude, in h
+    "step": (1e-3, 10.0),     # arclength step, in the scaled norm (about d/h)
+    "min_step": (1e-6, 1.0),
+    "max_steps": (1, 10000),
+    "circle": (0.2, 0.999),   # amplitude circle, as a fraction of the mean R
+}
+_INTEGERS = ("n_in", "n_out", "n_theta", "max_iter", "max_steps")
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Resolution and continuation controls of :func:`postbuckling.follow`.
+
+    Parameters
+    ----------
+    n_in : int       Chebyshev points on the lifted patch x0 < x < R(theta)
+    n_out : int      Chebyshev points on the flat patch R(theta) < x < A
+    n_theta : int    angular points on the sector (harmonics 0, m, ..., (n_theta-1) m)
+    tol : float      Newton's tolerance on the update, relative to each field's size
+    max_iter : int   Newton iterations before a step is refused (then halved)
+    seed : float     wrinkle amplitude (in h) of the first state off the bifurcation
+    step : float     largest arclength step (scaled unknowns, about one d/h)
+    min_step : float the step below which the path is given up (not converged)
+    max_steps : int  arclength steps before the path is given up
+    circle : float   the amplitude circle r = circle * mean R (fraction of R)
+    """
+
+    n_in: int = 56
+    n_out: int = 16
+    n_theta: int = 8
+    tol: float = 1e-10
+    max_iter: int = 10
+    seed: float = 0.05
+    step: float = 1.0
+    min_step: float = 1e-3
+    max_steps: int = 400
+    circle: float = 0.9
+
+    def __post_init__(self):
+        for f in fields(self):
+            value = getattr(self, f.name)
+            low, high = LIMITS[f.name]
+            if f.name in _INTEGERS:
+                ok = isinstance(value, int) and not isinstance(value, bool)
+                kind = "an integer"
+            else:
+                ok = isinstance(value, (int, float)) and not isinstance(value, bool) \
+                    and math.isfinite(value)
+                kind = "a number"
+            if not ok or not (low <= value <= high):
+                raise ValueError(f"{f.name} = {value!r}: must be {kind} in [{low:g}, {high:g}]"
+                                 f" ({_HELP[f.name]})")
+        if self.min_step > self.step:
+            raise ValueError(f"min_step = {self.min_step:g} exceeds step = {self.step:g}")
+
+    def with_(self, **changes) -> "Settings":
+        return replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "Settings":
+        names = {f.name for f in fields(cls)}
+        return cls(**{k: v for k, v in d.items() if k in names})
+
+
+_HELP = {
+    "n_in": "Chebyshev points on the lifted patch",
+    "n_out": "Chebyshev points on the flat contact patch",
+    "n_theta": "angular points on the sector",
+    "tol": "Newton tolerance",
+    "max_iter": "Newton iterations per step",
+    "seed": "first wrinkle amplitude in h",
+    "step": "largest arclength step",
+    "min_step": "smallest arclength step",
+    "max_steps": "arclength steps",
+    "circle": "amplitude circle as a fraction of the mean detachment radius",
+}
+
+DEFAULTS = Settings()

@@ -1,0 +1,97 @@
+"""A followed branch on disk (HDF5), rewritten atomically after every step.
+
+Layout: file attributes ``format`` (FORMAT), ``problem``, ``settings``,
+``d_range`` (JSON), ``m``, ``d_w_over_h``, ``supercritical``, ``curvature``,
+``amplitude_coefficient``, ``complete``, ``message``; datasets ``steps/<key>``
+(one value per step, STEP_KEYS), ``steps/R_over_lg`` and ``steps/q`` (one
+row per step), ``theta`` and ``path/{delta, epsilon, q}``.  None is stored
+as NaN only in the optional scalar attributes and read back as None; no
+result column ever holds a NaN.
+"""
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict
+
+import numpy as np
+
+from basestates import Problem
+from basestates.files import atomic_write
+from basestates.jsonable import jsonable
+
+from .branch import STORED_KEYS, Branch, PathPoint, Step
+from .settings import Settings
+
+__all__ = ["write", "read", "FORMAT", "SUFFIXES"]
+
+FORMAT = "postbuckling-branch-1"
+SUFFIXES = (".h5", ".hdf5")
+_OPTIONAL = ("d_w_over_h", "supercritical", "curvature", "amplitude_coefficient")
+
+
+def _write(path, branch: Branch) -> None:
+    import h5py
+    with h5py.File(path, "w") as f:
+        f.attrs["format"] = FORMAT
+        f.attrs["problem"] = json.dumps(jsonable(asdict(branch.problem)))
+        f.attrs["settings"] = json.dumps(branch.settings.to_dict())
+        f.attrs["d_range"] = json.dumps(list(branch.d_range))
+        f.attrs["m"] = branch.m
+        for key in _OPTIONAL:
+            value = getattr(branch, key)
+            f.attrs[key] = np.nan if value is None else float(value)
+        f.attrs["complete"] = branch.complete
+        f.attrs["message"] = branch.message
+        g = f.create_group("steps")
+        for key in STORED_KEYS:
+            g[key] = np.array([getattr(s, key) for s in branch.steps])
+        n_theta = branch.settings.n_theta
+        g["R_over_lg"] = np.array([s.R_over_lg for s in branch.steps]).reshape(-1, n_theta)
+        g["q"] = np.array([s.q for s in branch.steps]).reshape(len(branch.steps), -1)
+        f["theta"] = branch.steps[0].theta if branch.steps else np.zeros(0)
+        p = f.create_group("path")
+        p["delta"] = np.array([x.delta for x in branch.path])
+        p["epsilon"] = np.array([x.epsilon for x in branch.path])
+        p["q"] = np.array([x.q for x in branch.path]).reshape(len(branch.path), -1)
+
+
+def write(path, branch: Branch) -> None:
+    """Write ``branch`` to ``path`` atomically (the file is whole or absent)."""
+    atomic_write(path, lambda tmp: _write(tmp, branch))
+
+
+def read(path) -> Branch:
+    """The branch stored at ``path`` (ValueError if it is not one)."""
+    import h5py
+    try:
+        f = h5py.File(path, "r")
+    except OSError as exc:
+        raise ValueError(f"{str(path)!r} is not an HDF5 branch file ({exc})")
+    with f:
+        if f.attrs.get("format") != FORMAT:
+            raise ValueError(f"{str(path)!r} is not a postbuckling branch file "
+                             f"(format {f.attrs.get('format')!r}, expected {FORMAT!r})")
+        problem = json.loads(f.attrs["problem"])
+        problem = Problem(**{k: (math.inf if v == "inf" else v) for k, v in problem.items()})
+        settings = Settings.from_dict(json.loads(f.attrs["settings"]))
+        opt = {}
+        for key in _OPTIONAL:
+            v = float(f.attrs[key])
+            opt[key] = None if math.isnan(v) else v
+        if opt["supercritical"] is not None:
+            opt["supercritical"] = bool(opt["supercritical"])
+        g = f["steps"]
+        theta = f["theta"][()]
+        steps = []
+        for i in range(len(g["d_over_h"])):
+            steps.append(Step(R_over_lg=g["R_over_lg"][i], theta=theta, q=g["q"][i],
+                              **{k: g[k][i].item() for k in STORED_KEYS}))
+        p = f["path"]
+        path = tuple(PathPoint(float(d), float(e), q) for d, e, q in
+                     zip(p["delta"][()], p["epsilon"][()], p["q"][()]))
+        return Branch(problem, int(f.attrs["m"]), settings,
+                      tuple(json.loads(f.attrs["d_range"])), opt["d_w_over_h"],
+                      opt["supercritical"], opt["curvature"], opt["amplitude_coefficient"],
+                      tuple(steps), path, bool(f.attrs["complete"]), str(f.attrs["message"]))
+

@@ -72,6 +72,22 @@ class Bifurcation:
     q: np.ndarray
     mode: np.ndarray
     axisymmetric: object
+    disc: Discretisation
+
+    def deflection_mode(self) -> tuple:
+        """(x, f): the mode's deflection at fixed x (Eulerian), on the lifted
+        patch's nodes.  The unknowns live at fixed s, so moving the contact
+        line by dR also moves every node: f = dW|_s - W0_x (x - x0)/(X - x0) dR
+        (the eigenfunction f of stability's m-mode operator)."""
+        one = Discretisation(self.disc.problem, self.disc.m, self.disc.n_in,
+                             self.disc.n_out, 1)
+        f0 = one.unpack(self.axisymmetric.q)
+        inner, _ = one.patches(f0.R)
+        x = inner.x[:, 0]
+        W0x = inner.dx(f0.W)[:, 0]
+        n = self.disc.n_in
+        f = self.mode[:n] - W0x * (x - x[0]) / (x[-1] - x[0]) * self.mode[-1]
+        return x, f
 
 
 def locate(disc: Discretisation, bracket, axi_start=None, xtol: float = 1e-9):
@@ -102,4 +118,4 @@ def locate(disc: Discretisation, bracket, axi_start=None, xtol: float = 1e-9):
         (_, v), s = cache[root]
     n_w = disc.n_in
     v = v / v[:n_w][np.argmax(np.abs(v[:n_w]))]
-    return Bifurcation(root, spread(disc, s.q), v, s)
+    return Bifurcation(root, spread(disc, s.q), v, s, disc)

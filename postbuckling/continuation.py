@@ -190,10 +190,28 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
             emit(_step(disc, spread(disc, s.q), d, s.iterations, False, settings, F_axi[d]))
 
     V = harmonic_columns(disc) @ bif.mode
-    row = V / (V @ V)
+    n_w = disc.sizes[0]
+    row = np.zeros(disc.size)             # eps: W's projection on the mode (in h)
+    row[:n_w] = V[:n_w] / (V[:n_w] @ V[:n_w])
     q_b = bif.q
+    targets = [d for d in d_range if d >= d_w and d not in done]
+
+    def land(a, b) -> str:
+        """Report every requested lift between path points a and b ('' or why not)."""
+        crossed = [d for d in targets if (a.delta < d <= b.delta) or (b.delta <= d < a.delta)]
+        for d in sorted(crossed, reverse=b.delta < a.delta):
+            w = (d - a.delta) / (b.delta - a.delta)
+            try:
+                landed = solve(disc, a.q + w * (b.q - a.q), d, settings.tol, settings.max_iter)
+            except NewtonError as exc:
+                return f"no converged state at d/h = {d:g}: {exc}"
+            emit(_step(disc, landed.q, d, landed.iterations, True, settings, F_axi[d]))
+            targets.remove(d)
+        return ""
+
     if len(path) < 2:
         path = []
+        previous = PathPoint(d_w, 0.0, q_b)
         guess = q_b + settings.seed * V
         for eps in (settings.seed, 2 * settings.seed):
             try:
@@ -202,14 +220,19 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
             except NewtonError as exc:
                 return _branch(False, f"branch switching failed at eps = {eps:g} h: {exc}")
             path.append(PathPoint(sol.delta, eps, sol.q))
+            why = land(previous, path[-1])
+            if why:
+                return _branch(False, why)
+            previous = path[-1]
             guess = q_b + 2 * (sol.q - q_b)
     p1, p2 = path[0], path[1]
     curvature = float((p2.delta - p1.delta) / (p2.epsilon ** 2 - p1.epsilon ** 2))
     supercritical = curvature > 0
 
-    targets = [d for d in d_range if d >= d_w and d not in done]
     spacing = float(np.min(np.diff(d_range))) if len(d_range) > 1 else settings.step
-    ds = min(settings.step, spacing)
+    ds = min(settings.step, spacing,
+             2 * float(np.hypot(path[-1].delta - path[-2].delta,
+                                path[-1].epsilon - path[-2].epsilon)))
     n_steps = 0
     message = ""
     while targets and n_steps < settings.max_steps:
@@ -236,18 +259,8 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
         if not v.ok:
             message = f"contact conditions fail near d/h = {sol.delta:.4g}: {v.describe()}"
             break
-        crossed = [d for d in targets if (b.delta < d <= new.delta) or (new.delta <= d < b.delta)]
         path.append(new)
-        for d in sorted(crossed, reverse=new.delta < b.delta):
-            w = (d - b.delta) / (new.delta - b.delta)
-            try:
-                landed = solve(disc, b.q + w * (new.q - b.q), d, settings.tol,
-                               settings.max_iter)
-            except NewtonError as exc:
-                message = f"no converged state at d/h = {d:g}: {exc}"
-                break
-            emit(_step(disc, landed.q, d, landed.iterations, True, settings, F_axi[d]))
-            targets.remove(d)
+        message = land(b, new)
         if message:
             break
         if sol.iterations <= EASY:

@@ -30,6 +30,18 @@ class Solution:
     jacobian: np.ndarray
 
 
+def _lu_solve(K, rhs):
+    """Solve K x = rhs by LU after row and column equilibration (the
+    collocation rows of fourth derivatives and the Airy unknowns differ by
+    ten orders of magnitude; equilibration gains four to five of them)."""
+    r = 1.0 / np.abs(K).max(axis=1)
+    Ks = K * r[:, None]
+    c = 1.0 / np.abs(Ks).max(axis=0)
+    x = sla.lu_solve(sla.lu_factor(Ks * c[None, :], check_finite=False), r * rhs,
+                     check_finite=False)
+    return c * x
+
+
 def _scale(disc, q):
     """Per-unknown scale: each field block's max modulus (at least 1)."""
     out = np.empty(disc.size)
@@ -60,7 +72,7 @@ def solve(disc: Discretisation, q0, delta: float, tol: float = 1e-10,
     for it in range(1, max_iter + 1):
         G = residual(disc, q, delta)
         J = jacobian(disc, q, delta)
-        dq = sla.lu_solve(sla.lu_factor(J, check_finite=False), -G, check_finite=False)
+        dq = _lu_solve(J, -G)
         if not np.all(np.isfinite(dq)):
             break
         q = q + dq
@@ -91,7 +103,7 @@ def solve_bordered(disc: Discretisation, q0, delta0: float, row, row_delta: floa
         J = jacobian(disc, q, delta)
         K = np.block([[J, g_delta[:, None]], [np.asarray(row)[None, :], np.array([[row_delta]])]])
         rhs = -np.append(G, row @ q + row_delta * delta - target)
-        dz = sla.lu_solve(sla.lu_factor(K, check_finite=False), rhs, check_finite=False)
+        dz = _lu_solve(K, rhs)
         if not np.all(np.isfinite(dz)):
             break
         q = q + dz[:-1]

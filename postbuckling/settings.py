@@ -47,9 +47,9 @@ class Settings:
     circle : float   the amplitude circle r = circle * mean R (fraction of R)
     """
 
-    n_in: int = 56
+    n_in: int = 64
     n_out: int = 16
-    n_theta: int = 8
+    n_theta: int = 6
     tol: float = 1e-10
     max_iter: int = 10
     seed: float = 0.05

@@ -47,13 +47,15 @@ def _write(path, branch: Branch) -> None:
         for key in STORED_KEYS:
             g[key] = np.array([getattr(s, key) for s in branch.steps])
         n_theta = branch.settings.n_theta
+        size = len(branch.steps[0].q) if branch.steps else 0
         g["R_over_lg"] = np.array([s.R_over_lg for s in branch.steps]).reshape(-1, n_theta)
-        g["q"] = np.array([s.q for s in branch.steps]).reshape(len(branch.steps), -1)
+        g["q"] = np.array([s.q for s in branch.steps]).reshape(len(branch.steps), size)
         f["theta"] = branch.steps[0].theta if branch.steps else np.zeros(0)
         p = f.create_group("path")
         p["delta"] = np.array([x.delta for x in branch.path])
         p["epsilon"] = np.array([x.epsilon for x in branch.path])
-        p["q"] = np.array([x.q for x in branch.path]).reshape(len(branch.path), -1)
+        size = len(branch.path[0].q) if branch.path else 0
+        p["q"] = np.array([x.q for x in branch.path]).reshape(len(branch.path), size)
 
 
 def write(path, branch: Branch) -> None:

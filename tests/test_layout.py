@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ("basestates", "stability")
+PACKAGES = ("basestates", "stability", "postbuckling")
 
 
 def _modules():
@@ -70,7 +70,8 @@ def test_no_import_cycles():
             visit(n)
 
 
-@pytest.mark.parametrize("pkg", ["basestates", "stability", "stability.scans", "stability.cli"])
+@pytest.mark.parametrize("pkg", ["basestates", "stability", "stability.scans", "stability.cli",
+                                 "postbuckling"])
 def test_no_attribute_shadows_a_submodule(pkg):
     package = importlib.import_module(pkg)
     for info in pkgutil.iter_modules(package.__path__):

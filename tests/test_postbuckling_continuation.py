@@ -1,0 +1,133 @@
+"""postbuckling.continuation, contact, branch, store: the coarse branch (checks 3, 4).
+
+One coarse branch (n_in = 40, n_theta = 4, about 10 s) through the m = 7
+bifurcation of the Fig. 2 sheet, frictionless.
+"""
+import numpy as np
+import pytest
+
+from basestates import Problem
+from postbuckling import Settings, follow
+from postbuckling import store
+from postbuckling.axisymmetric import axisymmetric_branch
+from postbuckling.continuation import discretisation
+from postbuckling.contact import violations
+from postbuckling.newton import solve
+from postbuckling.observables import energy, force
+
+FIG2 = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0)
+COARSE = Settings(n_in=40, n_out=16, n_theta=4)
+LIFTS = (14.0, 15.0, 16.0, 16.5, 17.0, 18.0)
+
+
+@pytest.fixture(scope="module")
+def branch():
+    return follow(FIG2, 7, LIFTS, COARSE)
+
+
+def test_branch_leaves_the_axisymmetric_state_at_the_bifurcation(branch):
+    assert branch.converged and branch.complete and branch.message == ""
+    assert 15.0 < branch.d_w_over_h < 16.0
+    assert [s.d_over_h for s in branch.steps] == list(LIFTS)
+    for s in branch.steps:
+        assert s.wrinkled == (s.d_over_h > branch.d_w_over_h)
+        assert s.feasible and s.converged
+        if not s.wrinkled:
+            assert s.amplitude_over_h == 0 and s.F_tilde == pytest.approx(s.F_axisymmetric,
+                                                                            rel=1e-9)
+            assert np.ptp(s.R_over_lg) < 1e-9
+        else:
+            assert s.amplitude_over_h > 0 and np.ptp(s.R_over_lg) > 0.1
+
+
+def test_supercritical_square_root_law(branch):
+    """a^2 grows linearly off d_w: a / (d - d_w)^(1/2) is nearly constant."""
+    assert branch.supercritical is True and branch.curvature > 0
+    C = branch.amplitude_coefficient
+    wr = [s for s in branch.steps if s.wrinkled][:3]
+    ratios = [s.amplitude_over_h / np.sqrt(s.d_over_h - branch.d_w_over_h) for s in wr]
+    assert np.all(np.abs(np.array(ratios) / C - 1) < 0.15), ratios
+    amps = [s.amplitude_over_h for s in branch.steps if s.wrinkled]
+    assert np.all(np.diff(amps) > 0)
+
+
+def test_wrinkled_state_has_lower_energy_and_force(branch):
+    """Past d_w the wrinkled state relaxes the hoop compression: lower energy
+    and a softer force curve than the (unstable) axisymmetric one."""
+    disc1 = discretisation(FIG2, 7, COARSE, 1)
+    for s, axi in zip([s for s in branch.steps if s.wrinkled],
+                      axisymmetric_branch(disc1, [s.d_over_h for s in branch.steps
+                                                  if s.wrinkled])):
+        assert s.energy < energy(disc1, axi.q, axi.delta)
+        assert s.F_tilde < s.F_axisymmetric
+
+
+def _slope_gap(b, settings):
+    disc = discretisation(FIG2, 7, settings)
+    s = b.steps[-1]
+    h = 0.01
+    E = [energy(disc, solve(disc, s.q, s.d_over_h + e).q, s.d_over_h + e) for e in (-h, h)]
+    return abs((E[1] - E[0]) / (2 * h) / s.F_tilde - 1)
+
+
+def test_energy_slope_is_the_force_on_the_wrinkled_branch(branch):
+    """dE/d delta = F on the wrinkled branch, up to the resolution: measured
+    gaps 4.2e-3 (n_in = 40), 3.3e-4 (56), 1.6e-4 (64, n_theta = 4), 5.2e-5
+    (64, n_theta = 8) at d/h = 17."""
+    assert _slope_gap(branch, COARSE) < 1e-2
+
+
+@pytest.mark.slow
+def test_energy_slope_gap_closes_with_resolution(branch):
+    fine = COARSE.with_(n_in=64)
+    gap = _slope_gap(follow(FIG2, 7, (15.0, 16.0, 17.0), fine), fine)
+    assert gap < 5e-4 and gap < _slope_gap(branch, COARSE) / 5
+
+
+def test_contact_conditions_hold_and_fail_when_violated(branch):
+    disc = discretisation(FIG2, 7, COARSE)
+    s = branch.steps[-1]
+    assert violations(disc, s.q, s.d_over_h).ok
+    bad = np.array(s.q)
+    f = disc.unpack(bad)
+    f.W[1:-1] -= 2 * s.d_over_h                    # push the sheet through the plane
+    v = violations(disc, disc.pack(f), s.d_over_h)
+    assert not v.ok and "touch-down" in v.describe()
+    f = disc.unpack(np.array(s.q))
+    f.R[:] = FIG2.A + 1
+    assert not violations(disc, disc.pack(f), s.d_over_h).ok
+
+
+def test_interrupted_branch_resumes_to_the_same_result(branch, tmp_path):
+    path = tmp_path / "b.h5"
+
+    class Stop(Exception):
+        pass
+
+    def on_step(partial):
+        store.write(path, partial)
+        if len(partial.steps) == 4:
+            raise Stop
+
+    with pytest.raises(Stop):
+        follow(FIG2, 7, LIFTS, COARSE, on_step=on_step)
+    partial = store.read(path)
+    assert len(partial.steps) == 4 and not partial.complete
+    done = follow(FIG2, 7, LIFTS, COARSE, resume=partial)
+    assert [s.d_over_h for s in done.steps] == list(LIFTS)
+    for a, b in zip(done.steps, branch.steps):
+        assert a.F_tilde == pytest.approx(b.F_tilde, rel=1e-9)
+        assert a.amplitude_over_h == pytest.approx(b.amplitude_over_h, rel=1e-6, abs=1e-12)
+    store.write(path, done)
+    back = store.read(path)
+    assert back.to_dict() == done.to_dict()
+    with pytest.raises(ValueError, match="resume"):
+        follow(FIG2, 8, LIFTS, COARSE, resume=back)
+
+
+def test_no_bifurcation_in_range_gives_an_axisymmetric_branch():
+    b = follow(FIG2, 7, (8.0, 10.0), COARSE)
+    assert b.d_w_over_h is None and b.supercritical is None and b.converged
+    assert all(not s.wrinkled for s in b.steps)
+    assert force(discretisation(FIG2, 7, COARSE), b.steps[0].q) == \
+        pytest.approx(b.steps[0].F_tilde)

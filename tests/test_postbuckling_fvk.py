@@ -1,0 +1,75 @@
+"""postbuckling.fvk, newton, axisymmetric, observables: the discrete equations.
+
+Check 1 of the issue lives here: with theta-dependence off the 2-D
+discretisation reproduces basestates' R and F, spectrally in n_in.
+"""
+import numpy as np
+import pytest
+
+import basestates
+from basestates import Problem
+from postbuckling.axisymmetric import axisymmetric_branch, spread
+from postbuckling.fvk import Discretisation, jacobian, residual
+from postbuckling.observables import energy, force
+
+FIG2 = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0)
+
+
+def test_jacobian_equals_finite_differences_column_by_column():
+    d = Discretisation(FIG2, 7, 14, 10, 3)
+    rng = np.random.default_rng(0)
+    q = rng.normal(size=d.size) * 0.1
+    q[-3:] = 8 + 0.3 * np.cos(d.basis.phi) + 0.1 * np.cos(2 * d.basis.phi)
+    J = jacobian(d, q, 3.0)
+    e = 1e-6
+    for j in range(d.size):
+        dq = np.zeros(d.size)
+        dq[j] = e
+        col = (residual(d, q + dq, 3.0) - residual(d, q - dq, 3.0)) / (2 * e)
+        assert np.abs(col - J[:, j]).max() <= 1e-6 * max(1.0, np.abs(J[:, j]).max()), j
+
+
+@pytest.fixture(scope="module")
+def reference():
+    """basestates at high resolution: R and F at d/h = 8, 16."""
+    return {d: basestates.solve(FIG2, d, N=160) for d in (8.0, 16.0)}
+
+
+def _errors(n_in, reference):
+    one = Discretisation(FIG2, 7, n_in, 16, 1)
+    out = []
+    for s in axisymmetric_branch(one, [8.0, 16.0]):
+        ref = reference[s.delta]
+        R = one.unpack(s.q).R[0]
+        out.append(max(abs(R / ref.X - 1), abs(force(one, s.q) / ref.F - 1)))
+    return np.array(out)
+
+
+def test_axisymmetric_state_equals_basestates_and_converges_spectrally(reference):
+    errs = {n: _errors(n, reference) for n in (32, 48, 64)}
+    assert np.all(errs[64] < 1e-5)                    # measured 2.5e-6, 6e-6 (README)
+    assert np.all(errs[48] < errs[32]) and np.all(errs[64] < errs[48])
+    # spectral: each 16 more points gain more than a factor 5 at d/h = 16
+    assert errs[48][1] < errs[32][1] / 5 and errs[64][1] < errs[48][1] / 5
+
+
+def test_spread_axisymmetric_state_solves_the_2d_equations():
+    one = Discretisation(FIG2, 7, 32, 12, 1)
+    d = Discretisation(FIG2, 7, 32, 12, 5)
+    s = axisymmetric_branch(one, [10.0])[0]
+    assert np.abs(residual(d, spread(d, s.q), 10.0)).max() < 1e-6 * np.abs(s.q).max()
+    assert force(d, spread(d, s.q)) == pytest.approx(force(one, s.q), rel=1e-9)
+
+
+def _energy_slope_error(n_in, delta=10.0, h=1e-3):
+    one = Discretisation(FIG2, 7, n_in, 16, 1)
+    s = axisymmetric_branch(one, [delta - h, delta, delta + h])
+    dE = (energy(one, s[2].q, s[2].delta) - energy(one, s[0].q, s[0].delta)) / (2 * h)
+    return abs(dE / force(one, s[1].q) - 1)
+
+
+def test_energy_derivative_is_the_indenter_force():
+    """dE/d delta = F: the energy and the force are independent formulas; the
+    gap closes with resolution (measured 1.1e-4 at n_in = 48, 1.7e-6 at 64)."""
+    coarse, fine = _energy_slope_error(48), _energy_slope_error(64)
+    assert fine < 1e-5 and fine < coarse / 10

@@ -150,8 +150,9 @@ def parse_args(parser: argparse.ArgumentParser, argv=None):
     """``parser.parse_args`` that accepts a negative number after a space.
 
     argparse takes ``--h -2.7e-4`` for two options (a number with an exponent
-    does not look negative to it); such a pair is joined to ``--h=-2.7e-4``
-    first, so that the value reaches the validation that names it.
+    does not look negative to it), and so a range ``--d-range -2:12:4``; such
+    a pair is joined to ``--h=-2.7e-4`` first, so that the value reaches the
+    validation that names it.
     """
     argv = list(sys.argv[1:] if argv is None else argv)
     out, i = [], 0
@@ -169,8 +170,10 @@ def parse_args(parser: argparse.ArgumentParser, argv=None):
 
 
 def _is_number(text: str) -> bool:
+    """A number, or a range / list of numbers ('-2:12:4', '-1,3')."""
     try:
-        float(text)
+        for part in text.replace(",", ":").split(":"):
+            float(part)
         return True
     except ValueError:
         return False

@@ -13,7 +13,7 @@ import numpy as np
 from basestates import chebyshev
 
 from .fvk import Discretisation, Fields
-from .newton import NewtonError, Solution, solve
+from .newton import LiftOff, NewtonError, Solution, solve, tangent
 
 __all__ = ["plate_guess", "axisymmetric_branch", "spread", "DELTA_PLATE"]
 
@@ -65,10 +65,11 @@ def axisymmetric_branch(disc: Discretisation, deltas, start: Solution | None = N
                 w = (nxt - cur.delta) / (cur.delta - prev.delta)
                 guess = cur.q + w * (cur.q - prev.q)
             else:
-                guess = cur.q.copy()
-                guess[disc.delta_rows[0] - (disc.n_in - 4)] = nxt
+                guess = cur.q + (nxt - cur.delta) * tangent(disc, cur)
             try:
                 new = solve(disc, guess, nxt)
+            except LiftOff:
+                raise
             except NewtonError:
                 new = solve(disc, cur.q, nxt)
             prev, cur = cur, new

@@ -14,11 +14,15 @@ import scipy.linalg as sla
 
 from .fvk import Discretisation, jacobian, residual
 
-__all__ = ["NewtonError", "Solution", "solve", "solve_bordered"]
+__all__ = ["NewtonError", "LiftOff", "tangent", "Solution", "solve", "solve_bordered"]
 
 
 class NewtonError(RuntimeError):
     """Newton's method did not converge (the message says how far it got)."""
+
+
+class LiftOff(NewtonError):
+    """The detachment line reached the sheet's edge: the whole sheet lifts off."""
 
 
 @dataclass(frozen=True)
@@ -40,6 +44,22 @@ def _lu_solve(K, rhs):
     x = sla.lu_solve(sla.lu_factor(Ks * c[None, :], check_finite=False), r * rhs,
                      check_finite=False)
     return c * x
+
+
+def _outside(disc, q) -> bool:
+    """The detachment line has left the annulus x0 < R < A."""
+    R = disc.unpack(q).R
+    return bool(np.any(R >= disc.problem.A) or np.any(R <= disc.problem.x0))
+
+
+def _failure(disc, q, delta, what) -> NewtonError:
+    """The error of a failed solve; LiftOff when it ended beyond the edge."""
+    pr = disc.problem
+    if np.any(disc.unpack(q).R >= pr.A):
+        return LiftOff(f"near d/h = {delta:.6g} the detachment line reaches the sheet's edge "
+                       f"(a/l_g = {pr.A:g}): the whole sheet lifts off (Type II, beyond "
+                       "stage 1); give a larger --a-over-lg or a smaller lift")
+    return NewtonError(what)
 
 
 def _scale(disc, q):
@@ -78,11 +98,21 @@ def solve(disc: Discretisation, q0, delta: float, tol: float = 1e-10,
         q = q + dq
         done, previous = _converged(dq, scale, tol, previous)
         if done:
+            if _outside(disc, q):
+                break
             G = residual(disc, q, delta)
             return Solution(q, float(delta), it, float(np.abs(G).max()), J)
-    raise NewtonError(f"Newton did not converge at d/h = {delta:.6g} in {max_iter} "
-                      f"iterations (last update {previous:.2e} of the "
-                      "unknowns' size): reduce the step or raise the resolution")
+    raise _failure(disc, q, delta, f"Newton did not converge at d/h = {delta:.6g} in "
+                   f"{max_iter} iterations (last update {previous:.2e} of the unknowns' "
+                   "size): reduce the step or raise the resolution")
+
+
+def tangent(disc: Discretisation, sol: Solution) -> np.ndarray:
+    """dq/d delta at a converged solution: J dq = -dG/d delta = e (the rows
+    W(x0) - delta)."""
+    e = np.zeros(disc.size)
+    e[disc.delta_rows] = 1.0
+    return _lu_solve(sol.jacobian, e)
 
 
 def solve_bordered(disc: Discretisation, q0, delta0: float, row, row_delta: float,
@@ -110,7 +140,9 @@ def solve_bordered(disc: Discretisation, q0, delta0: float, row, row_delta: floa
         delta = delta + dz[-1]
         done, previous = _converged(dz, scale, tol, previous)
         if done:
+            if _outside(disc, q):
+                break
             G = residual(disc, q, delta)
             return Solution(q, float(delta), it, float(np.abs(G).max()), J)
-    raise NewtonError(f"Newton (continuation step) did not converge near d/h = "
-                      f"{delta:.6g} in {max_iter} iterations: reduce the step")
+    raise _failure(disc, q, delta, f"Newton (continuation step) did not converge near "
+                   f"d/h = {delta:.6g} in {max_iter} iterations: reduce the step")

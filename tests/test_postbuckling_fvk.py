@@ -57,7 +57,11 @@ def test_spread_axisymmetric_state_solves_the_2d_equations():
     one = Discretisation(FIG2, 7, 32, 12, 1)
     d = Discretisation(FIG2, 7, 32, 12, 5)
     s = axisymmetric_branch(one, [10.0])[0]
-    assert np.abs(residual(d, spread(d, s.q), 10.0)).max() < 1e-6 * np.abs(s.q).max()
+    q = spread(d, s.q)
+    # a Newton step on the 2-D grid does not move it (the residual itself is
+    # rounding-dominated: fourth derivatives on collocation points)
+    step = np.linalg.solve(jacobian(d, q, 10.0), -residual(d, q, 10.0))
+    assert np.abs(step).max() < 1e-9 * np.abs(q).max()
     assert force(d, spread(d, s.q)) == pytest.approx(force(one, s.q), rel=1e-9)
 
 

@@ -1,0 +1,110 @@
+"""python -m postbuckling: bad input refused by name, exit codes, JSON, files.
+
+Exit codes are the toolkit's: 0 done, 1 computed but not converged, 2 refused
+before computing, 3 the file could not be written, 130 interrupted.
+"""
+import json
+
+import pytest
+
+from postbuckling import store
+from postbuckling.cli import main
+
+FIG2 = ["--nu", "0.47", "--x0", "0.32", "--a-over-lg", "33.5", "--tau", "0"]
+COARSE = ["--n-in", "40", "--n-theta", "4"]
+
+
+def run(argv, capsys):
+    try:
+        code = main(argv)
+    except SystemExit as exc:
+        code = exc.code
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2[:-1], "0.5"],
+     ["tau = 0.5", "frictionless", "--tau 0"]),
+    (["follow", "--m", "7", "--d-range", "12:20:5", "--a-over-lg", "inf", "--tau", "0"],
+     ["a/l_g = inf", "finite sheet", "--a-over-lg"]),
+    (["follow", "--m", "1", "--d-range", "12:20:5", *FIG2], ["m = 1", "integer >= 2"]),
+    (["follow", "--m", "7", "--d-range", "20,12", *FIG2], ["d_range", "increase"]),
+    (["follow", "--m", "7", "--d-range", "-2:12:4", *FIG2], ["d/h", "> 0"]),
+    (["follow", "--m", "7", "--d-range", "12:x:4", *FIG2], ["--d-range"]),
+    (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--n-in", "8"],
+     ["n_in = 8", "[16, 160]"]),
+    (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--n-theta", "0"],
+     ["n_theta = 0"]),
+    (["follow", "--m", "7", "--d-range", "12:20:5", "--nu", "0.7", "--a-over-lg", "33.5"],
+     ["nu = 0.7", "(-1, 0.5]"]),
+    (["follow", "--m", "7", "--d-range", "12:20:5", "--material", "mold_star_15", "--h",
+      "2.7e-4", "--a", "0.104"], ["tau", "frictionless", "--mu 0"]),
+    (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--out", "b.csv"],
+     ["--out", "*.h5"]),
+    (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--resume"],
+     ["--resume needs --out"]),
+    (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--resume", "--out", "none.h5"],
+     ["does not exist"]),
+    (["axisymmetric", "--d-over-h", "-1", *FIG2], ["--d-over-h", "> 0"]),
+    (["axisymmetric", "--d-over-h", "8", "--x0", "40", "--a-over-lg", "33.5"],
+     ["wider than the sheet"]),
+])
+def test_bad_input_is_refused_by_name(argv, words, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = run(argv, capsys)
+    assert code == 2, err
+    for w in words:
+        assert w in err, (w, err)
+    assert not list(tmp_path.iterdir())                 # nothing written
+
+
+def test_existing_file_is_not_overwritten(capsys, tmp_path):
+    target = tmp_path / "b.h5"
+    target.write_text("keep me")
+    code, _, err = run(["follow", "--m", "7", "--d-range", "8:9:2", *FIG2, *COARSE,
+                        "--out", str(target)], capsys)
+    assert code == 2 and "--overwrite" in err and target.read_text() == "keep me"
+
+
+def test_resume_of_a_foreign_file_is_refused(capsys, tmp_path):
+    target = tmp_path / "b.h5"
+    target.write_text("not hdf5")
+    code, _, err = run(["follow", "--m", "7", "--d-range", "8:9:2", *FIG2, *COARSE,
+                        "--out", str(target), "--resume"], capsys)
+    assert code == 2 and "not an HDF5 branch file" in err
+
+
+def test_axisymmetric_json(capsys):
+    code, out, _ = run(["axisymmetric", "--d-over-h", "8", *FIG2, "--json"], capsys)
+    assert code == 0
+    d = json.loads(out)
+    assert d["R_over_lg"] == pytest.approx(7.93875, rel=1e-5)      # basestates: 7.938750
+    assert d["F_tilde"] == pytest.approx(161.6426, rel=1e-5)       # basestates: 161.64262
+
+
+def test_axisymmetric_lift_off_does_not_converge(capsys):
+    """A small sheet lifted high: the detachment line reaches the edge."""
+    code, _, err = run(["axisymmetric", "--d-over-h", "60", "--nu", "0.47", "--x0", "0.32",
+                        "--a-over-lg", "8", "--tau", "0", "--n-in", "32"], capsys)
+    assert code == 1 and "edge" in err
+
+
+def test_follow_json_file_and_resume(capsys, tmp_path):
+    target = tmp_path / "b.h5"
+    argv = ["follow", "--m", "7", "--d-range", "15,16,16.5", *FIG2, *COARSE, "--json",
+            "--no-progress", "--out", str(target)]
+    code, out, _ = run(argv, capsys)
+    assert code == 0
+    d = json.loads(out)
+    assert d["m"] == 7 and 15 < d["d_w_over_h"] < 16 and d["supercritical"] is True
+    assert [s["d_over_h"] for s in d["steps"]] == [15, 16, 16.5]
+    for s in d["steps"]:
+        assert set(s) >= {"d_over_h", "F_tilde", "amplitude_over_h", "converged"}
+    stored = store.read(target)
+    assert stored.complete and [s.F_tilde for s in stored.steps] == \
+        [s["F_tilde"] for s in d["steps"]]
+    code, out2, _ = run(argv + ["--resume"], capsys)
+    assert code == 0 and json.loads(out2)["steps"] == d["steps"]
+    code, _, err = run(argv, capsys)                       # exists, no --overwrite
+    assert code == 2 and "--overwrite" in err

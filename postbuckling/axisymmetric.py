@@ -10,8 +10,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from basestates import chebyshev
-
 from .fvk import Discretisation, Fields
 from .newton import LiftOff, NewtonError, Solution, solve, tangent
 

@@ -25,7 +25,7 @@ from .branch import Branch
 from .continuation import check_problem, discretisation, follow
 from .newton import NewtonError
 from .observables import energy, force
-from .settings import DEFAULTS, Settings
+from .settings import DEFAULTS, HELP, Settings
 from . import store
 
 __all__ = ["main"]
@@ -36,18 +36,18 @@ EXIT_CODES = ("exit codes: 0 done, 1 computed but not converged (the path stoppe
               "keeps the steps done; --resume continues it)")
 
 
+RESOLUTION = ("n_in", "n_out", "n_theta")
+
+
 def _resolution(p) -> None:
     g = p.add_argument_group("resolution (docs/postbuckling.md section 5)")
-    g.add_argument("--n-in", type=int, default=DEFAULTS.n_in,
-                   help=f"Chebyshev points on the lifted patch (default {DEFAULTS.n_in})")
-    g.add_argument("--n-out", type=int, default=DEFAULTS.n_out,
-                   help=f"Chebyshev points on the flat patch (default {DEFAULTS.n_out})")
-    g.add_argument("--n-theta", type=int, default=DEFAULTS.n_theta,
-                   help=f"angular points on the sector (default {DEFAULTS.n_theta})")
+    for name in RESOLUTION:
+        g.add_argument("--" + name.replace("_", "-"), type=int, default=getattr(DEFAULTS, name),
+                       help=f"{HELP[name]} (default {getattr(DEFAULTS, name)})")
 
 
 def _settings(args) -> Settings:
-    return Settings(n_in=args.n_in, n_out=args.n_out, n_theta=args.n_theta)
+    return Settings(**{name: getattr(args, name) for name in RESOLUTION})
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -82,7 +82,20 @@ def _parser() -> argparse.ArgumentParser:
     _resolution(a)
     a.add_argument("--json", action="store_true", help="print the state as JSON")
     a.set_defaults(run=_axisymmetric)
+    v = sub.add_parser("validate", help="the README's postbuckling table, recomputed (~1 min)")
+    v.add_argument("--write", metavar="README.md",
+                   help="replace the table between the markers in this file")
+    v.set_defaults(run=_validate)
     return p
+
+
+def _validate(args) -> int:
+    from . import validate
+    table = validate.render()
+    if args.write:
+        validate.write(args.write, table)
+    print(table)
+    return EXIT_OK
 
 
 def _si(sheet, step: dict) -> dict:

@@ -83,28 +83,50 @@ def _converged(dx, scale, tol, previous):
     return size < tol or (size < STAGNATION and size > previous / 3), size
 
 
-def solve(disc: Discretisation, q0, delta: float, tol: float = 1e-10,
-          max_iter: int = 12) -> Solution:
-    """Newton at fixed delta from q0."""
+def _iterate(disc, q0, delta0, border, tol, max_iter):
+    """Newton on G(q, delta) = 0, with delta fixed (border None) or free with
+    the extra row border = (row, row_delta, target):
+    row . q + row_delta delta = target.  G depends on delta only through the
+    rows W(x0) - delta, so dG/d delta = -1 there."""
     q = np.array(q0, dtype=float)
+    delta = float(delta0)
     scale = _scale(disc, q)
+    if border is not None:
+        row, row_delta, target = border
+        scale = np.append(scale, max(1.0, abs(delta)))
+        g_delta = np.zeros(disc.size)
+        g_delta[disc.delta_rows] = -1.0
     previous = np.inf
     for it in range(1, max_iter + 1):
         G = residual(disc, q, delta)
         J = jacobian(disc, q, delta)
-        dq = _lu_solve(J, -G)
-        if not np.all(np.isfinite(dq)):
+        if border is None:
+            dz = _lu_solve(J, -G)
+        else:
+            K = np.block([[J, g_delta[:, None]],
+                          [np.asarray(row)[None, :], np.array([[row_delta]])]])
+            dz = _lu_solve(K, -np.append(G, row @ q + row_delta * delta - target))
+        if not np.all(np.isfinite(dz)):
             break
-        q = q + dq
-        done, previous = _converged(dq, scale, tol, previous)
+        q = q + dz[:disc.size]
+        if border is not None:
+            delta = delta + dz[-1]
+        done, previous = _converged(dz, scale, tol, previous)
         if done:
             if _outside(disc, q):
                 break
             G = residual(disc, q, delta)
             return Solution(q, float(delta), it, float(np.abs(G).max()), J)
-    raise _failure(disc, q, delta, f"Newton did not converge at d/h = {delta:.6g} in "
+    what = "Newton" if border is None else "Newton (continuation step)"
+    raise _failure(disc, q, delta, f"{what} did not converge near d/h = {delta:.6g} in "
                    f"{max_iter} iterations (last update {previous:.2e} of the unknowns' "
                    "size): reduce the step or raise the resolution")
+
+
+def solve(disc: Discretisation, q0, delta: float, tol: float = 1e-10,
+          max_iter: int = 12) -> Solution:
+    """Newton at fixed delta from q0."""
+    return _iterate(disc, q0, delta, None, tol, max_iter)
 
 
 def tangent(disc: Discretisation, sol: Solution) -> np.ndarray:
@@ -117,32 +139,6 @@ def tangent(disc: Discretisation, sol: Solution) -> np.ndarray:
 
 def solve_bordered(disc: Discretisation, q0, delta0: float, row, row_delta: float,
                    target: float, tol: float = 1e-10, max_iter: int = 12) -> Solution:
-    """Newton on G(q, delta) = 0 and row . q + row_delta delta = target.
-
-    G depends on delta only through the rows W(x0) - delta, so
-    dG/d delta = -1 there.
-    """
-    q = np.array(q0, dtype=float)
-    delta = float(delta0)
-    scale = np.append(_scale(disc, q), max(1.0, abs(delta)))
-    g_delta = np.zeros(disc.size)
-    g_delta[disc.delta_rows] = -1.0
-    previous = np.inf
-    for it in range(1, max_iter + 1):
-        G = residual(disc, q, delta)
-        J = jacobian(disc, q, delta)
-        K = np.block([[J, g_delta[:, None]], [np.asarray(row)[None, :], np.array([[row_delta]])]])
-        rhs = -np.append(G, row @ q + row_delta * delta - target)
-        dz = _lu_solve(K, rhs)
-        if not np.all(np.isfinite(dz)):
-            break
-        q = q + dz[:-1]
-        delta = delta + dz[-1]
-        done, previous = _converged(dz, scale, tol, previous)
-        if done:
-            if _outside(disc, q):
-                break
-            G = residual(disc, q, delta)
-            return Solution(q, float(delta), it, float(np.abs(G).max()), J)
-    raise _failure(disc, q, delta, f"Newton (continuation step) did not converge near "
-                   f"d/h = {delta:.6g} in {max_iter} iterations: reduce the step")
+    """Newton on G(q, delta) = 0 and row . q + row_delta delta = target
+    (delta free: pseudo-arclength, or an amplitude constraint)."""
+    return _iterate(disc, q0, delta0, (row, row_delta, target), tol, max_iter)

@@ -75,9 +75,9 @@ def _draw_contact_line(ax, R, color):
                    gid="contact_line", label=r"contact line $R(\theta)$")[0]
 
 
-def _finish_map(ax, mesh, label, colorbar, title):
+def _finish_map(ax, mesh, label, colorbar, title, ticks=None):
     if colorbar:
-        ax.figure.colorbar(mesh, ax=ax, shrink=0.85).set_label(label)
+        ax.figure.colorbar(mesh, ax=ax, shrink=0.85, ticks=ticks).set_label(label)
     ax.set_aspect("equal")
     ax.set_xlabel(r"$x / \ell_g$")
     ax.set_ylabel(r"$y / \ell_g$")
@@ -247,6 +247,7 @@ def hoop_stress_map(disc: Discretisation, q, ax=None, n_r: int = 60, n_theta=Non
     line (gid ``'contact_line'``) and a colour bar in B / (h l_g^2).
     """
     from matplotlib.colors import TwoSlopeNorm
+    from matplotlib.ticker import MaxNLocator
 
     ax = _new_axes((5.0, 4.3)) if ax is None else ax
     pr = disc.problem
@@ -257,5 +258,8 @@ def hoop_stress_map(disc: Discretisation, q, ax=None, n_r: int = 60, n_theta=Non
     norm = TwoSlopeNorm(0.0, min(float(sig.min()), -tiny), max(float(sig.max()), tiny))
     mesh = ax.pcolormesh(x, y, sig, cmap=cmap, norm=norm, shading="gouraud", gid="sigma_tt")
     _draw_contact_line(ax, R, "k")
+    ticks = np.concatenate([MaxNLocator(3).tick_values(norm.vmin, 0.0),
+                            MaxNLocator(5).tick_values(0.0, norm.vmax)])
+    ticks = np.unique(ticks[(ticks >= norm.vmin) & (ticks <= norm.vmax)])  # both sides of 0
     return _finish_map(ax, mesh, r"$\sigma_{\theta\theta}\ [B/(h\ell_g^2)]$", colorbar,
-                       _title(disc, q, "hoop stress"))
+                       _title(disc, q, "hoop stress"), ticks)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass, fields, replace
 
-__all__ = ["Settings", "DEFAULTS", "LIMITS"]
+__all__ = ["Settings", "DEFAULTS", "LIMITS", "HELP"]
 
 #: (low, high) of every setting; integers for the counts
 LIMITS = {
@@ -48,7 +48,7 @@ class Settings:
     """
 
     n_in: int = 64
-    n_out: int = 16
+    n_out: int = 24
     n_theta: int = 6
     tol: float = 1e-10
     max_iter: int = 10
@@ -71,7 +71,7 @@ class Settings:
                 kind = "a number"
             if not ok or not (low <= value <= high):
                 raise ValueError(f"{f.name} = {value!r}: must be {kind} in [{low:g}, {high:g}]"
-                                 f" ({_HELP[f.name]})")
+                                 f" ({HELP[f.name]})")
         if self.min_step > self.step:
             raise ValueError(f"min_step = {self.min_step:g} exceeds step = {self.step:g}")
 
@@ -87,7 +87,7 @@ class Settings:
         return cls(**{k: v for k, v in d.items() if k in names})
 
 
-_HELP = {
+HELP = {
     "n_in": "Chebyshev points on the lifted patch",
     "n_out": "Chebyshev points on the flat contact patch",
     "n_theta": "angular points on the sector",

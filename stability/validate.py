@@ -281,10 +281,11 @@ def _partial_block():
     rows, d_star = partial_threshold_rows()
     return [f"Per-mode d_w(m)/h where d* > d_w: a/l_g = 100, tau = 1, nu = 0.47, x0 = 0.3 "
             f"(d*/h = {d_star:.2f}):", "",
-            _table(("m", "partial slip (default)", "complete slip"), rows), ""]
+            markdown_table(("m", "partial slip (default)", "complete slip"), rows), ""]
 
 
-def _table(header, rows):
+def markdown_table(header, rows):
+    """A Markdown table of string rows."""
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(r) + " |" for r in rows]
     return "\n".join(lines)
@@ -294,46 +295,48 @@ def render() -> str:
     parts = [START,
              "Base states (`basestates`): limits against the paper.",
              "",
-             _table(("quantity", "paper", "computed", "difference"), base_state_rows()),
+             markdown_table(("quantity", "paper", "computed", "difference"), base_state_rows()),
              "",
              "Wrinkling threshold (`stability threshold`), default model `coupled` beside the "
              f"paper's Eq. 29 (`paper`); N = {DEFAULTS.N}, N_base = {DEFAULTS.N_base}, modes 3..14.",
              "",
-             _table(("case", "paper (FES)", "coupled (default)", "paper model, Eq. 29"),
+             markdown_table(("case", "paper (FES)", "coupled (default)", "paper model, Eq. 29"),
                     threshold_rows() + elite_rows()),
              "",
              "Friction (`stability scan` + `stability fit`): fits over tau < 2, 95 % intervals.",
              "",
-             _table(("fit", "paper", "coupled (default)", "paper model, Eq. 29"), friction_rows()),
+             markdown_table(("fit", "paper", "coupled (default)", "paper model, Eq. 29"), friction_rows()),
              "",
              "Partial slip (the default loading branch): the slip front r* and the onset of "
              "complete slip d* against the paper's fits, and the radial tension at R.",
              "",
-             _table(("quantity", "paper", "computed (coupled)"), slip_rows()),
+             markdown_table(("quantity", "paper", "computed (coupled)"), slip_rows()),
              "",
              *_partial_block(),
              "Per-mode threshold d_w(m)/h, frictionless, a/l_g = inf, x0 = 0.3, nu = 0.47:",
              "",
-             _table(("m", "coupled", "paper model"), mode_curve_rows()),
+             markdown_table(("m", "coupled", "paper model"), mode_curve_rows()),
              "",
              "Spectral convergence at d/h = 16 (nu = 0.47, x0 = 0.3): relative error of the "
              "base state against N = 160 and of lambda_min(m = 7, coupled) against N = 64 "
              "(the eigenvalue's rounding floor is ~1e-8 absolute; 'unresolved': no eigenfunction passes the tail "
              "test).",
              "",
-             _table(("N", "R", "F", "sigma_rr(R)", "lambda_min"), convergence_rows()),
+             markdown_table(("N", "R", "F", "sigma_rr(R)", "lambda_min"), convergence_rows()),
              END]
     return "\n".join(parts)
 
 
-def splice(text: str, table: str) -> str:
-    pattern = re.compile(re.escape(START) + ".*?" + re.escape(END), re.S)
+def splice(text: str, table: str, start: str = START, end: str = END) -> str:
+    """``text`` with its block between the markers replaced by ``table``."""
+    pattern = re.compile(re.escape(start) + ".*?" + re.escape(end), re.S)
     if not pattern.search(text):
-        raise ValueError(f"no {START} ... {END} block to replace")
+        raise ValueError(f"no {start} ... {end} block to replace")
     return pattern.sub(lambda _: table, text)
 
 
-def current(path: str) -> str:
+def current(path: str, start: str = START, end: str = END) -> str:
+    """The block between the markers in the file ``path`` ('' if none)."""
     text = open(path).read()
-    m = re.search(re.escape(START) + ".*?" + re.escape(END), text, re.S)
+    m = re.search(re.escape(start) + ".*?" + re.escape(end), text, re.S)
     return m.group(0) if m else ""

@@ -20,18 +20,10 @@ from stability import Profile, Settings, find_threshold, load_multiplier
 from stability.cli import main as st_main
 from stability.scans import ScanTable, scan
 
+from cli_helpers import run
+
 FAST = ["--modes", "6:8", "--N", "24", "--N-base", "64"]
 SHEET = ["--material", "mold_star_15", "--h", "2.7e-4", "--a", "0.104"]
-
-
-def run(main, argv, capsys):
-    """(exit code, stdout, stderr) of a command line run in-process."""
-    try:
-        code = main(argv)
-    except SystemExit as exc:
-        code = exc.code
-    out = capsys.readouterr()
-    return code, out.out, out.err
 
 
 # ------------------------------------------------------ out-of-range physics ----

@@ -10,17 +10,14 @@ import pytest
 from postbuckling import store
 from postbuckling.cli import main
 
+from cli_helpers import run as run_main
+
 FIG2 = ["--nu", "0.47", "--x0", "0.32", "--a-over-lg", "33.5", "--tau", "0"]
 COARSE = ["--n-in", "40", "--n-theta", "4"]
 
 
 def run(argv, capsys):
-    try:
-        code = main(argv)
-    except SystemExit as exc:
-        code = exc.code
-    out = capsys.readouterr()
-    return code, out.out, out.err
+    return run_main(main, argv, capsys)
 
 
 @pytest.mark.parametrize("argv, words", [

@@ -2,6 +2,8 @@
 import os
 import re
 
+import pytest
+
 from stability import validate
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -11,6 +13,14 @@ def test_readme_table_is_current():
     readme = os.path.join(ROOT, "README.md")
     assert validate.current(readme) == validate.render(), \
         "README validation table is stale: run `python -m stability validate --write README.md`"
+
+
+@pytest.mark.slow
+def test_readme_postbuckling_table_is_current():
+    from postbuckling import validate as pb
+    readme = os.path.join(ROOT, "README.md")
+    assert pb.current_block(readme) == pb.render(), \
+        "README postbuckling table is stale: run `python -m postbuckling validate --write README.md`"
 
 
 def test_readme_opens_with_the_two_commands():

@@ -1,0 +1,136 @@
+"""``python -m postbuckling validate``: the README's postbuckling table, recomputed.
+
+Every number is computed here: the 2-D solver against ``basestates`` (check 1
+of the issue: the axisymmetric state and its convergence in n_in), against
+``stability`` (check 2: the bifurcation at d_w(m) for m = 6, 7, 8) and along
+the branch (checks 3 and 4: super- or subcritical, the square-root law and
+F(d) to 1.5 d_w).  ``--write README.md`` replaces the block between the
+markers; tests/test_readme.py checks that the README holds what this prints.
+"""
+from __future__ import annotations
+
+import basestates
+from basestates import Problem
+from stability import Settings as StabilitySettings, find_threshold
+from stability.validate import current, markdown_table, splice
+
+from .axisymmetric import axisymmetric_branch
+from .bifurcation import locate
+from .continuation import discretisation, follow
+from .observables import force
+from .settings import DEFAULTS
+
+__all__ = ["render", "current_block", "write", "FIG2", "START", "END"]
+
+START, END = "<!-- postbuckling:start -->", "<!-- postbuckling:end -->"
+#: the Fig. 2 sheet, frictionless (the issue's test case)
+FIG2 = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0)
+#: the lifts of check 1 and the resolutions of its convergence study
+CHECK1_LIFTS = (8.0, 16.0)
+CHECK1_N = (32, 40, 48, 56, 64, 80)
+#: the lifts of the branch table, in units of the linear d_w(m*)
+BRANCH_LIFTS = (0.8, 0.9, 1.1, 1.2, 1.3, 1.4, 1.5)
+
+
+def _e(value):
+    return f"{value:.1e}"
+
+
+def _pct(value, ref):
+    p = 100 * (value / ref - 1)
+    return f"{0.0 if abs(p) < 5e-3 else p:+.2f} %"
+
+
+def axisymmetric_rows():
+    ref = {d: basestates.solve(FIG2, d, N=160) for d in CHECK1_LIFTS}
+    rows = []
+    for n in CHECK1_N:
+        one = discretisation(FIG2, 2, DEFAULTS.with_(n_in=n), 1)
+        cells = [str(n)]
+        for s in axisymmetric_branch(one, CHECK1_LIFTS):
+            r = ref[s.delta]
+            cells += [_e(abs(one.unpack(s.q).R[0] / r.X - 1)), _e(abs(force(one, s.q) / r.F - 1))]
+        rows.append(cells)
+    head = [f"{r.X:.6f}" for r in ref.values()], [f"{r.F:.4f}" for r in ref.values()]
+    return rows, head
+
+
+def bifurcation_rows(linear):
+    d_w = {mt.m: mt.d_w_over_h for mt in linear.modes}
+    rows = []
+    for m in (6, 7, 8):
+        cells = [str(m), f"{d_w[m]:.5f}"]
+        for n in (48, DEFAULTS.n_in):
+            b = locate(discretisation(FIG2, m, DEFAULTS.with_(n_in=n), 2),
+                       (0.95 * d_w[m], 1.05 * d_w[m]))
+            cells += [f"{b.delta:.5f}", f"{100 * (b.delta / d_w[m] - 1):+.4f} %"]
+        rows.append(cells)
+    return rows
+
+
+def branch_rows(linear):
+    """The m* branch to 1.5 d_w, and the onset of m*-1, m*+1."""
+    rows, table = [], []
+    for m in (linear.m - 1, linear.m, linear.m + 1):
+        d_w = {mt.m: mt.d_w_over_h for mt in linear.modes}[m]
+        lifts = BRANCH_LIFTS if m == linear.m else BRANCH_LIFTS[:3]
+        b = follow(FIG2, m, [f * d_w for f in lifts])
+        kind = "yes" if b.supercritical else "no (subcritical)"
+        C = "-" if b.amplitude_coefficient is None else f"{b.amplitude_coefficient:.4f}"
+        rows.append([str(m), f"{b.d_w_over_h:.4f}", kind, f"{b.curvature:.2f}", C,
+                     "yes" if b.converged else f"no: {b.message}"])
+        if m == linear.m:
+            for f, s in zip(lifts, b.steps):
+                table.append([f"{f:.2f}", f"{s.d_over_h:.3f}", f"{s.F_tilde:.2f}",
+                              f"{s.F_axisymmetric:.2f}",
+                              _pct(s.F_tilde, s.F_axisymmetric),
+                              f"{s.amplitude_over_h:.4f}", f"{s.peak_to_peak_over_h:.4f}",
+                              f"{s.R_min_over_lg:.3f} - {s.R_max_over_lg:.3f}"])
+    return rows, table
+
+
+def render() -> str:
+    linear = find_threshold(FIG2, StabilitySettings(table=True))
+    ax_rows, (R_ref, F_ref) = axisymmetric_rows()
+    br_rows, f_rows = branch_rows(linear)
+    d = DEFAULTS
+    parts = [
+        START,
+        "Check 1: theta-dependence off (`python -m postbuckling axisymmetric`), Fig. 2 "
+        "sheet frictionless (a/l_g = 33.5, r_ind/l_g = 0.32, nu = 0.47), relative "
+        f"difference from `basestates` (N = 160: R/l_g = {R_ref[0]}, {R_ref[1]}; "
+        f"F~ = {F_ref[0]}, {F_ref[1]} at d/h = 8, 16) against the lifted patch's Chebyshev "
+        f"count n_in (n_out = {d.n_out}; the default is n_in = {d.n_in}).",
+        "",
+        markdown_table(("n_in", "R, d/h = 8", "F, d/h = 8", "R, d/h = 16", "F, d/h = 16"),
+                       ax_rows),
+        "",
+        "Check 2: the zero of the harmonic-m Jacobian on the axisymmetric branch against "
+        "`stability threshold` (coupled model, default settings).",
+        "",
+        markdown_table(("m", "stability d_w(m)/h", "2-D, n_in = 48", "difference",
+                        f"2-D, n_in = {d.n_in}", "difference"), bifurcation_rows(linear)),
+        "",
+        "Check 3: the branch off the bifurcation at the default resolution (n_in = "
+        f"{d.n_in}, n_out = {d.n_out}, n_theta = {d.n_theta}): d/h - d_w/h = kappa eps^2 "
+        "(eps: amplitude of the bifurcating mode, in h) and a = C (d/h - d_w/h)^(1/2) "
+        "(a: |cos(m theta) coefficient| of w/h on r = 0.9 <R>, fitted within 10 % above d_w).",
+        "",
+        markdown_table(("m", "d_w/h", "supercritical", "kappa", "C", "converged"), br_rows),
+        "",
+        f"Check 4: F(d) on the m* = {linear.m} branch against the axisymmetric state at "
+        "the same lift (d in units of the linear d_w).",
+        "",
+        markdown_table(("d/d_w", "d/h", "F~ wrinkled", "F~ axisymmetric", "difference",
+                        "a/h", "max - min of w/h", "R/l_g"), f_rows),
+        END]
+    return "\n".join(parts)
+
+
+def current_block(path) -> str:
+    return current(path, START, END)
+
+
+def write(path, table: str) -> None:
+    text = open(path).read()
+    open(path, "w").write(splice(text, table, START, END))

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from basestates.blas import single_threaded
+
 from .fvk import Discretisation, Fields
 from .newton import LiftOff, NewtonError, Solution, solve, tangent
 
@@ -40,6 +42,7 @@ def spread(disc: Discretisation, q_axi) -> np.ndarray:
                             np.repeat(f.phi_out, t, 1), np.repeat(f.R, t)))
 
 
+@single_threaded
 def axisymmetric_branch(disc: Discretisation, deltas, start: Solution | None = None):
     """Axisymmetric states at increasing ``deltas`` (n_theta of ``disc`` must be 1).
 

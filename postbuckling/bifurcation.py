@@ -20,6 +20,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+from basestates.blas import single_threaded
 import scipy.linalg as sla
 from scipy.optimize import brentq
 
@@ -90,6 +92,7 @@ class Bifurcation:
         return x, f
 
 
+@single_threaded
 def locate(disc: Discretisation, bracket, axi_start=None, xtol: float = 1e-9):
     """The bifurcation in ``bracket`` = (delta_lo, delta_hi): g changes sign."""
     one = Discretisation(disc.problem, disc.m, disc.n_in, disc.n_out, 1)

@@ -23,6 +23,8 @@ import math
 
 import numpy as np
 
+from basestates.blas import single_threaded
+
 from basestates import Problem
 
 from .axisymmetric import DELTA_PLATE, GROWTH, axisymmetric_branch, spread
@@ -123,6 +125,7 @@ def _fit_coefficient(disc, path, d_w, settings):
     return float(np.sqrt(np.sum(a ** 2 * x) / np.sum(x ** 2)))
 
 
+@single_threaded
 def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, *,
            progress=None, on_step=None, resume: Branch | None = None) -> Branch:
     """Follow the lifted sheet through the m-fold wrinkling bifurcation.

@@ -10,6 +10,7 @@ markers; tests/test_readme.py checks that the README holds what this prints.
 from __future__ import annotations
 
 import basestates
+from basestates.blas import single_threaded
 from basestates import Problem
 from stability import Settings as StabilitySettings, find_threshold
 from stability.validate import current, markdown_table, splice
@@ -89,6 +90,7 @@ def branch_rows(linear):
     return rows, table
 
 
+@single_threaded
 def render() -> str:
     linear = find_threshold(FIG2, StabilitySettings(table=True))
     ax_rows, (R_ref, F_ref) = axisymmetric_rows()

@@ -160,9 +160,16 @@ def _follow(args) -> int:
             bar.n = n
             bar.refresh()
 
+    unsaved = []
+
     def on_step(partial):
-        if args.out:
-            store.write(args.out, partial)
+        if args.out and not unsaved:
+            try:
+                store.write(args.out, partial)
+            except OSError as exc:        # keep computing; the end says what happened
+                unsaved.append(exc)
+                print(f"warning: --out {args.out!r} could not be written ({exc}); "
+                      "computing on", file=sys.stderr)
     try:
         branch = follow(problem, args.m, args.d_range, settings, progress=progress,
                         on_step=on_step, resume=resume)

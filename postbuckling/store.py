@@ -4,9 +4,9 @@ Layout: file attributes ``format`` (FORMAT), ``problem``, ``settings``,
 ``d_range`` (JSON), ``m``, ``d_w_over_h``, ``supercritical``, ``curvature``,
 ``amplitude_coefficient``, ``complete``, ``message``; datasets ``steps/<key>``
 (one value per step, STEP_KEYS), ``steps/R_over_lg`` and ``steps/q`` (one
-row per step), ``theta`` and ``path/{delta, epsilon, q}``.  None is stored
-as NaN only in the optional scalar attributes and read back as None; no
-result column ever holds a NaN.
+row per step), ``theta`` and ``path/{delta, epsilon, q}``.  An optional
+attribute that is None (no bifurcation in the range) is not written; no NaN
+is ever stored.
 """
 from __future__ import annotations
 
@@ -40,7 +40,8 @@ def _write(path, branch: Branch) -> None:
         f.attrs["m"] = branch.m
         for key in _OPTIONAL:
             value = getattr(branch, key)
-            f.attrs[key] = np.nan if value is None else float(value)
+            if value is not None:
+                f.attrs[key] = float(value)
         f.attrs["complete"] = branch.complete
         f.attrs["message"] = branch.message
         g = f.create_group("steps")
@@ -79,8 +80,7 @@ def read(path) -> Branch:
         settings = Settings.from_dict(json.loads(f.attrs["settings"]))
         opt = {}
         for key in _OPTIONAL:
-            v = float(f.attrs[key])
-            opt[key] = None if math.isnan(v) else v
+            opt[key] = float(f.attrs[key]) if key in f.attrs else None
         if opt["supercritical"] is not None:
             opt["supercritical"] = bool(opt["supercritical"])
         g = f["steps"]

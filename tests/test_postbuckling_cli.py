@@ -105,3 +105,44 @@ def test_follow_json_file_and_resume(capsys, tmp_path):
     assert code == 0 and json.loads(out2)["steps"] == d["steps"]
     code, _, err = run(argv, capsys)                       # exists, no --overwrite
     assert code == 2 and "--overwrite" in err
+
+
+def test_follow_that_cannot_finish_exits_1(capsys):
+    """A small sheet: the detachment line reaches the edge before the last lift."""
+    code, _, err = run(["follow", "--m", "7", "--d-range", "10:60:3", "--nu", "0.47",
+                        "--x0", "0.32", "--a-over-lg", "10", "--tau", "0", *COARSE,
+                        "--no-progress"], capsys)
+    assert code == 1 and "edge" in err
+
+
+def test_interrupt_keeps_the_steps_and_exits_130(capsys, tmp_path, monkeypatch):
+    import postbuckling.cli as cli
+    real = cli.follow
+
+    def interrupted(*a, on_step=None, **k):
+        def stop(partial):
+            on_step(partial)
+            if len(partial.steps) == 2:
+                raise KeyboardInterrupt
+        return real(*a, on_step=stop, **k)
+
+    monkeypatch.setattr(cli, "follow", interrupted)
+    target = tmp_path / "b.h5"
+    code, _, err = run(["follow", "--m", "7", "--d-range", "15,16,16.5", *FIG2, *COARSE,
+                        "--no-progress", "--out", str(target)], capsys)
+    assert code == 130 and "--resume" in err
+    assert [s.d_over_h for s in store.read(target).steps] == [15, 16]
+
+
+def test_unwritable_result_is_printed_and_exits_3(capsys, tmp_path, monkeypatch):
+    import basestates.files as files
+
+    def refuse(path, write):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(files, "atomic_write", refuse)
+    monkeypatch.setattr(store, "atomic_write", refuse)
+    code, out, err = run(["follow", "--m", "7", "--d-range", "8,9", *FIG2, *COARSE,
+                          "--no-progress", "--json", "--out", str(tmp_path / "b.h5")], capsys)
+    assert code == 3 and "disk full" in err
+    assert [s["d_over_h"] for s in json.loads(out)["steps"]] == [8, 9]

@@ -15,8 +15,8 @@ __all__ = ["Step", "PathPoint", "Branch", "STEP_KEYS", "STORED_KEYS"]
 STEP_KEYS = ("d_over_h", "F_tilde", "F_axisymmetric", "amplitude_over_h",
              "peak_to_peak_over_h", "R_mean_over_lg", "R_min_over_lg", "R_max_over_lg",
              "energy", "iterations", "converged", "wrinkled", "feasible")
-#: the scalar fields of a Step as stored (the R_ keys are derived from R_over_lg)
-STORED_KEYS = tuple(k for k in STEP_KEYS if not k.startswith("R_"))
+#: the scalar fields of a Step as stored (the mean of R is derived from R_over_lg)
+STORED_KEYS = tuple(k for k in STEP_KEYS if k != "R_mean_over_lg")
 
 
 def _frozen(a):
@@ -34,6 +34,8 @@ class Step:
     amplitude_over_h : |cos(m theta) coefficient| of w / h on r = circle <R>
     peak_to_peak_over_h : max - min of w / h on that circle
     R_over_lg : the detachment line at the angular points (``theta``)
+    R_min_over_lg, R_max_over_lg : its extremes over the sector (interpolated:
+        a lobe's tip and trough lie at theta = 0, pi/m, off the points)
     energy : total potential energy in B h^2 / l_g^2
     iterations : Newton iterations;  converged : Newton converged
     wrinkled : on the wrinkled branch (False: axisymmetric)
@@ -48,6 +50,8 @@ class Step:
     peak_to_peak_over_h: float
     R_over_lg: np.ndarray
     theta: np.ndarray
+    R_min_over_lg: float
+    R_max_over_lg: float
     energy: float
     iterations: int
     converged: bool
@@ -61,15 +65,8 @@ class Step:
 
     @property
     def R_mean_over_lg(self) -> float:
+        """The angular mean of R (its coefficient c_0)."""
         return float(np.mean(self.R_over_lg))
-
-    @property
-    def R_min_over_lg(self) -> float:
-        return float(np.min(self.R_over_lg))
-
-    @property
-    def R_max_over_lg(self) -> float:
-        return float(np.max(self.R_over_lg))
 
     def to_dict(self) -> dict:
         d = {k: getattr(self, k) for k in STEP_KEYS}
@@ -101,8 +98,8 @@ class Branch:
         (None when there is no bifurcation)
     curvature : kappa of delta - d_w = kappa eps^2 off the bifurcation
         (eps: the amplitude coordinate, in h)
-    amplitude_coefficient : C of a = C (d/h - d_w/h)^(1/2), fitted to the
-        steps within 5 % above d_w (None when fewer than two)
+    amplitude_coefficient : C of a = C (d/h - d_w/h)^(1/2), least squares over
+        the arclength points within 10 % above d_w (None when fewer than two)
     steps : Step at each requested lift reached, in path order
     path : the arclength points of the wrinkled branch (for resume)
     complete : every requested lift was reached

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .fvk import Discretisation
-from .observables import sample
+from .observables import contact_line, sample
 
 __all__ = ["Violations", "violations", "TOLERANCE"]
 
@@ -73,7 +73,7 @@ def violations(disc: Discretisation, q, delta: float) -> Violations:
     n_s, n_t = 2 * disc.n_in, 4 * disc.n_theta
     theta = np.linspace(0, np.pi / disc.m, n_t)
     s = np.cos(np.pi * np.arange(1, n_s) / n_s)            # interior of the patch
-    Rth = disc.basis.evaluate(disc.basis.to_coefficients @ f.R, theta)
+    Rth = contact_line(disc, q, theta)
     x = pr.x0 + (Rth[None, :] - pr.x0) * (1 + s[:, None]) / 2
     w = sample(disc, q, x, np.broadcast_to(theta, x.shape))
     return Violations(float(w.min() / max(delta, 1e-300)), float(reaction.min() / top), True)

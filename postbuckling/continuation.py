@@ -33,7 +33,7 @@ from .branch import Branch, PathPoint, Step
 from .contact import violations
 from .fvk import Discretisation
 from .newton import NewtonError, solve, solve_bordered
-from .observables import amplitude, energy, force
+from .observables import amplitude, contact_extremes, energy, force
 from .settings import DEFAULTS, Settings
 
 __all__ = ["follow", "check_problem", "discretisation"]
@@ -41,7 +41,7 @@ __all__ = ["follow", "check_problem", "discretisation"]
 #: easy corrector: grow the step after this many Newton iterations or fewer
 EASY = 4
 #: the window above d_w (relative) in which a = C (d - d_w)^(1/2) is fitted
-FIT_WINDOW = 0.1
+FIT_WINDOW = 0.1            # Branch.amplitude_coefficient
 
 
 def check_problem(problem: Problem, m) -> None:
@@ -84,8 +84,9 @@ def _step(disc, q, delta, its, wrinkled, settings, F_axi) -> Step:
         a, p2p = 0.0, 0.0
     v = violations(disc, q, delta)
     R = disc.unpack(q).R
-    return Step(float(delta), force(disc, q), float(F_axi), a, p2p, R.copy(), disc.basis.points.copy(),
-                energy(disc, q, delta), int(its), True, bool(wrinkled), v.ok, q)
+    return Step(float(delta), force(disc, q), float(F_axi), a, p2p, R.copy(),
+                disc.basis.points.copy(), *contact_extremes(disc, q), energy(disc, q, delta),
+                int(its), True, bool(wrinkled), v.ok, q)
 
 
 def _scan_axisymmetric(problem, m, d_range, settings, tick):

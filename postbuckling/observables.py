@@ -25,7 +25,8 @@ from basestates import chebyshev
 
 from .fvk import Discretisation
 
-__all__ = ["force", "sample", "amplitude", "energy", "stresses", "circle_values"]
+__all__ = ["force", "sample", "amplitude", "energy", "stresses", "circle_values",
+           "contact_line", "contact_extremes"]
 
 
 def force(disc: Discretisation, q) -> float:
@@ -39,22 +40,40 @@ def force(disc: Discretisation, q) -> float:
     return float(2 * np.pi * x0 * shear + np.pi * x0 ** 2 * disc.problem.gravity)
 
 
+def contact_line(disc: Discretisation, q, theta) -> np.ndarray:
+    """The detachment line R(theta) / l_g at any angle (its cosine interpolant)."""
+    R = disc.unpack(q).R
+    return disc.basis.evaluate(disc.basis.to_coefficients @ R, np.atleast_1d(theta))
+
+
+def contact_extremes(disc: Discretisation, q, n: int = 513) -> tuple:
+    """(min, max) of R(theta) over the sector, on n angles of the interpolant
+    (the collocation points never include the ends 0, pi/m, where a lobe's
+    tip and trough lie)."""
+    R = contact_line(disc, q, np.linspace(0, np.pi / disc.m, n))
+    return float(R.min()), float(R.max())
+
+
 def _coefficients(disc, values):
     """Chebyshev (s) x cosine (theta) coefficients of a field on a patch."""
     return chebyshev.coefficients(values) @ disc.basis.to_coefficients.T
 
 
 def sample(disc: Discretisation, q, x, theta, field: str = "W") -> np.ndarray:
-    """W (or 'phi') at arbitrary points (x, theta) of the sector (broadcast).
+    """W (or 'phi') at arbitrary points (x, theta) (broadcast).
 
-    W is zero on the flat patch; theta may be any angle (the state is
-    extended by its symmetry).
+    W is zero on the flat patch and delta on the punch x < x0 (flat); theta
+    may be any angle (the state is extended by its symmetry).  Phi is not
+    defined here inside the punch: x < x0 is refused for 'phi'.
     """
     f = disc.unpack(q)
     x, theta = np.broadcast_arrays(np.asarray(x, float), np.asarray(theta, float))
     shape = x.shape
     x, theta = x.ravel(), theta.ravel()
-    R = disc.basis.evaluate(disc.basis.to_coefficients @ f.R, theta)
+    if field != "W" and np.any(x < disc.problem.x0):
+        raise ValueError(f"sample: Phi is not represented inside the punch x < x0 = "
+                         f"{disc.problem.x0:g}")
+    R = contact_line(disc, q, theta)
     out = np.zeros(x.shape)
     k = np.arange(disc.n_theta) * disc.m
     cos = np.cos(np.outer(theta, k))

@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from .fvk import Discretisation, Fields
-from .observables import sample, stresses
+from .observables import contact_extremes, contact_line, sample, stresses
 
 __all__ = ["branch_curves", "top_view", "surface_view", "hoop_stress_map"]
 
@@ -36,12 +36,6 @@ def _new_axes(figsize, ncols=1, **subplot_kw):
     fig = Figure(figsize=figsize, layout="constrained")
     axes = [fig.add_subplot(1, ncols, i + 1, **subplot_kw) for i in range(ncols)]
     return axes if ncols > 1 else axes[0]
-
-
-def _contact_line(disc: Discretisation, q, theta) -> np.ndarray:
-    """R(theta) at any angle, from its values at the angular points."""
-    R = disc.unpack(q).R
-    return disc.basis.evaluate(disc.basis.to_coefficients @ R, theta)
 
 
 def _disk_grid(disc: Discretisation, q, n_r: int, n_theta, r_min: float = 0.0,
@@ -59,7 +53,7 @@ def _disk_grid(disc: Discretisation, q, n_r: int, n_theta, r_min: float = 0.0,
     """
     n_theta = PER_WAVELENGTH * disc.m + 1 if n_theta is None else int(n_theta)
     theta = np.linspace(0.0, 2 * np.pi, n_theta)
-    R = _contact_line(disc, q, theta)
+    R = contact_line(disc, q, theta)
     r = r_min + (R - r_min) * np.linspace(0.0, 1.0, int(n_r))[:, None]
     if r_max is not None:
         t = np.linspace(0.0, 1.0, max(2, int(n_r) // 2 + 1))[1:, None]
@@ -68,9 +62,8 @@ def _disk_grid(disc: Discretisation, q, n_r: int, n_theta, r_min: float = 0.0,
     return r * np.cos(theta), r * np.sin(theta), r, theta, R
 
 
-def _draw_contact_line(ax, R, color):
-    """R(theta) of the grid's angles, theta on [0, 2 pi] (gid 'contact_line')."""
-    theta = np.linspace(0.0, 2 * np.pi, R.size)
+def _draw_contact_line(ax, theta, R, color):
+    """The detachment line r = R(theta) (gid 'contact_line'); on a 3-D Axes at w = 0."""
     return ax.plot(R * np.cos(theta), R * np.sin(theta), "--", color=color, lw=0.9,
                    gid="contact_line", label=r"contact line $R(\theta)$")[0]
 
@@ -162,7 +155,7 @@ def top_view(disc: Discretisation, q, ax=None, n_r: int = 60, n_theta=None, *,
     disc : Discretisation   of the state (``continuation.discretisation``)
     q : array               the state's unknowns (``Step.q``)
     ax : Axes               None: a new figure
-    n_r : int               radial grid points inside R(theta)
+    n_r : int               radial grid points inside R(theta) (n_r // 2 beyond it)
     n_theta : int           angular grid points on [0, 2 pi] (default 48 m + 1)
     r_max : float           the map extends to r_max in l_g (default 1.15 max R);
                             w = 0 beyond R(theta), on the plane
@@ -174,12 +167,12 @@ def top_view(disc: Discretisation, q, ax=None, n_r: int = 60, n_theta=None, *,
     (gid ``'contact_line'``).
     """
     ax = _new_axes((5.0, 4.3)) if ax is None else ax
-    R_max = float(np.max(disc.unpack(q).R))
+    R_max = contact_extremes(disc, q)[1]
     x, y, r, theta, R = _disk_grid(disc, q, n_r, n_theta, 0.0,
                                    1.15 * R_max if r_max is None else r_max)
     W = sample(disc, q, r, theta)
     mesh = ax.pcolormesh(x, y, W, cmap=cmap, shading="gouraud", gid="w")
-    _draw_contact_line(ax, R, "w")
+    _draw_contact_line(ax, theta[0], R, "w")
     return _finish_map(ax, mesh, r"$w / h$", colorbar, _title(disc, q, "deflection"))
 
 
@@ -208,7 +201,7 @@ def surface_view(disc: Discretisation, q, ax=None, n_r: int = 40, n_theta=None, 
     surf = ax.plot_surface(x, y, W, cmap=cmap, rstride=1, cstride=1, linewidth=0,
                            antialiased=False)
     surf.set_gid("w")
-    _draw_contact_line(ax, R, "k")                       # on the plane w = 0
+    _draw_contact_line(ax, theta[0], R, "k")                 # on the plane w = 0
     ax.set_box_aspect((1, 1, 0.45))
     ax.set_xlabel(r"$x / \ell_g$")
     ax.set_ylabel(r"$y / \ell_g$")
@@ -235,7 +228,7 @@ def hoop_stress_map(disc: Discretisation, q, ax=None, n_r: int = 60, n_theta=Non
     ----------
     disc, q                 the state (as for :func:`top_view`)
     ax : Axes               None: a new figure
-    n_r : int               radial grid points on each side of R(theta)
+    n_r : int               radial grid points inside R(theta) (n_r // 2 beyond it)
     n_theta : int           angular grid points (default 48 m + 1)
     r_max : float           the map's outer radius in l_g (default the sheet's
                             edge A); it starts at the indenter edge x0
@@ -257,7 +250,7 @@ def hoop_stress_map(disc: Discretisation, q, ax=None, n_r: int = 60, n_theta=Non
     tiny = 1e-12 * max(float(np.abs(sig).max()), 1e-300)
     norm = TwoSlopeNorm(0.0, min(float(sig.min()), -tiny), max(float(sig.max()), tiny))
     mesh = ax.pcolormesh(x, y, sig, cmap=cmap, norm=norm, shading="gouraud", gid="sigma_tt")
-    _draw_contact_line(ax, R, "k")
+    _draw_contact_line(ax, theta[0], R, "k")
     ticks = np.concatenate([MaxNLocator(3).tick_values(norm.vmin, 0.0),
                             MaxNLocator(5).tick_values(0.0, norm.vmax)])
     ticks = np.unique(ticks[(ticks >= norm.vmin) & (ticks <= norm.vmax)])  # both sides of 0

@@ -38,8 +38,8 @@ def test_bifurcating_mode_is_the_linear_eigenfunction(linear):
     s = 2 * (np.asarray(e.x) - x[0]) / (x[-1] - x[0]) - 1
     f_nl = np.polynomial.chebyshev.chebval(np.clip(s, -1, 1), chebyshev.coefficients(f))
     f_nl = f_nl / f_nl[np.argmax(np.abs(f_nl))]
-    # the two contact lines differ by |X_nl / X_lin - 1| ~ 1e-4 (resolution)
-    assert np.abs(f_nl - f_lin).max() < 1e-2
+    # measured max |f_nl - f_lin| = 1.8e-3, 2.7e-4, 3.4e-5 at n_in = 48, 56, 64
+    assert np.abs(f_nl - f_lin).max() < 2e-3
 
 
 def test_no_bifurcation_outside_the_bracket_is_refused():

@@ -14,7 +14,7 @@ from matplotlib.figure import Figure  # noqa: E402
 from basestates import Problem  # noqa: E402
 from postbuckling import Settings, follow, plot  # noqa: E402
 from postbuckling.continuation import discretisation  # noqa: E402
-from postbuckling.observables import sample, stresses  # noqa: E402
+from postbuckling.observables import contact_line, sample, stresses  # noqa: E402
 
 FIG2 = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0)
 COARSE = Settings(n_in=40, n_out=16, n_theta=4)
@@ -100,7 +100,7 @@ def test_top_view_covers_the_disk(state):
     assert np.ptp(theta) == pytest.approx(2 * np.pi, rel=1e-3)
     np.testing.assert_allclose(r[-1], 1.15 * step.R_max_over_lg)
     np.testing.assert_allclose(w[0], step.d_over_h, rtol=1e-8)
-    R = plot._contact_line(disc, step.q, theta[-1])
+    R = contact_line(disc, step.q, theta[-1])
     outside = r > R * (1 + 1e-12)
     assert np.any(outside) and np.all(w[outside] == 0.0) and np.all(w[~outside] >= -1e-12)
     # the drawn values are the state's W, and they repeat under a rotation by 2 pi / m
@@ -113,7 +113,7 @@ def test_top_view_covers_the_disk(state):
 
 def test_contact_line_through_the_detachment_points(state):
     disc, step = state
-    R = plot._contact_line(disc, step.q, step.theta)
+    R = contact_line(disc, step.q, step.theta)
     np.testing.assert_allclose(R, step.R_over_lg, rtol=1e-12)
     ax = plot.top_view(disc, step.q, n_r=10, n_theta=PER * M + 1)
     line = by_gid(ax.lines, "contact_line")

@@ -35,8 +35,7 @@ def plate_guess(disc: Discretisation, delta: float) -> np.ndarray:
 
 def spread(disc: Discretisation, q_axi) -> np.ndarray:
     """An axisymmetric state of ``n_theta = 1`` on the angular grid of ``disc``."""
-    one = Discretisation(disc.problem, disc.m, disc.n_in, disc.n_out, 1)
-    f = one.unpack(q_axi)
+    f = disc.with_theta(1).unpack(q_axi)
     t = disc.n_theta
     return disc.pack(Fields(np.repeat(f.W, t, 1), np.repeat(f.phi_in, t, 1),
                             np.repeat(f.phi_out, t, 1), np.repeat(f.R, t)))

@@ -49,6 +49,9 @@ def restricted_jacobian(disc: Discretisation, q_axi, delta: float, k: int = 1):
 
 @dataclass(frozen=True)
 class Border:
+    """The bordering vectors of the test function g: b, c the left and right
+    singular vectors of J_1's smallest singular value at one lift."""
+
     b: np.ndarray
     c: np.ndarray
 
@@ -81,8 +84,7 @@ class Bifurcation:
         patch's nodes.  The unknowns live at fixed s, so moving the contact
         line by dR also moves every node: f = dW|_s - W0_x (x - x0)/(X - x0) dR
         (the eigenfunction f of stability's m-mode operator)."""
-        one = Discretisation(self.disc.problem, self.disc.m, self.disc.n_in,
-                             self.disc.n_out, 1)
+        one = self.disc.with_theta(1)
         f0 = one.unpack(self.axisymmetric.q)
         inner, _ = one.patches(f0.R)
         x = inner.x[:, 0]
@@ -92,33 +94,63 @@ class Bifurcation:
         return x, f
 
 
+#: the det-sign bisection narrows the bracket to this relative width before
+#: the bordered test function takes over (its border is taken there)
+NARROW = 1e-3
+
+
 @single_threaded
 def locate(disc: Discretisation, bracket, axi_start=None, xtol: float = 1e-9):
-    """The bifurcation in ``bracket`` = (delta_lo, delta_hi): g changes sign."""
-    one = Discretisation(disc.problem, disc.m, disc.n_in, disc.n_out, 1)
-    two = Discretisation(disc.problem, disc.m, disc.n_in, disc.n_out, 2)
-    lo, hi = bracket
-    s_lo, s_hi = axisymmetric_branch(one, [lo, hi], start=axi_start)
-    J_lo = restricted_jacobian(two, spread(two, s_lo.q), lo)
-    border = Border.of(J_lo)
+    """The bifurcation in ``bracket`` = (delta_lo, delta_hi).
+
+    det J_1 must change sign over the bracket (else ValueError).  Bisection
+    on that sign narrows the bracket to the relative width NARROW; there the
+    bordered test function g (border: the singular vectors of J_1 at the
+    narrowed bracket's middle, nearly the null vectors) is smooth and Brent's
+    method converges it; the root is accepted only if det J_1 changes sign
+    across it.
+    """
+    one, two = disc.with_theta(1), disc.with_theta(2)
+    lo, hi = (float(b) for b in bracket)
+    start = axisymmetric_branch(one, [lo], start=axi_start)[0]
+    states = {}
+
+    def state(delta):
+        if delta not in states:
+            states[delta] = axisymmetric_branch(one, [delta], start=start)[0]
+        return states[delta]
+
+    def J1(delta):
+        return restricted_jacobian(two, spread(two, state(delta).q), delta)
+
+    def sign(delta):
+        return np.linalg.slogdet(J1(delta))[0]
+
+    s_lo, s_hi = sign(lo), sign(hi)
+    if s_lo == s_hi:
+        raise ValueError(f"no bifurcation of m = {disc.m} between d/h = {lo:g} and {hi:g} "
+                         "(det J_1 keeps its sign)")
+    while hi - lo > NARROW * hi:
+        mid = 0.5 * (lo + hi)
+        if sign(mid) == s_lo:
+            lo = mid
+        else:
+            hi = mid
+    border = Border.of(J1(0.5 * (lo + hi)))
     cache = {}
 
     def g(delta):
         if delta not in cache:
-            start = s_lo if delta >= s_lo.delta else None
-            s = axisymmetric_branch(one, [delta], start=start)[0]
-            J1 = restricted_jacobian(two, spread(two, s.q), delta)
-            cache[delta] = (border.solve(J1), s)
-        return cache[delta][0][0]
+            cache[delta] = border.solve(J1(delta))
+        return cache[delta][0]
 
-    g_lo, g_hi = g(lo), g(hi)
-    if np.sign(g_lo) == np.sign(g_hi):
-        raise ValueError(f"no bifurcation of m = {disc.m} between d/h = {lo:g} and {hi:g}")
+    if np.sign(g(lo)) == np.sign(g(hi)):
+        raise RuntimeError(f"m = {disc.m}: det J_1 changes sign in d/h = [{lo:.6g}, {hi:.6g}] "
+                           "but the bordered test function does not (a double root?)")
     root = brentq(g, lo, hi, xtol=xtol, rtol=1e-13)
-    (_, v), s = cache[root] if root in cache else (None, None)
-    if v is None:
-        g(root)
-        (_, v), s = cache[root]
+    g(root)
+    v = cache[root][1]
     n_w = disc.n_in
     v = v / v[:n_w][np.argmax(np.abs(v[:n_w]))]
+    s = state(root)
     return Bifurcation(root, spread(disc, s.q), v, s, disc)

@@ -98,8 +98,11 @@ class Branch:
         (None when there is no bifurcation)
     curvature : kappa of delta - d_w = kappa eps^2 off the bifurcation
         (eps: the amplitude coordinate, in h)
-    amplitude_coefficient : C of a = C (d/h - d_w/h)^(1/2), least squares over
-        the arclength points within 10 % above d_w (None when fewer than two)
+    amplitude_coefficient : C of a = C (d/h - d_w/h)^(1/2) at onset: the limit
+        of a / (d/h - d_w/h)^(1/2), extrapolated from the two seed states
+        (eps = seed, 2 seed) to eps = 0 (None unless supercritical)
+    amplitude_exponent : p of a ~ (d/h - d_w/h)^p between the two seed states
+        (1/2 for a generic supercritical pitchfork; None unless supercritical)
     steps : Step at each requested lift reached, in path order
     path : the arclength points of the wrinkled branch (for resume)
     complete : every requested lift was reached
@@ -114,6 +117,7 @@ class Branch:
     supercritical: bool | None
     curvature: float | None
     amplitude_coefficient: float | None
+    amplitude_exponent: float | None
     steps: tuple
     path: tuple = ()
     complete: bool = True
@@ -130,5 +134,6 @@ class Branch:
         return {"m": self.m, "d_w_over_h": self.d_w_over_h,
                 "supercritical": self.supercritical, "curvature": self.curvature,
                 "amplitude_coefficient": self.amplitude_coefficient,
+                "amplitude_exponent": self.amplitude_exponent,
                 "converged": self.converged, "complete": self.complete,
                 "message": self.message, "steps": [s.to_dict() for s in self.steps]}

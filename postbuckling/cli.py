@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
+import os
 import sys
 
 from basestates.cli import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK,
@@ -22,7 +24,7 @@ from stability.cli.options import range_type
 
 from .axisymmetric import axisymmetric_branch
 from .branch import Branch
-from .continuation import check_problem, discretisation, follow
+from .continuation import check_problem, check_range, discretisation, follow
 from .newton import NewtonError
 from .observables import energy, force
 from .settings import DEFAULTS, HELP, Settings
@@ -111,7 +113,8 @@ def _text(branch: Branch) -> str:
     else:
         kind = "supercritical" if branch.supercritical else "subcritical"
         coef = ("" if branch.amplitude_coefficient is None else
-                f", a = {branch.amplitude_coefficient:.4f} (d/h - d_w/h)^(1/2) h")
+                f", a = {branch.amplitude_coefficient:.4f} (d/h - d_w/h)^(1/2) h at onset, "
+                f"exponent {branch.amplitude_exponent:.3f}")
         lines.append(f"m = {branch.m}: the wrinkled branch leaves the axisymmetric one at "
                      f"d_w/h = {branch.d_w_over_h:.6g} ({kind}{coef})")
     lines.append(f"{'d/h':>8} {'F~':>10} {'F~ axisym':>10} {'a/h':>8} {'ptp/h':>8} "
@@ -134,10 +137,18 @@ def _json(branch: Branch, sheet) -> str:
     return json.dumps(jsonable(d), indent=1)
 
 
+def _no_loose_mu(args, sheet) -> None:
+    if sheet is None and args.mu is not None:
+        raise ValueError(f"--mu {args.mu:g} needs a sheet in SI (--material or --E ...); the "
+                         "dimensionless problem takes --tau (0 for stage 1)")
+
+
 def _follow(args) -> int:
     problem, sheet = problem_from_args(args)
+    _no_loose_mu(args, sheet)
     settings = _settings(args)
     check_problem(problem, args.m)
+    check_range(args.d_range)
     resume = None
     if args.resume:
         if not args.out:
@@ -180,14 +191,19 @@ def _follow(args) -> int:
     if args.out and not save(args.out, lambda tmp: store._write(tmp, branch), text):
         return EXIT_WRITE
     print(text)
-    return EXIT_OK if branch.converged else EXIT_NOT_CONVERGED
+    if branch.converged:
+        return EXIT_OK
+    print(f"error: the branch is not complete: {branch.message or 'a step failed the contact checks'}",
+          file=sys.stderr)
+    return EXIT_NOT_CONVERGED
 
 
 def _axisymmetric(args) -> int:
     problem, sheet = problem_from_args(args)
+    _no_loose_mu(args, sheet)
     check_problem(problem, 2)
-    if not args.d_over_h > 0:
-        raise ValueError(f"--d-over-h {args.d_over_h:g}: the lift must be > 0")
+    if not (math.isfinite(args.d_over_h) and args.d_over_h > 0):
+        raise ValueError(f"--d-over-h {args.d_over_h:g}: the lift must be finite and > 0")
     settings = _settings(args)
     one = discretisation(problem, 2, settings, 1)
     s = axisymmetric_branch(one, [args.d_over_h])[0]
@@ -215,6 +231,8 @@ def main(argv=None) -> int:
     except ValueError as exc:
         fail(str(exc), EXIT_BAD_INPUT)
     except KeyboardInterrupt:
-        print("interrupted" + (f": {args.out} keeps the steps done (--resume continues)"
-                               if getattr(args, "out", None) else ""), file=sys.stderr)
+        out = getattr(args, "out", None)
+        kept = out is not None and os.path.exists(out)
+        print("interrupted" + (f": {out} keeps the steps done (--resume continues it)"
+                               if kept else ": nothing was saved"), file=sys.stderr)
         return EXIT_INTERRUPTED

@@ -23,25 +23,24 @@ import math
 
 import numpy as np
 
+from basestates import Problem
 from basestates.blas import single_threaded
 
-from basestates import Problem
-
-from .axisymmetric import DELTA_PLATE, GROWTH, axisymmetric_branch, spread
+from .axisymmetric import GROWTH, axisymmetric_branch, spread
 from .bifurcation import harmonic_columns, locate, restricted_jacobian
 from .branch import Branch, PathPoint, Step
 from .contact import violations
 from .fvk import Discretisation
-from .newton import NewtonError, solve, solve_bordered
+from .newton import LiftOff, NewtonError, solve, solve_bordered
 from .observables import amplitude, contact_extremes, energy, force
 from .settings import DEFAULTS, Settings
 
-__all__ = ["follow", "check_problem", "discretisation"]
+__all__ = ["follow", "check_problem", "check_range", "discretisation"]
 
 #: easy corrector: grow the step after this many Newton iterations or fewer
 EASY = 4
-#: the window above d_w (relative) in which a = C (d - d_w)^(1/2) is fitted
-FIT_WINDOW = 0.1            # Branch.amplitude_coefficient
+#: the lift d/h where the watch for det J_1's sign starts on the axisymmetric branch
+SCAN_START = 1.0
 
 
 def check_problem(problem: Problem, m) -> None:
@@ -65,23 +64,24 @@ def check_problem(problem: Problem, m) -> None:
 
 
 def discretisation(problem, m, settings: Settings, n_theta=None) -> Discretisation:
+    """The Discretisation of ``settings`` (n_theta: another angular count)."""
     return Discretisation(problem, int(m), settings.n_in, settings.n_out,
                           settings.n_theta if n_theta is None else n_theta)
 
 
-def _check_range(d_range) -> tuple:
+def check_range(d_range) -> tuple:
+    """The requested lifts as a tuple of floats: finite, > 0, increasing."""
     d = np.atleast_1d(np.asarray(d_range, dtype=float))
     if d.size < 1 or not np.all(np.isfinite(d)) or np.any(d <= 0):
-        raise ValueError(f"d_range = {list(d_range)!r}: lifts d/h must be finite and > 0")
+        raise ValueError(f"d_range = {list(np.atleast_1d(d_range))!r}: lifts d/h must be "
+                         "finite and > 0")
     if np.any(np.diff(d) <= 0):
         raise ValueError("d_range: the lifts d/h must increase")
     return tuple(float(x) for x in d)
 
 
 def _step(disc, q, delta, its, wrinkled, settings, F_axi) -> Step:
-    a, p2p = amplitude(disc, q, settings.circle)
-    if not wrinkled:
-        a, p2p = 0.0, 0.0
+    a, p2p = amplitude(disc, q, settings.circle) if wrinkled else (0.0, 0.0)
     v = violations(disc, q, delta)
     R = disc.unpack(q).R
     return Step(float(delta), force(disc, q), float(F_axi), a, p2p, R.copy(),
@@ -89,23 +89,24 @@ def _step(disc, q, delta, its, wrinkled, settings, F_axi) -> Step:
                 int(its), True, bool(wrinkled), v.ok, q)
 
 
-def _scan_axisymmetric(problem, m, d_range, settings, tick):
-    """Axisymmetric states at the requested lifts and at a geometric grid,
-    and the first bracket where det J_1 changes sign (or None)."""
-    one = discretisation(problem, m, settings, 1)
-    two = discretisation(problem, m, settings, 2)
-    lifts = sorted(set(d_range) | set(_geometric(DELTA_PLATE * 20, d_range[-1])))
-    states = axisymmetric_branch(one, lifts)
-    signs = []
-    for s in states:
-        J1 = restricted_jacobian(two, spread(two, s.q), s.delta)
-        signs.append(np.linalg.slogdet(J1)[0])
-    bracket = None
-    for i in range(1, len(states)):
-        if signs[i] != signs[i - 1]:
-            bracket = (i - 1, i)
+def _scan_axisymmetric(disc, d_range):
+    """Axisymmetric states at the requested lifts and on a geometric grid from
+    SCAN_START, the first bracket where det J_1 changes sign (or None), and
+    why the scan stopped early ('' when it did not: the edge lifting off)."""
+    one, two = disc.with_theta(1), disc.with_theta(2)
+    lifts = sorted(set(d_range) | set(_geometric(SCAN_START, d_range[-1])))
+    states, signs, why = [], [], ""
+    for d in lifts:
+        try:
+            s = axisymmetric_branch(one, [d], start=states[-1] if states else None)[0]
+        except LiftOff as exc:
+            why = str(exc)
             break
-    return one, states, bracket
+        states.append(s)
+        signs.append(np.linalg.slogdet(restricted_jacobian(two, spread(two, s.q), d))[0])
+        if len(signs) > 1 and signs[-1] != signs[-2]:
+            return states, (states[-2], states[-1]), ""
+    return states, None, why
 
 
 def _geometric(lo, hi):
@@ -115,15 +116,17 @@ def _geometric(lo, hi):
     return out
 
 
-def _fit_coefficient(disc, path, d_w, settings):
-    """C of a = C (d - d_w)^(1/2), least squares over the arclength points
-    within FIT_WINDOW above d_w (None when fewer than two)."""
-    pts = [(p.delta - d_w, amplitude(disc, p.q, settings.circle)[0]) for p in path
-           if 0 < p.delta - d_w <= FIT_WINDOW * d_w]
-    if len(pts) < 2:
-        return None
-    x, a = np.array(pts).T
-    return float(np.sqrt(np.sum(a ** 2 * x) / np.sum(x ** 2)))
+def _onset(disc, path, d_w, settings):
+    """(C, p): a = C (d - d_w)^p off the bifurcation, from the two seeds at
+    eps = seed, 2 seed: p from their ratio, C = lim a / (d - d_w)^(1/2)
+    extrapolated linearly in eps to 0 (None for a subcritical branch)."""
+    (d1, a1), (d2, a2) = [(p.delta - d_w, amplitude(disc, p.q, settings.circle)[0])
+                          for p in path[:2]]
+    if not (d1 > 0 and d2 > 0 and a1 > 0 and a2 > 0):
+        return None, None
+    p = float(np.log(a2 / a1) / np.log(d2 / d1))
+    c1, c2 = a1 / np.sqrt(d1), a2 / np.sqrt(d2)
+    return float(2 * c1 - c2), p
 
 
 @single_threaded
@@ -144,12 +147,13 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
 
     Returns
     -------
-    Branch (never raises for a path that stops early: ``complete`` is then
-    False and ``message`` says why).
+    Branch.  A path that stops early (the edge lifting off, a touch-down, the
+    step falling below min_step) is returned with ``complete`` False and
+    ``message`` saying why; bad input raises ValueError.
     """
     settings = DEFAULTS if settings is None else settings
     check_problem(problem, m)
-    d_range = _check_range(d_range)
+    d_range = check_range(d_range)
     if resume is not None:
         same = (resume.problem == problem and resume.m == m
                 and resume.settings == settings and tuple(resume.d_range) == d_range)
@@ -157,22 +161,17 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
             raise ValueError("resume: the stored branch has another problem, m, settings "
                              "or d-range; use the same options (or a new file)")
     disc = discretisation(problem, m, settings)
+    one = disc.with_theta(1)
     tick = progress or (lambda n: None)
-
-    one, states, bracket = _scan_axisymmetric(problem, m, d_range, settings, tick)
-    by_delta = {s.delta: s for s in states}
-    F_axi = {d: force(one, by_delta[d].q) for d in d_range}
-    if bracket is None:
-        steps = [_step(disc, spread(disc, by_delta[d].q), d, by_delta[d].iterations, False,
-                       settings, F_axi[d]) for d in d_range]
-        tick(len(steps))
-        return Branch(problem, m, settings, d_range, None, None, None, None, tuple(steps))
-
-    lo, hi = states[bracket[0]], states[bracket[1]]
-    bif = locate(disc, (lo.delta, hi.delta), axi_start=lo)
-    d_w = bif.delta
     steps = list(resume.steps) if resume is not None else []
+    path = list(resume.path) if resume is not None else []
     done = {s.d_over_h for s in steps}
+    d_w = supercritical = curvature = None
+    onset = (None, None)
+
+    def _branch(complete, message=""):
+        return Branch(problem, m, settings, d_range, d_w, supercritical, curvature,
+                      onset[0], onset[1], tuple(steps), tuple(path), complete, message)
 
     def emit(step):
         steps.append(step)
@@ -181,24 +180,36 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
         if on_step is not None:
             on_step(_branch(complete=False))
 
-    def _branch(complete, message=""):
-        return Branch(problem, m, settings, d_range, d_w, supercritical, curvature,
-                      _fit_coefficient(disc, path, d_w, settings), tuple(steps), tuple(path), complete,
-                      message)
+    states, bracket, why = _scan_axisymmetric(disc, d_range)
+    by_delta = {s.delta: s for s in states}
+    F_axi = {d: force(one, by_delta[d].q) for d in d_range if d in by_delta}
+    if bracket is not None:
+        bif = locate(disc, (bracket[0].delta, bracket[1].delta), axi_start=bracket[0])
+        d_w = bif.delta
+    for d in d_range:                       # the axisymmetric part of the path
+        if d in done or d not in by_delta or (d_w is not None and d >= d_w):
+            continue
+        emit(_step(disc, spread(disc, by_delta[d].q), d, by_delta[d].iterations, False,
+                   settings, F_axi[d]))
+    if bracket is None:
+        return _branch(not why and len(done) == len(d_range), why)
 
-    supercritical = curvature = None
-    path = list(resume.path) if resume is not None else []
-    for d in d_range:
-        if d < d_w and d not in done:
-            s = by_delta[d]
-            emit(_step(disc, spread(disc, s.q), d, s.iterations, False, settings, F_axi[d]))
-
+    # the lifts beyond the scan need the axisymmetric force too; where the
+    # axisymmetric sheet's edge lifts off, stage 1 does not follow the branch
+    beyond = ""
+    for d in [d for d in d_range if d >= d_w and d not in F_axi]:
+        try:
+            s = axisymmetric_branch(one, [d], start=bracket[1])[0]
+        except LiftOff as exc:
+            beyond = f"{exc} (the lifts from d/h = {d:g} on are not followed)"
+            break
+        F_axi[d] = force(one, s.q)
     V = harmonic_columns(disc) @ bif.mode
     n_w = disc.sizes[0]
     row = np.zeros(disc.size)             # eps: W's projection on the mode (in h)
     row[:n_w] = V[:n_w] / (V[:n_w] @ V[:n_w])
     q_b = bif.q
-    targets = [d for d in d_range if d >= d_w and d not in done]
+    targets = [d for d in d_range if d >= d_w and d not in done and d in F_axi]
 
     def land(a, b) -> str:
         """Report every requested lift between path points a and b ('' or why not)."""
@@ -223,22 +234,21 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
                                      settings.max_iter)
             except NewtonError as exc:
                 return _branch(False, f"branch switching failed at eps = {eps:g} h: {exc}")
-            path.append(PathPoint(sol.delta, eps, sol.q))
-            why = land(previous, path[-1])
+            new = PathPoint(sol.delta, eps, sol.q)
+            why = land(previous, new)
             if why:
                 return _branch(False, why)
-            previous = path[-1]
+            path.append(new)
+            previous = new
             guess = q_b + 2 * (sol.q - q_b)
     p1, p2 = path[0], path[1]
     curvature = float((p2.delta - p1.delta) / (p2.epsilon ** 2 - p1.epsilon ** 2))
     supercritical = curvature > 0
+    onset = _onset(disc, path, d_w, settings) if supercritical else (None, None)
 
-    spacing = float(np.min(np.diff(d_range))) if len(d_range) > 1 else settings.step
-    ds = min(settings.step, spacing,
-             2 * float(np.hypot(path[-1].delta - path[-2].delta,
-                                path[-1].epsilon - path[-2].epsilon)))
-    n_steps = 0
-    message = ""
+    ds = min(settings.step, 2 * float(np.hypot(path[-1].delta - path[-2].delta,
+                                               path[-1].epsilon - path[-2].epsilon)))
+    n_steps, message, lift_off = 0, "", ""
     while targets and n_steps < settings.max_steps:
         a, b = path[-2], path[-1]
         chord = np.array([b.delta - a.delta, b.epsilon - a.epsilon])
@@ -250,11 +260,12 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
             sol = solve_bordered(disc, guess, pred_d, t[1] * row, t[0],
                                  t[0] * pred_d + t[1] * pred_e, settings.tol,
                                  settings.max_iter)
-        except NewtonError:
+        except NewtonError as exc:
+            lift_off = str(exc) if isinstance(exc, LiftOff) else ""
             ds /= 2
             if ds < settings.min_step:
-                message = (f"the arclength step fell below min_step = {settings.min_step:g} "
-                           f"near d/h = {b.delta:.4g}")
+                message = lift_off or (f"the arclength step fell below min_step = "
+                                       f"{settings.min_step:g} near d/h = {b.delta:.4g}")
                 break
             continue
         n_steps += 1
@@ -263,13 +274,14 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
         if not v.ok:
             message = f"contact conditions fail near d/h = {sol.delta:.4g}: {v.describe()}"
             break
-        path.append(new)
         message = land(b, new)
         if message:
             break
+        path.append(new)                  # only once its lifts are reported (resume)
         if sol.iterations <= EASY:
-            ds = min(1.5 * ds, settings.step, spacing)
+            ds = min(1.5 * ds, settings.step)
     else:
         if targets:
             message = f"max_steps = {settings.max_steps} arclength steps were not enough"
+    message = message or beyond
     return _branch(not targets and not message, message)

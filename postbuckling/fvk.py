@@ -38,7 +38,7 @@ from basestates import Problem, chebyshev
 from .angular import Sector
 from .mapped import Patch
 
-__all__ = ["Discretisation", "Fields", "residual", "jacobian", "harmonic_rows"]
+__all__ = ["Discretisation", "Fields", "residual", "jacobian", "harmonic_rows", "punch_jets"]
 
 _STEP = 1e-30          # complex step in R
 
@@ -73,6 +73,10 @@ class Discretisation:
     n_out: int
     n_theta: int
 
+    def with_theta(self, n_theta: int) -> "Discretisation":
+        """The same problem and radial resolution with n_theta angular points."""
+        return Discretisation(self.problem, self.m, self.n_in, self.n_out, n_theta)
+
     @cached_property
     def basis(self) -> Sector:
         return Sector(self.m, self.n_theta)
@@ -105,14 +109,9 @@ class Discretisation:
     @cached_property
     def punch_rows(self) -> np.ndarray:
         """(n_theta, 2, 4): the rows whose null space is spanned by the scaled
-        jets (1, p, p(p-1), p(p-1)(p-2)) of (x/x0)^p, p = n, n + 2."""
-        rows = []
-        for n in self.basis.wavenumbers:
-            p = np.array([n, n + 2.0])
-            jets = np.stack([np.ones(2), p, p * (p - 1), p * (p - 1) * (p - 2)])
-            u, _, _ = np.linalg.svd(jets)
-            rows.append(u[:, 2:].T)
-        return np.array(rows)
+        jets of the regular punch solutions (:func:`punch_jets`)."""
+        return np.array([np.linalg.svd(punch_jets(n))[0][:, 2:].T
+                         for n in self.basis.wavenumbers])
 
     @cached_property
     def delta_rows(self) -> np.ndarray:
@@ -127,6 +126,13 @@ class Discretisation:
         ni, no = self.n_in, self.n_out
         return [(ni - 4, "value"), (5, "value"), (ni - 4, "value"), (2, "coefficient"),
                 (no - 4, "value"), (4, "value"), (2, "value")]
+
+
+def punch_jets(n) -> np.ndarray:
+    """(4, 2): the scaled jets (1, p, p(p-1), p(p-1)(p-2)) of (x/x0)^p,
+    p = n, n + 2: the regular Michell solutions of harmonic n in the punch."""
+    p = np.array([n, n + 2.0])
+    return np.stack([np.ones(2), p, p * (p - 1), p * (p - 1) * (p - 2)])
 
 
 def _project(n):

@@ -23,7 +23,7 @@ from numpy.polynomial import chebyshev as C
 
 from basestates import chebyshev
 
-from .fvk import Discretisation
+from .fvk import Discretisation, punch_jets
 
 __all__ = ["force", "sample", "amplitude", "energy", "stresses", "circle_values",
            "contact_line", "contact_extremes"]
@@ -145,8 +145,7 @@ def _punch_stretching(disc, phi_in, patch) -> float:
     sig = {"rr": 0.0, "tt": 0.0, "rt": 0.0}
     for k, n in enumerate(disc.basis.wavenumbers):
         p = np.array([n, n + 2.0])
-        basis = np.stack([np.ones(2), p, p * (p - 1), p * (p - 1) * (p - 2)])
-        ab = np.linalg.lstsq(basis, coef[:, k], rcond=None)[0]
+        ab = np.linalg.lstsq(punch_jets(n), coef[:, k], rcond=None)[0]
         for c, pp in zip(ab, p):
             r = c * (x[:, None] / x0) ** pp / x[:, None] ** 2
             cos, sin = np.cos(n * theta)[None, :], np.sin(n * theta)[None, :]

@@ -2,7 +2,7 @@
 
 Layout: file attributes ``format`` (FORMAT), ``problem``, ``settings``,
 ``d_range`` (JSON), ``m``, ``d_w_over_h``, ``supercritical``, ``curvature``,
-``amplitude_coefficient``, ``complete``, ``message``; datasets ``steps/<key>``
+``amplitude_coefficient``, ``amplitude_exponent``, ``complete``, ``message``; datasets ``steps/<key>``
 (one value per step, STEP_KEYS), ``steps/R_over_lg`` and ``steps/q`` (one
 row per step), ``theta`` and ``path/{delta, epsilon, q}``.  An optional
 attribute that is None (no bifurcation in the range) is not written; no NaN
@@ -27,7 +27,8 @@ __all__ = ["write", "read", "FORMAT", "SUFFIXES"]
 
 FORMAT = "postbuckling-branch-1"
 SUFFIXES = (".h5", ".hdf5")
-_OPTIONAL = ("d_w_over_h", "supercritical", "curvature", "amplitude_coefficient")
+_OPTIONAL = ("d_w_over_h", "supercritical", "curvature", "amplitude_coefficient",
+             "amplitude_exponent")
 
 
 def _write(path, branch: Branch) -> None:
@@ -95,5 +96,5 @@ def read(path) -> Branch:
         return Branch(problem, int(f.attrs["m"]), settings,
                       tuple(json.loads(f.attrs["d_range"])), opt["d_w_over_h"],
                       opt["supercritical"], opt["curvature"], opt["amplitude_coefficient"],
-                      tuple(steps), path, bool(f.attrs["complete"]), str(f.attrs["message"]))
+                      opt["amplitude_exponent"], tuple(steps), path, bool(f.attrs["complete"]), str(f.attrs["message"]))
 

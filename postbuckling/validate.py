@@ -69,6 +69,10 @@ def bifurcation_rows(linear):
     return rows
 
 
+def _num(value, fmt):
+    return "-" if value is None else format(value, fmt)
+
+
 def branch_rows(linear):
     """The m* branch to 1.5 d_w, and the onset of m*-1, m*+1."""
     rows, table = [], []
@@ -76,15 +80,19 @@ def branch_rows(linear):
         d_w = {mt.m: mt.d_w_over_h for mt in linear.modes}[m]
         lifts = BRANCH_LIFTS if m == linear.m else BRANCH_LIFTS[:3]
         b = follow(FIG2, m, [f * d_w for f in lifts])
-        kind = "yes" if b.supercritical else "no (subcritical)"
-        C = "-" if b.amplitude_coefficient is None else f"{b.amplitude_coefficient:.4f}"
-        rows.append([str(m), f"{b.d_w_over_h:.4f}", kind, f"{b.curvature:.2f}", C,
+        kind = {True: "yes", False: "no (subcritical)", None: "no bifurcation"}[b.supercritical]
+        rows.append([str(m), _num(b.d_w_over_h, ".4f"), kind, _num(b.curvature, ".2f"),
+                     _num(b.amplitude_exponent, ".4f"), _num(b.amplitude_coefficient, ".4f"),
                      "yes" if b.converged else f"no: {b.message}"])
         if m == linear.m:
-            for f, s in zip(lifts, b.steps):
+            by_lift = {s.d_over_h: s for s in b.steps}
+            for f in lifts:
+                s = by_lift.get(f * d_w)
+                if s is None:
+                    table.append([f"{f:.2f}", f"{f * d_w:.3f}"] + ["not reached"] * 6)
+                    continue
                 table.append([f"{f:.2f}", f"{s.d_over_h:.3f}", f"{s.F_tilde:.2f}",
-                              f"{s.F_axisymmetric:.2f}",
-                              _pct(s.F_tilde, s.F_axisymmetric),
+                              f"{s.F_axisymmetric:.2f}", _pct(s.F_tilde, s.F_axisymmetric),
                               f"{s.amplitude_over_h:.4f}", f"{s.peak_to_peak_over_h:.4f}",
                               f"{s.R_min_over_lg:.3f} - {s.R_max_over_lg:.3f}"])
     return rows, table
@@ -115,10 +123,13 @@ def render() -> str:
         "",
         "Check 3: the branch off the bifurcation at the default resolution (n_in = "
         f"{d.n_in}, n_out = {d.n_out}, n_theta = {d.n_theta}): d/h - d_w/h = kappa eps^2 "
-        "(eps: amplitude of the bifurcating mode, in h) and a = C (d/h - d_w/h)^(1/2) "
-        "(a: |cos(m theta) coefficient| of w/h on r = 0.9 <R>, fitted within 10 % above d_w).",
+        "(eps: amplitude of the bifurcating mode, in h; kappa > 0: supercritical) and "
+        "a ~ C (d/h - d_w/h)^p (a: |cos(m theta) coefficient| of w/h on r = 0.9 <R>): p "
+        "between the two states off the bifurcation (eps = 0.05, 0.1 h), C the limit of "
+        "a / (d/h - d_w/h)^(1/2) at onset.",
         "",
-        markdown_table(("m", "d_w/h", "supercritical", "kappa", "C", "converged"), br_rows),
+        markdown_table(("m", "d_w/h", "supercritical", "kappa", "p", "C", "converged"),
+                       br_rows),
         "",
         f"Check 4: F(d) on the m* = {linear.m} branch against the axisymmetric state at "
         "the same lift (d in units of the linear d_w).",

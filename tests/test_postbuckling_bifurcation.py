@@ -24,7 +24,7 @@ def linear():
 def test_bifurcation_is_the_linear_threshold(m, linear):
     d_w = {mt.m: mt.d_w_over_h for mt in linear.modes}[m]
     b = locate(Discretisation(FIG2, m, 56, 16, 2), (0.95 * d_w, 1.05 * d_w))
-    # measured |d_b / d_w - 1| = 1.5e-4 at n_in = 56, 1.0e-5 at 64 (README)
+    # measured |d_b / d_w - 1| = 5-7e-4 at n_in = 48, 1.0e-5 at 64 (README)
     assert abs(b.delta / d_w - 1) < 1e-3
 
 
@@ -40,6 +40,15 @@ def test_bifurcating_mode_is_the_linear_eigenfunction(linear):
     f_nl = f_nl / f_nl[np.argmax(np.abs(f_nl))]
     # measured max |f_nl - f_lin| = 1.8e-3, 2.7e-4, 3.4e-5 at n_in = 48, 56, 64
     assert np.abs(f_nl - f_lin).max() < 2e-3
+
+
+@pytest.mark.parametrize("m, bracket", [(12, (14.8937, 20.0)), (13, (14.8937, 21.0))])
+def test_wide_brackets_as_follow_builds_them(m, bracket, linear):
+    """The bordered test function has poles over a wide bracket: the
+    det-sign bisection comes first (a frozen border once gave d_w(13) 6 % low)."""
+    d_w = {mt.m: mt.d_w_over_h for mt in linear.modes}[m]
+    b = locate(Discretisation(FIG2, m, 48, 24, 2), bracket)
+    assert abs(b.delta / d_w - 1) < 2e-3                # measured 6.7e-4, 7e-4
 
 
 def test_no_bifurcation_outside_the_bracket_is_refused():

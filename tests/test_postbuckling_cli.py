@@ -44,6 +44,9 @@ def run(argv, capsys):
     (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--resume", "--out", "none.h5"],
      ["does not exist"]),
     (["axisymmetric", "--d-over-h", "-1", *FIG2], ["--d-over-h", "> 0"]),
+    (["axisymmetric", "--d-over-h", "inf", *FIG2], ["--d-over-h", "finite"]),
+    (["axisymmetric", "--d-over-h", "8", *FIG2, "--mu", "0.5"], ["--mu 0.5", "--tau"]),
+    (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--mu", "0.5"], ["--mu 0.5"]),
     (["axisymmetric", "--d-over-h", "8", "--x0", "40", "--a-over-lg", "33.5"],
      ["wider than the sheet"]),
 ])
@@ -132,6 +135,17 @@ def test_interrupt_keeps_the_steps_and_exits_130(capsys, tmp_path, monkeypatch):
                         "--no-progress", "--out", str(target)], capsys)
     assert code == 130 and "--resume" in err
     assert [s.d_over_h for s in store.read(target).steps] == [15, 16]
+    monkeypatch.setattr(cli, "follow", real)
+    code, out, _ = run(["follow", "--m", "7", "--d-range", "15,16,16.5", *FIG2, *COARSE,
+                        "--no-progress", "--out", str(target), "--resume", "--json"], capsys)
+    assert code == 0
+    resumed = json.loads(out)["steps"]
+    code, out, _ = run(["follow", "--m", "7", "--d-range", "15,16,16.5", *FIG2, *COARSE,
+                        "--no-progress", "--json"], capsys)
+    whole = json.loads(out)["steps"]
+    assert [s["d_over_h"] for s in resumed] == [15, 16, 16.5]
+    for a, b in zip(resumed, whole):
+        assert a["F_tilde"] == pytest.approx(b["F_tilde"], rel=1e-9)
 
 
 def test_unwritable_result_is_printed_and_exits_3(capsys, tmp_path, monkeypatch):

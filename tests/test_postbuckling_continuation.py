@@ -41,10 +41,12 @@ def test_branch_leaves_the_axisymmetric_state_at_the_bifurcation(branch):
 
 
 def test_supercritical_square_root_law(branch):
-    """a^2 grows linearly off d_w: a / (d - d_w)^(1/2) is nearly constant."""
+    """a ~ (d - d_w)^p with p = 1/2 off the bifurcation, and the onset
+    coefficient C describes the first reported steps."""
     assert branch.supercritical is True and branch.curvature > 0
+    assert branch.amplitude_exponent == pytest.approx(0.5, abs=0.03)     # measured 0.520
     C = branch.amplitude_coefficient
-    wr = [s for s in branch.steps if s.wrinkled][:3]
+    wr = [s for s in branch.steps if s.wrinkled][:2]
     ratios = [s.amplitude_over_h / np.sqrt(s.d_over_h - branch.d_w_over_h) for s in wr]
     assert np.all(np.abs(np.array(ratios) / C - 1) < 0.15), ratios
     amps = [s.amplitude_over_h for s in branch.steps if s.wrinkled]
@@ -96,6 +98,13 @@ def test_contact_conditions_hold_and_fail_when_violated(branch):
     f = disc.unpack(np.array(s.q))
     f.R[:] = FIG2.A + 1
     assert not violations(disc, disc.pack(f), s.d_over_h).ok
+    # W - k (R - x)^3 keeps W = W_x = W_xx = 0 on the line and turns the
+    # line reaction -W_xxx(R) tensile
+    f = disc.unpack(np.array(s.q))
+    inner, _ = disc.patches(f.R)
+    f.W[:] -= 50 * s.d_over_h * ((f.R - inner.x) / (f.R - FIG2.x0)) ** 3
+    v = violations(disc, disc.pack(f), s.d_over_h)
+    assert v.min_reaction < 0 and "tensile" in v.describe()
 
 
 def test_interrupted_branch_resumes_to_the_same_result(branch, tmp_path):
@@ -121,8 +130,28 @@ def test_interrupted_branch_resumes_to_the_same_result(branch, tmp_path):
     store.write(path, done)
     back = store.read(path)
     assert back.to_dict() == done.to_dict()
+    import h5py
+    with h5py.File(path) as f:                          # never a NaN in the file
+        f.visititems(lambda name, obj: None if not isinstance(obj, h5py.Dataset)
+                     or obj.dtype.kind != "f" or np.all(np.isfinite(obj[()]))
+                     else pytest.fail(f"NaN in {name}"))
+        assert all(np.all(np.isfinite(v)) for v in f.attrs.values()
+                   if isinstance(v, (float, np.floating)))
     with pytest.raises(ValueError, match="resume"):
         follow(FIG2, 8, LIFTS, COARSE, resume=back)
+
+
+def test_lift_off_returns_the_steps_done_and_says_why():
+    small = FIG2.with_(A=10.0)
+    b = follow(small, 7, (10.0, 35.0, 60.0), COARSE)
+    assert not b.complete and not b.converged
+    assert [s.d_over_h for s in b.steps] == [10.0] and "edge" in b.message
+
+
+def test_dense_lifts_near_d_w_do_not_throttle_the_path():
+    b = follow(FIG2, 7, (15.5, 15.51, 20.0), COARSE)
+    assert b.complete and [s.d_over_h for s in b.steps] == [15.5, 15.51, 20.0]
+    assert len(b.path) < 40
 
 
 def test_no_bifurcation_in_range_gives_an_axisymmetric_branch():

@@ -3,7 +3,8 @@
 The corrector of every continuation step: plain Newton at fixed delta, or
 with delta an unknown and one extra linear row (pseudo-arclength, or an
 amplitude constraint at branch switching).  Convergence is judged on the
-update, block by block relative to each block's size, and on the residual.
+update, block by block relative to each block's size (the residual of
+collocated fourth derivatives is rounding-dominated and is only reported).
 """
 from __future__ import annotations
 

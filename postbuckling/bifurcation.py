@@ -11,19 +11,20 @@ located as the root of the bordered test function
     [c^T  0] [g] = [1],      g(delta) = 0  <=>  J_1 singular,
 
 with b, c the left and right singular vectors of J_1's smallest singular
-value at a nearby lift (smooth in delta, unlike the eigenvalues of a
-collocation matrix with boundary rows), and v is the null vector that seeds
-the wrinkled branch.  docs/postbuckling.md section 4.
+value near the root (smooth in delta there, unlike the eigenvalues of a
+collocation matrix with boundary rows; over a wide bracket it has poles, so
+the bracket is first narrowed by bisection on the sign of det J_1), and v is
+the null vector that seeds the wrinkled branch.  docs/postbuckling.md section 4.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
-
-from basestates.blas import single_threaded
 import scipy.linalg as sla
 from scipy.optimize import brentq
+
+from basestates.blas import single_threaded
 
 from .axisymmetric import axisymmetric_branch, spread
 from .fvk import Discretisation, harmonic_rows, jacobian

@@ -37,7 +37,9 @@ class Step:
     R_min_over_lg, R_max_over_lg : its extremes over the sector (interpolated:
         a lobe's tip and trough lie at theta = 0, pi/m, off the points)
     energy : total potential energy in B h^2 / l_g^2
-    iterations : Newton iterations;  converged : Newton converged
+    iterations : Newton iterations
+    converged : Newton converged (always True: a lift that does not converge is
+        not reported; the Branch's ``message`` says where the path stopped)
     wrinkled : on the wrinkled branch (False: axisymmetric)
     feasible : the contact conditions hold (postbuckling.contact)
     q : the discrete unknowns (postbuckling.fvk.Discretisation.unpack)

@@ -62,6 +62,7 @@ class Violations:
 
 
 def violations(disc: Discretisation, q, delta: float) -> Violations:
+    """The contact conditions of the state q at the lift delta (module docstring)."""
     f = disc.unpack(q)
     pr = disc.problem
     inside = bool(np.all(f.R > pr.x0) and np.all(f.R < pr.A))

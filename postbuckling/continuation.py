@@ -196,14 +196,14 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
 
     # the lifts beyond the scan need the axisymmetric force too; where the
     # axisymmetric sheet's edge lifts off, stage 1 does not follow the branch
-    beyond = ""
+    beyond, last = "", bracket[1]
     for d in [d for d in d_range if d >= d_w and d not in F_axi]:
         try:
-            s = axisymmetric_branch(one, [d], start=bracket[1])[0]
+            last = axisymmetric_branch(one, [d], start=last)[0]
         except LiftOff as exc:
             beyond = f"{exc} (the lifts from d/h = {d:g} on are not followed)"
             break
-        F_axi[d] = force(one, s.q)
+        F_axi[d] = force(one, last.q)
     V = harmonic_columns(disc) @ bif.mode
     n_w = disc.sizes[0]
     row = np.zeros(disc.size)             # eps: W's projection on the mode (in h)

@@ -217,13 +217,11 @@ def jacobian(disc: Discretisation, q, delta: float) -> np.ndarray:
     inner, outer = disc.patches(f.R)
     t = disc.n_theta
     n_w, n_p, n_o, n_r = disc.sizes
+    shapes = [(disc.n_in, t), (disc.n_in, t), (disc.n_out, t)]
     cols = []
-    for k, (n, patch) in enumerate([(disc.n_in, inner), (disc.n_in, inner),
-                                    (disc.n_out, outer)]):
+    for k, patch in enumerate((inner, inner, outer)):       # one field block at a time
         eye = patch.identity()
-        zero = {0: np.zeros((disc.n_in, t, eye.shape[-1])),
-                2: np.zeros((disc.n_out, t, eye.shape[-1]))}
-        parts = [zero[0], zero[0], zero[2]]
+        parts = [np.zeros(shape + eye.shape[-1:]) for shape in shapes]
         parts[k] = eye
         d = Fields(parts[0], parts[1], parts[2], None)
         cols.append(_flat(_blocks(disc, f, delta, d), True))

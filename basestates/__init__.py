@@ -6,8 +6,9 @@ system of the lifted disk and its Newton solve), ``contact`` (the frictional
 contact region and the Robin condition), ``slipfront`` (partial slip: the
 stuck zone beyond the free front r*), ``continuation`` (the loading branch and
 the slip onset d*), ``state`` (the result), ``paper`` (the paper's reference numbers),
-``jsonable`` (the JSON convention), ``files`` (result files), ``cli``
-(``python -m basestates``).
+``arguments`` (the problem options of every command line), ``cli``
+(``python -m basestates``).  The machinery without physics (files, JSON,
+options, BLAS threads) is the package ``harness`` below it.
 """
 from .sheet import MATERIALS, Problem, Sheet
 from .lifted import N_BASE_DEFAULT, N_BASE_MAX, N_BASE_MIN, NewtonError

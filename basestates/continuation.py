@@ -15,7 +15,7 @@ from scipy.optimize import brentq
 
 from . import chebyshev as cheb
 from . import slipfront
-from .blas import single_threaded
+from harness.blas import single_threaded
 from .contact import LiftOff
 from .lifted import N_BASE_DEFAULT, NewtonError, check_points, newton, plate_guess
 from .sheet import Problem

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from basestates.blas import single_threaded
+from harness.blas import single_threaded
 
 from .fvk import Discretisation, Fields
 from .newton import LiftOff, NewtonError, Solution, solve, tangent

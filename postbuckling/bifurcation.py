@@ -24,7 +24,7 @@ import numpy as np
 import scipy.linalg as sla
 from scipy.optimize import brentq
 
-from basestates.blas import single_threaded
+from harness.blas import single_threaded
 
 from .axisymmetric import axisymmetric_branch, spread
 from .fvk import Discretisation, harmonic_rows, jacobian

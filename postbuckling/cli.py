@@ -15,12 +15,11 @@ import math
 import os
 import sys
 
-from basestates.cli import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK,
-                            EXIT_WRITE, add_problem_arguments, fail, parse_args, parse_float,
-                            problem_from_args)
-from basestates.files import OutputError, check_output, save
-from basestates.jsonable import jsonable
-from stability.cli.options import range_type
+from basestates.arguments import add_problem_arguments, problem_from_args
+from harness.files import OutputError, check_output, save
+from harness.jsonable import jsonable
+from harness.options import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK,
+                             EXIT_WRITE, fail, parse_args, parse_float, range_type)
 
 from .axisymmetric import axisymmetric_branch
 from .branch import Branch
@@ -95,7 +94,7 @@ def _validate(args) -> int:
     from . import validate
     table = validate.render()
     if args.write:
-        validate.write(args.write, table)
+        validate.BLOCK.write(args.write, table)
     print(table)
     return EXIT_OK
 

@@ -24,7 +24,7 @@ import math
 import numpy as np
 
 from basestates import Problem
-from basestates.blas import single_threaded
+from harness.blas import single_threaded
 
 from .axisymmetric import GROWTH, axisymmetric_branch, spread
 from .bifurcation import harmonic_columns, locate, restricted_jacobian

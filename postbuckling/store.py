@@ -17,8 +17,8 @@ from dataclasses import asdict
 import numpy as np
 
 from basestates import Problem
-from basestates.files import atomic_write
-from basestates.jsonable import jsonable
+from harness.files import atomic_write
+from harness.jsonable import jsonable
 
 from .branch import STORED_KEYS, Branch, PathPoint, Step
 from .settings import Settings

@@ -5,15 +5,17 @@ of the issue: the axisymmetric state and its convergence in n_in), against
 ``stability`` (check 2: the bifurcation at d_w(m) for m = 6, 7, 8) and along
 the branch (checks 3 and 4: super- or subcritical, the square-root law and
 F(d) to 1.5 d_w).  ``--write README.md`` replaces the block between the
-markers; tests/test_readme.py checks that the README holds what this prints.
+markers; tests/test_readme.py checks that the README holds what this prints,
+as numbers (``harness.tables.compare``, errors within the rounding floor
+``FLOOR``).
 """
 from __future__ import annotations
 
 import basestates
-from basestates.blas import single_threaded
+from harness.blas import single_threaded
 from basestates import Problem
 from stability import Settings as StabilitySettings, find_threshold
-from stability.validate import current, markdown_table, splice
+from harness.tables import Block, error_cell, markdown_table
 
 from .axisymmetric import axisymmetric_branch
 from .bifurcation import locate
@@ -21,7 +23,7 @@ from .continuation import discretisation, follow
 from .observables import force
 from .settings import DEFAULTS
 
-__all__ = ["render", "current_block", "write", "FIG2", "START", "END"]
+__all__ = ["render", "BLOCK", "FIG2", "START", "END", "FLOOR"]
 
 START, END = "<!-- postbuckling:start -->", "<!-- postbuckling:end -->"
 #: the Fig. 2 sheet, frictionless (the issue's test case)
@@ -31,10 +33,16 @@ CHECK1_LIFTS = (8.0, 16.0)
 CHECK1_N = (32, 40, 48, 56, 64, 80)
 #: the lifts of the branch table, in units of the linear d_w(m*)
 BRANCH_LIFTS = (0.8, 0.9, 1.1, 1.2, 1.3, 1.4, 1.5)
+#: the rounding floor of check 1's relative errors: they jitter by ~3e-9 from
+#: one machine to the next (F at d/h = 8, n_in = 64: 2.9e-08 and 3.2e-08), so
+#: an error below 1e-8 is printed as the bound and compared as noise
+FLOOR = 1e-8
+#: the README block this module renders
+BLOCK = Block(START, END, FLOOR)
 
 
 def _e(value):
-    return f"{value:.1e}"
+    return error_cell(value, FLOOR, digits=2)
 
 
 def _pct(value, ref):
@@ -110,7 +118,8 @@ def render() -> str:
         "sheet frictionless (a/l_g = 33.5, r_ind/l_g = 0.32, nu = 0.47), relative "
         f"difference from `basestates` (N = 160: R/l_g = {R_ref[0]}, {R_ref[1]}; "
         f"F~ = {F_ref[0]}, {F_ref[1]} at d/h = 8, 16) against the lifted patch's Chebyshev "
-        f"count n_in (n_out = {d.n_out}; the default is n_in = {d.n_in}).",
+        f"count n_in (n_out = {d.n_out}; the default is n_in = {d.n_in}; errors below the "
+        f"rounding floor {FLOOR:.0e} are printed as bounds).",
         "",
         markdown_table(("n_in", "R, d/h = 8", "F, d/h = 8", "R, d/h = 16", "F, d/h = 16"),
                        ax_rows),
@@ -138,12 +147,3 @@ def render() -> str:
                         "a/h", "max - min of w/h", "R/l_g"), f_rows),
         END]
     return "\n".join(parts)
-
-
-def current_block(path) -> str:
-    return current(path, START, END)
-
-
-def write(path, table: str) -> None:
-    text = open(path).read()
-    open(path, "w").write(splice(text, table, START, END))

@@ -19,9 +19,20 @@ from .eigen import SlepcMissing, slepc_available
 from .spectrum import Eigenpair, smallest
 from .threshold import ModeThreshold, ThresholdResult, find_threshold, lambda_min
 from .load import load_multiplier
-from . import fit, modemap, plot, scans, threshold
+from . import threshold
 
 __all__ = ["Settings", "DEFAULTS", "MODELS", "BACKENDS", "Profile", "BaseFields", "Pencil",
            "assemble", "SlepcMissing", "slepc_available", "Eigenpair", "smallest",
            "ModeThreshold", "ThresholdResult", "find_threshold", "lambda_min",
            "load_multiplier", "fit", "modemap", "plot", "scans", "threshold"]
+
+#: submodules imported on first use (``st.plot``, ``st.scans``): ``import
+#: stability`` stays cheap and never imports matplotlib or the scan drivers
+_ON_DEMAND = ("fit", "modemap", "plot", "scans")
+
+
+def __getattr__(name):
+    if name in _ON_DEMAND:
+        import importlib
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -229,9 +229,10 @@ def _check_finite(d: dict, labels) -> None:
 
 
 def _data(source, where=None) -> dict:
-    """tau, m, d_w_over_h, m_continuous (or None), converged as float arrays."""
-    from .scans import ScanTable
-    if isinstance(source, ScanTable):
+    """tau, m, d_w_over_h, m_continuous (or None), converged as float arrays.
+    A scan table is anything with ``column``, ``columns``, ``keys`` and
+    ``where`` (:class:`stability.scans.ScanTable`)."""
+    if all(hasattr(source, a) for a in ("column", "columns", "keys", "where")):
         idx = _rows(source, where)
         labels = [source.where(i) for i in idx]
         d = {k: source.column(k)[idx] for k in ("tau", "m", "d_w_over_h")}

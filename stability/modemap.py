@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 import basestates as bs
-from basestates.blas import single_threaded
+from harness.blas import single_threaded
 from . import eigen
 from .settings import Settings
 from .threshold import lambda_min

@@ -33,10 +33,10 @@ from scipy.optimize import brentq
 
 import basestates as bs
 from basestates import BaseState, Problem
-from basestates.blas import single_threaded
+from harness.blas import single_threaded
 from basestates.contact import LiftOff
 from basestates.continuation import PLATE_RATIO
-from basestates.jsonable import jsonable
+from harness.jsonable import jsonable
 from basestates.state import Unresolved
 from . import eigen
 from . import neutral

@@ -3,7 +3,9 @@
 Every row is computed here from the toolkit; nothing is typed by hand.  The
 paper's numbers are quoted with their equation.  ``--write README.md``
 replaces the block between the markers; tests/test_readme.py checks that the
-README holds exactly what this command prints.
+README holds what this command prints, as numbers (``harness.tables.compare``:
+the words and integers the same, every other number within its printed
+precision, errors within the rounding floor ``FLOOR``).
 """
 from __future__ import annotations
 
@@ -15,11 +17,22 @@ import numpy as np
 import basestates as bs
 from basestates import MATERIALS, Problem, Sheet
 from basestates import paper as reference
+from harness.tables import Block, error_cell, markdown_table
 
 from .settings import DEFAULTS
 from .threshold import find_threshold
 
 START, END = "<!-- validation:start -->", "<!-- validation:end -->"
+#: the rounding floor of the relative errors of the convergence table: the
+#: base state against N = 160 jitters by ~1e-9 between BLAS builds and thread
+#: counts (sigma_rr(R) at N = 64: 9e-09 on one machine, 1e-08 on another), so
+#: an error below 1e-8 is printed as the bound and compared as noise
+FLOOR = 1e-8
+#: the eigenvalue's: its rounding floor is ~1e-8 absolute, so its relative
+#: error is printed down to 1e-7
+EIGEN_FLOOR = 1e-7
+#: the README block this module renders
+BLOCK = Block(START, END, FLOOR)
 
 
 def _pct(value, ref):
@@ -225,11 +238,6 @@ def mode_curve_rows(problem=Problem(nu=0.47, x0=0.3), modes=range(4, 15)):
             for m in modes]
 
 
-def _err(v, floor=1e-9):
-    """An error to one digit; at the rounding floor it is not reproducible, so say so."""
-    return f"< {floor:.0e}" if v < floor else f"{v:.0e}"
-
-
 def convergence_rows(ns=(16, 24, 32, 48, 64, 96)):
     """Relative errors at d/h = 16 (nu = 0.47, x0 = 0.3) against N = 160 (base)
     and N_mode = 64 (eigenvalue of m = 7, coupled)."""
@@ -242,10 +250,11 @@ def convergence_rows(ns=(16, 24, 32, 48, 64, 96)):
         s = bs.solve(p, 16.0, N=n, start=ref)
         e = [abs(s.X / ref.X - 1), abs(s.F / ref.F - 1), abs(s.sigma_rr_X / ref.sigma_rr_X - 1)]
         try:
-            lam = _err(abs(smallest(ref, 7, N=n).value / lam_ref - 1), 1e-7) if n <= 48 else "-"
+            lam = (error_cell(abs(smallest(ref, 7, N=n).value / lam_ref - 1), EIGEN_FLOOR)
+                   if n <= 48 else "-")
         except RuntimeError:
             lam = "unresolved"
-        rows.append((str(n), *(_err(v) for v in e), lam))
+        rows.append((str(n), *(error_cell(v, FLOOR) for v in e), lam))
     return rows
 
 
@@ -284,13 +293,6 @@ def _partial_block():
             markdown_table(("m", "partial slip (default)", "complete slip"), rows), ""]
 
 
-def markdown_table(header, rows):
-    """A Markdown table of string rows."""
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(r) + " |" for r in rows]
-    return "\n".join(lines)
-
-
 def render() -> str:
     parts = [START,
              "Base states (`basestates`): limits against the paper.",
@@ -319,24 +321,10 @@ def render() -> str:
              "",
              "Spectral convergence at d/h = 16 (nu = 0.47, x0 = 0.3): relative error of the "
              "base state against N = 160 and of lambda_min(m = 7, coupled) against N = 64 "
-             "(the eigenvalue's rounding floor is ~1e-8 absolute; 'unresolved': no eigenfunction passes the tail "
-             "test).",
+             f"(errors below the rounding floor, {FLOOR:.0e} for the base state and {EIGEN_FLOOR:.0e} for "
+             "the eigenvalue, whose floor is ~1e-8 absolute, are printed as bounds; 'unresolved': no "
+             "eigenfunction passes the tail test).",
              "",
              markdown_table(("N", "R", "F", "sigma_rr(R)", "lambda_min"), convergence_rows()),
              END]
     return "\n".join(parts)
-
-
-def splice(text: str, table: str, start: str = START, end: str = END) -> str:
-    """``text`` with its block between the markers replaced by ``table``."""
-    pattern = re.compile(re.escape(start) + ".*?" + re.escape(end), re.S)
-    if not pattern.search(text):
-        raise ValueError(f"no {start} ... {end} block to replace")
-    return pattern.sub(lambda _: table, text)
-
-
-def current(path: str, start: str = START, end: str = END) -> str:
-    """The block between the markers in the file ``path`` ('' if none)."""
-    text = open(path).read()
-    m = re.search(re.escape(start) + ".*?" + re.escape(end), text, re.S)
-    return m.group(0) if m else ""

@@ -190,7 +190,7 @@ def test_unwritable_output_is_refused_before_computing(main, argv, name, words, 
 
 def test_a_failed_write_loses_nothing(tmp_path, capsys, monkeypatch):
     """The directory vanishes while computing: exit 3 and the result on stdout."""
-    import basestates.files as files
+    import harness.files as files
     real = files.atomic_write
 
     def broken(path, write):

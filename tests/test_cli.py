@@ -115,7 +115,7 @@ def test_map_command_arguments():
 
 
 def test_json_writes_infinity_as_the_string_inf(capsys):
-    """One convention everywhere (basestates.jsonable): a/l_g = inf is "inf"."""
+    """One convention everywhere (harness.jsonable): a/l_g = inf is "inf"."""
     assert bs_main(["--d-over-h", "4", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["A"] == "inf"
     st_main(["threshold", "--modes", "6:8", "--no-check", "--json"])

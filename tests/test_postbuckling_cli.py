@@ -149,7 +149,7 @@ def test_interrupt_keeps_the_steps_and_exits_130(capsys, tmp_path, monkeypatch):
 
 
 def test_unwritable_result_is_printed_and_exits_3(capsys, tmp_path, monkeypatch):
-    import basestates.files as files
+    import harness.files as files
 
     def refuse(path, write):
         raise OSError("disk full")

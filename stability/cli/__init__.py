@@ -4,7 +4,7 @@ One module per subcommand, each with ``add_parser(sub)`` and ``run(args)``:
 ``threshold`` (one wrinkling threshold), ``scan`` (a grid of thresholds),
 ``fit`` (the friction law of a scan), ``map`` (the stability map as a
 figure) and ``validate`` (the README's validation table); shared options in
-:mod:`stability.cli.options`.
+:mod:`stability.cli.options` (the solver options; the rest is ``harness.options``).
 """
 from __future__ import annotations
 
@@ -12,13 +12,13 @@ import argparse
 import os
 import sys
 
-from basestates.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK, \
-    parse_args
 from basestates.lifted import NewtonError
 from basestates.state import Unresolved
+from harness.options import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK,
+                             fail, parse_args)
+
 from ..eigen import SlepcMissing
 from . import fit, map, scan, threshold, validate
-from .options import fail
 
 __all__ = ["main"]
 

@@ -4,10 +4,11 @@ from __future__ import annotations
 import argparse
 import json
 
-from basestates.jsonable import jsonable
+from harness.jsonable import jsonable
+from harness.options import fail, parse_float
+
 from ..fit import fit
 from ..scans import ScanTable
-from .options import fail, parse_float
 
 __all__ = ["add_parser", "run"]
 

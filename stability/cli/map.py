@@ -15,12 +15,13 @@ import os
 
 import numpy as np
 
-from basestates.cli import EXIT_WRITE
-from basestates.files import check_output, save
+from basestates.arguments import add_problem_arguments, problem_from_args
 from basestates.state import Unresolved
+from harness.files import check_output, save
+from harness.options import EXIT_WRITE, range_type
+
 from ..modemap import mode_curve, neutral_curve
-from .options import add_problem_arguments, add_solver_arguments, problem_from_args, \
-    range_type, settings_from_args
+from .options import add_solver_arguments, settings_from_args
 
 __all__ = ["add_parser", "run", "FORMATS"]
 

@@ -1,84 +1,17 @@
-"""Options shared by the ``python -m stability`` subcommands.
+"""The solver options of the ``python -m stability`` subcommands.
 
-One parser for every ``a:b[:n]`` option (:func:`parse_range`), the solver
-options with their defaults and help taken from :class:`stability.Settings`
-(:func:`add_solver_arguments`, :func:`settings_from_args`), and the problem
-options of :mod:`basestates.cli` (the dimensionless groups or an SI sheet).
+Their defaults and help are taken from :class:`stability.Settings`
+(:func:`add_solver_arguments`, :func:`settings_from_args`); the ranges are
+parsed by ``harness.options.parse_range``, the problem options are
+``basestates.arguments``'.
 """
 from __future__ import annotations
 
-import argparse
-import math
+from harness.options import range_type
 
-import numpy as np
-
-from basestates.cli import add_problem_arguments, fail, parse_float, problem_from_args
 from ..settings import BACKENDS, DEFAULTS, METHODS, MODELS, Settings
 
-__all__ = ["parse_range", "range_type", "add_solver_arguments", "settings_from_args",
-           "add_problem_arguments", "problem_from_args", "fail", "parse_float"]
-
-_HOW = {
-    "values": "give a number, start:stop:count (count >= 2 values, both ends included) "
-              "or a comma list",
-    "modes": "give first:last (inclusive) or a comma list of integers",
-    "span": "give start:stop:count, e.g. 8:26:19 (from 8 to 26, 19 points)",
-}
-
-
-def parse_range(text: str, option: str, kind: str = "values"):
-    """Parse the ``a:b[:n]`` syntax of every range option.
-
-    kind 'values' : 'start:stop:count' (count >= 2, both ends included), a
-        comma list or one number ('inf' allowed) -> tuple of floats
-    kind 'modes'  : 'first:last' (inclusive) or a comma list -> tuple of ints
-    kind 'span'   : 'start:stop:count' with 0 < start < stop -> (start, stop, count)
-
-    Raises argparse.ArgumentTypeError naming the option.
-    """
-    def bad(why=None):
-        return argparse.ArgumentTypeError(f"{option} {text!r}: {why or _HOW[kind]}")
-
-    parts = text.split(":")
-    try:
-        if kind == "modes":
-            if len(parts) == 2:
-                a, b = int(parts[0]), int(parts[1])
-                if b < a:
-                    raise bad(f"the last mode {b} is below the first {a}")
-                return tuple(range(a, b + 1))
-            if len(parts) != 1:
-                raise bad()
-            return tuple(int(t) for t in text.split(","))
-        if len(parts) == 3:
-            start, stop, count = parse_float(parts[0]), parse_float(parts[1]), int(parts[2])
-        elif len(parts) == 1 and kind == "values":
-            values = tuple(parse_float(t) for t in text.split(","))
-            if any(math.isnan(v) for v in values):
-                raise bad("NaN is not a value")
-            return values
-        else:
-            raise bad()
-    except ValueError:
-        raise bad() from None
-    if not (math.isfinite(start) and math.isfinite(stop)):
-        raise bad("a range needs finite ends")
-    if count < 2:
-        raise bad(f"the count {count} must be >= 2 (give one number for a single value)")
-    if kind == "span":
-        if not 0 < start < stop:
-            raise bad("need 0 < start < stop")
-        return start, stop, count
-    return tuple(float(v) for v in np.linspace(start, stop, count))
-
-
-def range_type(option: str, kind: str = "values"):
-    """An argparse ``type=`` for :func:`parse_range`."""
-    def convert(text: str):
-        return parse_range(text, option, kind)
-    convert.__name__ = kind             # argparse names the type in some messages
-    return convert
-
+__all__ = ["add_solver_arguments", "settings_from_args"]
 
 def _span_text(modes) -> str:
     return f"{modes[0]}:{modes[-1]}" if tuple(modes) == tuple(range(modes[0], modes[-1] + 1)) \

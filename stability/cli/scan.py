@@ -13,12 +13,14 @@ import json
 import sys
 
 from basestates import Problem
-from basestates.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK
-from basestates.jsonable import jsonable
+from basestates.arguments import add_problem_arguments, problem_from_args
+from harness.jsonable import jsonable
+from harness.options import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK,
+                             fail, range_type)
+
 from ..eigen import SlepcMissing
 from ..scans import DEFAULT_CHAIN, ScanTable, file_format, scan
-from .options import add_problem_arguments, add_solver_arguments, fail, problem_from_args, \
-    range_type, settings_from_args
+from .options import add_solver_arguments, settings_from_args
 
 __all__ = ["add_parser", "run", "scan_arguments", "mpi_world"]
 

@@ -5,12 +5,13 @@ import json
 import math
 import sys
 
-from basestates.cli import EXIT_NOT_CONVERGED, EXIT_OK, EXIT_WRITE
-from basestates.files import check_output, save
-from basestates.jsonable import jsonable
+from basestates.arguments import add_problem_arguments, problem_from_args
+from harness.files import check_output, save
+from harness.jsonable import jsonable
+from harness.options import EXIT_NOT_CONVERGED, EXIT_OK, EXIT_WRITE
+
 from ..threshold import find_threshold
-from .options import add_problem_arguments, add_solver_arguments, problem_from_args, \
-    settings_from_args
+from .options import add_solver_arguments, settings_from_args
 
 __all__ = ["add_parser", "run"]
 

@@ -22,7 +22,6 @@ def run(args) -> int:
         validate.convergence_figure(args.figure)
     table = validate.render()
     if args.write:
-        text = open(args.write).read()
-        open(args.write, "w").write(validate.splice(text, table))
+        validate.BLOCK.write(args.write, table)
     print(table)
     return 0

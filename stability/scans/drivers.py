@@ -44,8 +44,8 @@ from tqdm import tqdm
 
 import basestates as bs
 from basestates import Problem, Sheet
-from basestates.blas import single_threaded
-from basestates.files import OutputError, check_output
+from harness.blas import single_threaded
+from harness.files import OutputError, check_output
 from .. import eigen
 from ..settings import Settings
 from ..threshold import find_threshold

@@ -51,7 +51,7 @@ a mode is stable in range, and ``/grid/<key>`` holds the scanned values.
 Both formats carry the same JSON metadata (CSV: the ``# meta:`` comment
 line; HDF5: the root attribute ``meta``) with the grid, the fixed parameters,
 the solver :class:`~stability.settings.Settings` and the toolkit version
-(infinity as "inf", :mod:`basestates.jsonable`); nothing in them depends on the
+(infinity as "inf", :mod:`harness.jsonable`); nothing in them depends on the
 time or the machine except the ``seconds`` column (:data:`TIMING_COLUMNS`),
 which :meth:`ScanTable.same_as` ignores.
 """
@@ -66,8 +66,8 @@ from pathlib import Path
 
 import numpy as np
 
-from basestates.files import atomic_write
-from basestates.jsonable import jsonable, unjson_float
+from harness.files import atomic_write
+from harness.jsonable import jsonable, unjson_float
 from ..settings import Settings, SettingsView
 
 __all__ = ["ScanTable", "TIMING_COLUMNS", "FILL", "FORMAT", "FORMAT_VERSION", "file_format"]

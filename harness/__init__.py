@@ -1,0 +1,10 @@
+"""The harness below the physics: what every package of the toolkit needs to
+run a computation and report it, and nothing physical.
+
+Modules: ``options`` (exit codes, number and range parsing: the option layer
+of every command line), ``files`` (result files: checked first, written
+atomically, never overwritten by accident), ``jsonable`` (the JSON
+convention), ``blas`` (one BLAS thread for small dense solves), ``tables``
+(the README's generated tables and their comparison as numbers).
+Imports nothing of the physics packages (tests/test_layout.py).
+"""

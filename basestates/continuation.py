@@ -16,6 +16,8 @@ from scipy.optimize import brentq
 from . import chebyshev as cheb
 from . import slipfront
 from harness.blas import single_threaded
+from pathfollow import Point, natural
+
 from .contact import LiftOff
 from .lifted import N_BASE_DEFAULT, NewtonError, check_points, newton, plate_guess
 from .sheet import Problem
@@ -30,12 +32,28 @@ DELTA_START = 0.05
 PLATE_RATIO = 3.0
 
 
-def _state(problem, delta, N, u, its, res, X_fixed=None) -> BaseState:
+def _state(problem, N, point: Point, X_fixed=None) -> BaseState:
+    """The BaseState of a converged continuation point (its residual relative
+    to the unknowns' size, max(1, max |u|))."""
+    u, res = point.x, point.result
     W, Psi = u[:N], u[N:2 * N]
     tail = max(cheb.tail(W), cheb.tail(Psi))
     X = u[2 * N + 1] if X_fixed is None else X_fixed
-    return BaseState(problem=problem, delta=float(delta), N=N, X=float(X),
-                     F=float(u[2 * N]), W=W, Psi=Psi, residual=res, iterations=its, tail=tail)
+    return BaseState(problem=problem, delta=float(point.p), N=N, X=float(X),
+                     F=float(u[2 * N]), W=W, Psi=Psi,
+                     residual=float(res.residual / max(1.0, np.abs(u).max())),
+                     iterations=res.iterations, tail=tail)
+
+
+def _corrector(problem, N, X_fixed=None):
+    """The Newton solve at fixed delta, as a continuation corrector."""
+    def solve(guess, delta):
+        return Point(float(delta), *_xr(newton(guess, problem, delta, N, X_fixed=X_fixed)))
+    return solve
+
+
+def _xr(result):
+    return result.x, result
 
 
 def _unknowns(start, N: int) -> np.ndarray:
@@ -59,9 +77,9 @@ def branch(problem: Problem, deltas, N: int = N_BASE_DEFAULT, start: BaseState |
     """States at each delta of the increasing sequence ``deltas``.
 
     Starts from the plate solution at min(DELTA_START, deltas[0]) (or from
-    the state ``start``), steps in log delta with a secant predictor, never
-    by more than the factor ``max_ratio``, and halves a step whose Newton
-    fails.  Returns a list of :class:`BaseState`, one per requested delta.
+    the state ``start``) by ``pathfollow.natural``: steps in log delta with
+    a secant predictor, never by more than the factor ``max_ratio``, a step
+    whose Newton fails shortened.  Returns a list of :class:`BaseState`, one per requested delta.
     With ``X_fixed`` the radius is prescribed (see :func:`solve_fixed_radius`).
     """
     check_points(N)
@@ -70,41 +88,19 @@ def branch(problem: Problem, deltas, N: int = N_BASE_DEFAULT, start: BaseState |
         _check_delta(d)
     if any(b <= a for a, b in zip(deltas, deltas[1:])):
         raise ValueError("deltas must increase strictly")
+    solve_at = _corrector(problem, N, X_fixed)
     if start is None:
         d0 = min(DELTA_START, deltas[0])
-        u0 = plate_guess(problem, d0, N, X_fixed)
-        u, its, res = newton(u0, problem, d0, N, X_fixed=X_fixed)
-        prev = [(math.log(d0), u)]
-        current = d0
-        states = [_state(problem, d0, N, u, its, res, X_fixed)] if d0 == deltas[0] else []
-        todo = deltas[1:] if d0 == deltas[0] else deltas
+        first = solve_at(plate_guess(problem, d0, N, X_fixed), d0)
     else:
-        prev = [(math.log(start.delta), _unknowns(start, N))]
-        current = start.delta
-        states, todo = [], deltas
-    for target in todo:
-        if target < current:
-            raise ValueError(f"delta = {target} lies below the start {current}")
-        while current < target:
-            step_to = min(target, current * max_ratio)
-            while True:
-                lt = math.log(step_to)
-                if len(prev) == 2:
-                    (l0, u0), (l1, u1) = prev
-                    guess = u1 + (u1 - u0) * (lt - l1) / (l1 - l0)
-                else:
-                    guess = prev[-1][1]
-                try:
-                    u, its, res = newton(guess, problem, step_to, N, X_fixed=X_fixed)
-                    break
-                except NewtonError:
-                    if step_to / current < 1.0 + 1e-4:
-                        raise
-                    step_to = current * math.sqrt(step_to / current)
-            prev = (prev + [(lt, u)])[-2:]
-            current = step_to
-        states.append(_state(problem, current, N, u, its, res, X_fixed))
-    return states
+        first = Point(start.delta, _unknowns(start, N))
+    out = []
+    for p in natural(solve_at, first, deltas, max_ratio=max_ratio):
+        if p.result is None:                 # the start itself, asked for again
+            out.append(start if start.N == N else solve(problem, p.p, N, start=start))
+        else:
+            out.append(_state(problem, N, p, X_fixed))
+    return out
 
 
 def solve(problem: Problem, delta: float, N: int = N_BASE_DEFAULT, start=None) -> BaseState:
@@ -119,8 +115,7 @@ def solve(problem: Problem, delta: float, N: int = N_BASE_DEFAULT, start=None) -
     check_points(N)
     if start is None:
         return branch(problem, [delta], N)[-1]
-    u, its, res = newton(_unknowns(start, N), problem, delta, N)
-    return _state(problem, delta, N, u, its, res)
+    return _state(problem, N, _corrector(problem, N)(_unknowns(start, N), delta))
 
 
 def solve_fixed_radius(problem: Problem, delta: float, X: float,

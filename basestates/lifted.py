@@ -30,7 +30,8 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-import scipy.linalg as sla
+
+from pathfollow import NewtonError, Tolerances, newton as _newton
 
 from . import chebyshev as cheb
 from . import contact
@@ -47,8 +48,9 @@ N_BASE_DEFAULT = 96
 N_BASE_MAX = 1024
 
 
-class NewtonError(RuntimeError):
-    """The base-state Newton iteration did not converge."""
+#: Newton's tolerances for a base state: a scaled update of 1e-11, the
+#: rounding floor below 1e-8 (pathfollow.newton's rule)
+TOLERANCES = Tolerances(tol=1e-11, floor=1e-8, max_iter=40)
 
 
 @dataclass(frozen=True, eq=False)
@@ -166,71 +168,28 @@ def jacobian(u, problem: Problem, delta: float, N: int, X_fixed=None):
 
 
 def newton(u0, problem: Problem, delta: float, N: int, *, X_fixed=None,
-           tol: float = 1e-11, maxiter: int = 40):
-    """Damped Newton iteration on the collocation system.
+           tolerances: Tolerances = TOLERANCES):
+    """The collocation system solved by ``pathfollow.newton`` (damped, chord steps).
 
     The Jacobian's LU factors are reused while the full step contracts the
     residual at least tenfold (a chord step, the common case from a
-    continuation predictor); otherwise the next step takes a fresh Jacobian.
-    Convergence is declared on the size of a full step (``tol``, relative),
-    or on stagnation at the rounding floor of a fresh-Jacobian step.
-    Returns ``(u, iterations, residual_norm)``; raises :class:`NewtonError`
-    with what was tried when it does not converge.
+    continuation predictor), a step whose residual does not decrease is
+    halved, and an iterate with X <= x0 (or beyond the sheet's edge, where
+    the residual refuses it) is shortened.  Convergence is pathfollow's one
+    rule on the update, scaled by max(1, max |u|), with ``tolerances``.
+    Returns the :class:`pathfollow.NewtonResult`; raises
+    :class:`pathfollow.NewtonError` with what was tried.
     """
-    u = np.array(u0, dtype=float)
-    R = residual(u, problem, delta, N, X_fixed)
-    norm = np.linalg.norm(R, np.inf)
-    last = np.inf
-    lu = None
-    for it in range(1, maxiter + 1):
-        scale = max(1.0, np.abs(u).max())
-        fresh = lu is None
-        if fresh:
-            J = jacobian(u, problem, delta, N, X_fixed)
-            # residual level that rounding alone produces: the best attainable
-            floor = 1e2 * np.finfo(float).eps * np.linalg.norm(J, np.inf) * scale
-            try:
-                lu = sla.lu_factor(J, check_finite=False)
-            except (np.linalg.LinAlgError, ValueError) as exc:
-                raise NewtonError(f"singular Jacobian at delta = {delta:g}, N = {N} "
-                                  f"(iteration {it}): {exc}") from exc
-            if not np.all(np.isfinite(lu[0])) or np.any(np.diag(lu[0]) == 0.0):
-                raise NewtonError(f"singular Jacobian at delta = {delta:g}, N = {N} "
-                                  f"(iteration {it})")
-        du = sla.lu_solve(lu, -R, check_finite=False)
-        step = 1.0
-        while True:
-            trial = u + step * du
-            if X_fixed is None and not (trial[-1] > problem.x0):
-                nt = np.inf
-            else:
-                try:
-                    Rt = residual(trial, problem, delta, N, X_fixed)
-                    nt = np.linalg.norm(Rt, np.inf)
-                except ValueError:        # X beyond the sheet edge: shorten the step
-                    nt = np.inf
-            if nt < max(norm, floor) or step < 1e-3 or not fresh:
-                break
-            step *= 0.5
-        if not fresh and not (nt < max(0.1 * norm, floor) and np.all(np.isfinite(trial))):
-            lu = None                     # the chord step did not contract: refresh J
-            continue
-        if not (np.isfinite(nt) and np.all(np.isfinite(trial))):
-            break
-        if step < 1.0 or nt > 0.1 * norm:
-            lu = None                     # slow contraction: a fresh Jacobian next
-        u, R, norm = trial, Rt, nt
-        size = np.linalg.norm(du, np.inf) / scale
-        if step == 1.0 and size <= tol:
-            return u, it, float(norm / scale)
-        if fresh and step == 1.0 and size < 1e-8 and size > 0.3 * last:
-            return u, it, float(norm / scale)   # stagnated at the rounding floor
-        last = size
-    raise NewtonError(
-        f"Newton did not converge for delta = d/h = {delta:g}, N = {N}, {problem} after "
-        f"{maxiter} iterations (residual {norm:.2e}). Tried a damped Newton step from the "
-        "given guess. Remedies: continue in d from a converged neighbour "
-        "(basestates.branch), take smaller continuation steps, or raise N.")
+    free = X_fixed is None
+    res = _newton(lambda u: residual(u, problem, delta, N, X_fixed),
+                  lambda u: jacobian(u, problem, delta, N, X_fixed), u0, tolerances,
+                  chord=True, damping=True, equilibrate=False,
+                  admissible=(lambda u: u[-1] > problem.x0) if free else None,
+                  what=f"for delta = d/h = {delta:g}, N = {N}, {problem}",
+                  remedy="Tried a damped Newton step from the given guess. Remedies: "
+                         "continue in d from a converged neighbour (basestates.branch), take "
+                         "smaller continuation steps, or raise N.")
+    return res
 
 
 def plate_guess(problem: Problem, delta: float, N: int, X_fixed=None):

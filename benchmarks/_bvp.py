@@ -15,6 +15,14 @@ p = (F, X), the lifted disk [x0, X] mapped to s in [0, 1], x = x0 + (X - x0) s:
 
 Exact Jacobians (fun_jac, bc_jac) are supplied by default, which is the
 fastest way to run solve_bvp; ``jac=False`` lets it use finite differences.
+
+Why this is kept in the benchmarks although they call no solver copies: it is an
+independent reference, not a copy of :mod:`basestates`.  Only the ODEs and their
+boundary conditions (the physics, docs/derivation.md) and the contact law
+``basestates.contact.robin`` are shared; the discretisation (scipy's collocation on
+an adaptive mesh instead of the Chebyshev spectral lifted formulation), the
+nonlinear solver and its tolerances are scipy's.  It is the reference to beat of
+bench_basestate.py and the independent base state of bench_threshold_bvp.py.
 """
 from __future__ import annotations
 

@@ -163,8 +163,8 @@ def verdict(value: float, target: float, kind: str = "max") -> str:
     return "met" if ok else "MISSED"
 
 
-def profile_top(fn, n: int = 10, sort: str = "cumulative") -> list:
-    """cProfile of one call of fn: the top n functions as JSON-able rows."""
+def profile_rows(fn) -> tuple:
+    """cProfile of one call of fn: (total seconds, every function as a JSON-able row)."""
     import cProfile
     import pstats
     pr = cProfile.Profile()
@@ -172,7 +172,6 @@ def profile_top(fn, n: int = 10, sort: str = "cumulative") -> list:
     fn()
     pr.disable()
     st = pstats.Stats(pr)
-    total = st.total_tt
     rows = []
     for func, (cc, nc, tt, ct, _) in st.stats.items():
         fname, line, name = func
@@ -180,9 +179,27 @@ def profile_top(fn, n: int = 10, sort: str = "cumulative") -> list:
         short = re.sub(r".*site-packages/", "", short)
         rows.append(dict(function=f"{short}:{line}({name})", ncalls=nc, tottime=tt,
                          cumtime=ct))
-    key = "cumtime" if sort == "cumulative" else "tottime"
-    rows.sort(key=lambda r: -r[key])
-    return dict(total=total, sort=key, top=rows[:n])
+    return st.total_tt, rows
+
+
+def top(total: float, rows: list, n: int = 10, key: str = "tottime") -> dict:
+    """The n rows of :func:`profile_rows` with the largest ``key`` (tottime or cumtime)."""
+    return dict(total=total, sort=key, top=sorted(rows, key=lambda r: -r[key])[:n])
+
+
+def profile_top(fn, n: int = 10, sort: str = "cumulative") -> dict:
+    """cProfile of one call of fn: the top n functions as JSON-able rows."""
+    total, rows = profile_rows(fn)
+    return top(total, rows, n, "cumtime" if sort == "cumulative" else "tottime")
+
+
+def start(name: str) -> dict:
+    """environment() and the one-line banner every script prints first."""
+    env = environment()
+    print(f"{name}: {env['cpus']} CPUs, BLAS threads {env['blas_threads']}, load "
+          f"{env['loadavg']}, PETSc build: {env['petsc_build']}, SLEPc: {env['slepc']}",
+          flush=True)
+    return env
 
 
 def print_profile(prof: dict, title: str) -> None:

@@ -16,7 +16,22 @@ import subprocess
 import sys
 import time
 
-SCRIPTS = ("bench_basestate.py", "bench_threshold.py", "bench_scan.py")
+#: the threshold benchmarks, one script per measured part (they were bench_threshold.py
+#: parts a..g); bench_threshold_bvp.py is the one --skip-bvp leaves out
+THRESHOLD_SCRIPTS = ("bench_threshold_eigen.py", "bench_threshold_root.py",
+                     "bench_threshold_search.py", "bench_threshold_backends.py",
+                     "bench_threshold_bvp.py", "bench_threshold_settings.py",
+                     "bench_threshold_methods.py")
+SCRIPTS = ("bench_basestate.py",) + THRESHOLD_SCRIPTS + ("bench_scan.py",)
+BVP_SCRIPTS = ("bench_threshold_bvp.py",)
+
+
+def _load(name: str) -> dict:
+    """results/NAME.json, or {} when that script has not been run."""
+    try:
+        return json.loads((C.RESULTS / f"{name}.json").read_text())
+    except (OSError, ValueError):
+        return {}
 
 
 def headline() -> list:
@@ -36,28 +51,38 @@ def headline() -> list:
     except (OSError, KeyError, ValueError):
         pass
     try:
-        t = json.loads((C.RESULTS / "bench_threshold.json").read_text())
-        if "a_eigensolve" in t:
-            a = t["a_eigensolve"]
+        a = _load("bench_threshold_eigen").get("a_eigensolve")
+        if a:
             rows.append(("eigen-solve N = 64 dense (smallest)", 1e3 * a["time_smallest"]["median"],
                          "ms", "< 10 ms", a["verdict"]))
-        if "b_root" in t:
-            b = t["b_root"]
-            rows += [("d_w(7) root (Brent, 8 evals)", 1e3 * b["time_root"]["median"], "ms",
-                      "< 100 ms", b["verdict_root"]),
-                     ("threshold(modes=[7])", 1e3 * b["time_threshold_modes7"]["median"], "ms",
-                      "< 100 ms", b["verdict_threshold_modes7"])]
-        if "c_threshold" in t:
-            c = t["c_threshold"]
-            rows += [("threshold m = 3..14, check=False", c["time_check_false"]["median"], "s",
-                      "< 0.5 s", c["verdict_check_false"]),
-                     ("threshold m = 3..14, check=True", c["time_check_true"]["median"], "s",
-                      "< 0.5 s", c["verdict_check_true"])]
-        if "e_bvp_reference" in t:
-            e = t["e_bvp_reference"]
-            rows.append(("solve_bvp threshold / spectral", e["ratio"], "x", ">= 100x",
-                         e["verdict"]))
-    except (OSError, KeyError, ValueError):
+        b = _load("bench_threshold_root").get("b_root")
+        if b:
+            s, n = b["sweep_root"], b["newton_root"]
+            rows += [(f"d_w(7) root, sweep (Brent, {s['evaluations']} evals)",
+                      1e3 * s["time"]["median"], "ms", "< 100 ms", s["verdict"]),
+                     (f"d_w(7) root, newton ({n['evaluations']} evals)",
+                      1e3 * n["time"]["median"], "ms", "< 100 ms", n["verdict"])]
+            for meth, v in b["threshold_modes7"].items():
+                rows.append((f"threshold(modes=[7]), {meth}", 1e3 * v["time"]["median"], "ms",
+                             "< 100 ms", v["verdict"]))
+        c = _load("bench_threshold_search").get("c_threshold")
+        if c:
+            rows += [(f"threshold m = 3..14, check=False, {c['method']}",
+                      c["time_check_false"]["median"], "s", "< 0.5 s", c["verdict_check_false"]),
+                     (f"threshold m = 3..14, check=True, {c['method']}",
+                      c["time_check_true"]["median"], "s", "< 0.5 s", c["verdict_check_true"])]
+        e = _load("bench_threshold_bvp").get("e_bvp_reference")
+        if e:
+            rows.append(("one lambda_min near d_w, solve_bvp / spectral",
+                         e["per_evaluation"]["ratio"], "x", "", ""))
+        g = _load("bench_threshold_methods").get("g_newton")
+        if g:
+            for name, r in g["cases"].items():
+                rows += [(f"newton threshold, {name.split(',')[0]}",
+                          r["newton"]["time"]["median"], "s", "<= 0.12 s", r["verdict_time"]),
+                         (f"sweep / newton, {name.split(',')[0]}", r["ratio"], "x", ">= 5x",
+                          r["verdict_ratio"])]
+    except (KeyError, TypeError):
         pass
     return rows
 
@@ -87,8 +112,9 @@ def main():
     runs = []
     for script in SCRIPTS:
         cmd = [sys.executable, str(C.HERE / script)] + passthrough
-        if args.skip_bvp and script == "bench_threshold.py":
-            cmd.append("--skip-bvp")
+        if args.skip_bvp and script in BVP_SCRIPTS:
+            print(f"\n=== {script}: skipped (--skip-bvp)", flush=True)
+            continue
         print(f"\n=== {' '.join(cmd[1:])}", flush=True)
         t0 = time.perf_counter()
         rc = subprocess.call(cmd, cwd=str(C.ROOT))

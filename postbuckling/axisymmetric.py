@@ -2,7 +2,8 @@
 
 Starts from the small-lift plate (Eqs. 15-17: W = delta (1 - xi^4 +
 4 xi^2 ln xi), X = 2^(3/2) delta^(1/4), Phi = 0), independently of
-:mod:`basestates`, and continues in delta with a secant predictor.  The
+:mod:`basestates`, and continues in delta by ``pathfollow.natural`` (the
+tangent for the first step, then the secant in log delta).  The
 state of one angular point (``n_theta = 1``) is exact for any number of
 angular points (:func:`spread`).
 """
@@ -11,9 +12,10 @@ from __future__ import annotations
 import numpy as np
 
 from harness.blas import single_threaded
+from pathfollow import Point, natural
 
 from .fvk import Discretisation, Fields
-from .newton import LiftOff, NewtonError, Solution, solve, tangent
+from .newton import Solution, solve, tangent
 
 __all__ = ["plate_guess", "axisymmetric_branch", "spread", "DELTA_PLATE"]
 
@@ -46,32 +48,20 @@ def axisymmetric_branch(disc: Discretisation, deltas, start: Solution | None = N
     """Axisymmetric states at increasing ``deltas`` (n_theta of ``disc`` must be 1).
 
     Intermediate lifts are inserted so that consecutive lifts differ by at
-    most the factor GROWTH.  Returns the Solutions at ``deltas``.
+    most the factor GROWTH; a lift below the start is refused (ValueError).
+    Returns the Solutions at ``deltas``, one per lift.
     """
     if disc.n_theta != 1:
         raise ValueError("axisymmetric_branch needs n_theta = 1 (use spread())")
     deltas = [float(d) for d in np.atleast_1d(deltas)]
     if start is None:
         d0 = min(DELTA_PLATE, deltas[0])
-        prev = None
-        cur = solve(disc, plate_guess(disc, d0), d0)
-    else:
-        prev, cur = None, start
-    out = []
-    for target in deltas:
-        while cur.delta < target * (1 - 1e-14):
-            nxt = min(target, cur.delta * GROWTH) if cur.delta > 0 else target
-            if prev is not None:
-                w = (nxt - cur.delta) / (cur.delta - prev.delta)
-                guess = cur.q + w * (cur.q - prev.q)
-            else:
-                guess = cur.q + (nxt - cur.delta) * tangent(disc, cur)
-            try:
-                new = solve(disc, guess, nxt)
-            except LiftOff:
-                raise
-            except NewtonError:
-                new = solve(disc, cur.q, nxt)
-            prev, cur = cur, new
-        out.append(cur)
-    return out
+        start = solve(disc, plate_guess(disc, d0), d0)
+
+    def at(guess, delta):
+        sol = solve(disc, guess, delta)
+        return Point(sol.delta, sol.q, sol)
+
+    points = natural(at, Point(start.delta, start.q, start), deltas, max_ratio=GROWTH,
+                     tangent=lambda p: tangent(disc, p.result))
+    return [p.result for p in points]

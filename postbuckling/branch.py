@@ -98,8 +98,8 @@ class Branch:
         no bifurcation of this m in the range)
     supercritical : the lift grows with the amplitude off the bifurcation
         (None when there is no bifurcation)
-    curvature : kappa of delta - d_w = kappa eps^2 off the bifurcation
-        (eps: the amplitude coordinate, in h)
+    pitchfork : the pitchfork coefficient kappa of delta - d_w = kappa eps^2
+        off the bifurcation (eps: the amplitude coordinate, in h)
     amplitude_coefficient : C of a = C (d/h - d_w/h)^(1/2) at onset: the limit
         of a / (d/h - d_w/h)^(1/2), extrapolated from the two seed states
         (eps = seed, 2 seed) to eps = 0 (None unless supercritical)
@@ -117,7 +117,7 @@ class Branch:
     d_range: tuple
     d_w_over_h: float | None
     supercritical: bool | None
-    curvature: float | None
+    pitchfork: float | None
     amplitude_coefficient: float | None
     amplitude_exponent: float | None
     steps: tuple
@@ -134,7 +134,7 @@ class Branch:
 
     def to_dict(self) -> dict:
         return {"m": self.m, "d_w_over_h": self.d_w_over_h,
-                "supercritical": self.supercritical, "curvature": self.curvature,
+                "supercritical": self.supercritical, "pitchfork": self.pitchfork,
                 "amplitude_coefficient": self.amplitude_coefficient,
                 "amplitude_exponent": self.amplitude_exponent,
                 "converged": self.converged, "complete": self.complete,

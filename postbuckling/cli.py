@@ -24,7 +24,7 @@ from harness.options import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGE
 from .axisymmetric import axisymmetric_branch
 from .branch import Branch
 from .continuation import check_problem, check_range, discretisation, follow
-from .newton import NewtonError
+from .newton import LiftOff, NewtonError
 from .observables import energy, force
 from .settings import DEFAULTS, HELP, Settings
 from . import store
@@ -225,7 +225,7 @@ def main(argv=None) -> int:
     args = parse_args(_parser(), argv)
     try:
         return args.run(args)
-    except NewtonError as exc:
+    except (NewtonError, LiftOff) as exc:       # computed: no state, or the sheet lifts off
         fail(str(exc), EXIT_NOT_CONVERGED)
     except ValueError as exc:
         fail(str(exc), EXIT_BAD_INPUT)

@@ -25,13 +25,14 @@ import numpy as np
 
 from basestates import Problem
 from harness.blas import single_threaded
+from pathfollow import Crossings, Point, Projection, Stop, arclength, switch
 
 from .axisymmetric import GROWTH, axisymmetric_branch, spread
 from .bifurcation import harmonic_columns, locate, restricted_jacobian
 from .branch import Branch, PathPoint, Step
 from .contact import violations
 from .fvk import Discretisation
-from .newton import LiftOff, NewtonError, solve, solve_bordered
+from .newton import LiftOff, NewtonError, corrector, solve
 from .observables import amplitude, contact_extremes, energy, force
 from .settings import DEFAULTS, Settings
 
@@ -166,11 +167,11 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
     steps = list(resume.steps) if resume is not None else []
     path = list(resume.path) if resume is not None else []
     done = {s.d_over_h for s in steps}
-    d_w = supercritical = curvature = None
+    d_w = supercritical = pitchfork = None
     onset = (None, None)
 
     def _branch(complete, message=""):
-        return Branch(problem, m, settings, d_range, d_w, supercritical, curvature,
+        return Branch(problem, m, settings, d_range, d_w, supercritical, pitchfork,
                       onset[0], onset[1], tuple(steps), tuple(path), complete, message)
 
     def emit(step):
@@ -211,77 +212,55 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
     q_b = bif.q
     targets = [d for d in d_range if d >= d_w and d not in done and d in F_axi]
 
-    def land(a, b) -> str:
-        """Report every requested lift between path points a and b ('' or why not)."""
-        crossed = [d for d in targets if (a.delta < d <= b.delta) or (b.delta <= d < a.delta)]
-        for d in sorted(crossed, reverse=b.delta < a.delta):
-            w = (d - a.delta) / (b.delta - a.delta)
-            try:
-                landed = solve(disc, a.q + w * (b.q - a.q), d, settings.tol, settings.max_iter)
-            except NewtonError as exc:
-                return f"no converged state at d/h = {d:g}: {exc}"
-            emit(_step(disc, landed.q, d, landed.iterations, True, settings, F_axi[d]))
-            targets.remove(d)
-        return ""
+    def at(guess, d):
+        sol = solve(disc, guess, d, settings.tol, settings.max_iter)
+        return Point(sol.delta, sol.q, sol)
+
+    crossings = Crossings(targets, at, lambda p: emit(_step(
+        disc, p.x, p.p, p.result.iterations, True, settings, F_axi[p.p])), label="d/h")
+    raw = corrector(disc, settings.tol, settings.max_iter)
+    lift_off = []
+
+    def correct(q, delta, row_q, row_delta, target):
+        try:
+            return raw(q, delta, row_q, row_delta, target)
+        except LiftOff as exc:            # a converged state beyond the edge: the step is
+            lift_off.append(str(exc))     # too long, or the sheet lifts off (said at the end)
+            raise NewtonError(str(exc)) from None
 
     if len(path) < 2:
+        eps = (settings.seed, 2 * settings.seed)
+        try:
+            seeds = switch(correct, q_b, d_w, V, row, eps)
+        except NewtonError as exc:
+            return _branch(False, f"branch switching failed (eps = {eps[0]:g}, {eps[1]:g} h): "
+                                  f"{exc}")
         path = []
-        previous = PathPoint(d_w, 0.0, q_b)
-        guess = q_b + settings.seed * V
-        for eps in (settings.seed, 2 * settings.seed):
-            try:
-                sol = solve_bordered(disc, guess, d_w, row, 0.0, eps, settings.tol,
-                                     settings.max_iter)
-            except NewtonError as exc:
-                return _branch(False, f"branch switching failed at eps = {eps:g} h: {exc}")
-            new = PathPoint(sol.delta, eps, sol.q)
-            why = land(previous, new)
-            if why:
-                return _branch(False, why)
-            path.append(new)
-            previous = new
-            guess = q_b + 2 * (sol.q - q_b)
+        previous = Point(d_w, q_b)
+        for s in seeds:
+            hit = crossings(previous, s)
+            if hit is not None:
+                return _branch(False, hit.message)
+            path.append(PathPoint(s.p, float(row @ s.x), s.x))
+            previous = s
     p1, p2 = path[0], path[1]
-    curvature = float((p2.delta - p1.delta) / (p2.epsilon ** 2 - p1.epsilon ** 2))
-    supercritical = curvature > 0
+    pitchfork = float((p2.delta - p1.delta) / (p2.epsilon ** 2 - p1.epsilon ** 2))
+    supercritical = pitchfork > 0
     onset = _onset(disc, path, d_w, settings) if supercritical else (None, None)
 
-    ds = min(settings.step, 2 * float(np.hypot(path[-1].delta - path[-2].delta,
-                                               path[-1].epsilon - path[-2].epsilon)))
-    n_steps, message, lift_off = 0, "", ""
-    while targets and n_steps < settings.max_steps:
-        a, b = path[-2], path[-1]
-        chord = np.array([b.delta - a.delta, b.epsilon - a.epsilon])
-        length = float(np.hypot(*chord))
-        t = chord / length
-        pred_d, pred_e = b.delta + ds * t[0], b.epsilon + ds * t[1]
-        guess = b.q + (ds / length) * (b.q - a.q)
-        try:
-            sol = solve_bordered(disc, guess, pred_d, t[1] * row, t[0],
-                                 t[0] * pred_d + t[1] * pred_e, settings.tol,
-                                 settings.max_iter)
-        except NewtonError as exc:
-            lift_off = str(exc) if isinstance(exc, LiftOff) else ""
-            ds /= 2
-            if ds < settings.min_step:
-                message = lift_off or (f"the arclength step fell below min_step = "
-                                       f"{settings.min_step:g} near d/h = {b.delta:.4g}")
-                break
-            continue
-        n_steps += 1
-        new = PathPoint(sol.delta, float(row @ sol.q), sol.q)
-        v = violations(disc, sol.q, sol.delta)
-        if not v.ok:
-            message = f"contact conditions fail near d/h = {sol.delta:.4g}: {v.describe()}"
-            break
-        message = land(b, new)
-        if message:
-            break
-        path.append(new)                  # only once its lifts are reported (resume)
-        if sol.iterations <= EASY:
-            ds = min(1.5 * ds, settings.step)
-    else:
-        if targets:
-            message = f"max_steps = {settings.max_steps} arclength steps were not enough"
+    def contact_ok(p):
+        v = violations(disc, p.x, p.p)
+        return "" if v.ok else f"contact conditions fail near d/h = {p.p:.4g}: {v.describe()}"
+
+    projection = Projection(np.vstack([np.zeros(disc.size), row]), np.array([1.0, 0.0]))
+    found = arclength(correct, Point(path[-2].delta, path[-2].q),
+                      Point(path[-1].delta, path[-1].q), projection, step=settings.step,
+                      min_step=settings.min_step, max_steps=settings.max_steps, easy=EASY,
+                      events=[Stop(contact_ok), crossings], done=lambda: crossings.done,
+                      on_point=lambda p: path.append(PathPoint(p.p, float(row @ p.x), p.x)),
+                      label="d/h")
+    message = found.message
+    if not found.complete and "min_step" in message and lift_off:
+        message = lift_off[-1]
     message = message or beyond
-    return _branch(not targets and not message, message)
+    return _branch(crossings.done and not message, message)

@@ -1,7 +1,7 @@
 """A followed branch on disk (HDF5), rewritten atomically after every step.
 
 Layout: file attributes ``format`` (FORMAT), ``problem``, ``settings``,
-``d_range`` (JSON), ``m``, ``d_w_over_h``, ``supercritical``, ``curvature``,
+``d_range`` (JSON), ``m``, ``d_w_over_h``, ``supercritical``, ``pitchfork``,
 ``amplitude_coefficient``, ``amplitude_exponent``, ``complete``, ``message``; datasets ``steps/<key>``
 (one value per step, STEP_KEYS), ``steps/R_over_lg`` and ``steps/q`` (one
 row per step), ``theta`` and ``path/{delta, epsilon, q}``.  An optional
@@ -25,9 +25,9 @@ from .settings import Settings
 
 __all__ = ["write", "read", "FORMAT", "SUFFIXES"]
 
-FORMAT = "postbuckling-branch-1"
+FORMAT = "postbuckling-branch-2"     # 2: the pitchfork coefficient is "pitchfork"
 SUFFIXES = (".h5", ".hdf5")
-_OPTIONAL = ("d_w_over_h", "supercritical", "curvature", "amplitude_coefficient",
+_OPTIONAL = ("d_w_over_h", "supercritical", "pitchfork", "amplitude_coefficient",
              "amplitude_exponent")
 
 
@@ -95,6 +95,6 @@ def read(path) -> Branch:
                      zip(p["delta"][()], p["epsilon"][()], p["q"][()]))
         return Branch(problem, int(f.attrs["m"]), settings,
                       tuple(json.loads(f.attrs["d_range"])), opt["d_w_over_h"],
-                      opt["supercritical"], opt["curvature"], opt["amplitude_coefficient"],
+                      opt["supercritical"], opt["pitchfork"], opt["amplitude_coefficient"],
                       opt["amplitude_exponent"], tuple(steps), path, bool(f.attrs["complete"]), str(f.attrs["message"]))
 

@@ -89,7 +89,7 @@ def branch_rows(linear):
         lifts = BRANCH_LIFTS if m == linear.m else BRANCH_LIFTS[:3]
         b = follow(FIG2, m, [f * d_w for f in lifts])
         kind = {True: "yes", False: "no (subcritical)", None: "no bifurcation"}[b.supercritical]
-        rows.append([str(m), _num(b.d_w_over_h, ".4f"), kind, _num(b.curvature, ".2f"),
+        rows.append([str(m), _num(b.d_w_over_h, ".4f"), kind, _num(b.pitchfork, ".2f"),
                      _num(b.amplitude_exponent, ".4f"), _num(b.amplitude_coefficient, ".4f"),
                      "yes" if b.converged else f"no: {b.message}"])
         if m == linear.m:

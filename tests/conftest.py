@@ -2,6 +2,12 @@ import os
 import sys
 
 import pytest
+from hypothesis import settings
+
+# property tests: no wall-clock deadline (a loaded machine is not a failure) and
+# no example database written into the checkout
+settings.register_profile("toolkit", deadline=None, database=None)
+settings.load_profile("toolkit")
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 if ROOT not in sys.path:

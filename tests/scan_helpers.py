@@ -23,7 +23,9 @@ SMALL = ["--a-over-lg", "33.5", "--nu", "0.47", "--x0", "0.32", "--modes", "5:9"
 def env() -> dict:
     e = dict(os.environ)
     e["PYTHONPATH"] = str(ROOT) + os.pathsep + e.get("PYTHONPATH", "")
-    e.update(OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
+    # MKL_CBWR: an MKL-linked numpy gives the same bits in every process
+    e.update(OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MKL_NUM_THREADS="1",
+             MKL_CBWR="COMPATIBLE")
     return e
 
 

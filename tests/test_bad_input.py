@@ -152,7 +152,8 @@ def test_load_multiplier_agrees_across_backends_where_it_buckles(backend):
     (st_main, ["map", "--d-range", "12:20:3", *FAST, "--out", "new.png", "--data"], "d.npz"),
 ])
 def test_existing_file_is_never_overwritten_without_overwrite(main, argv, name, tmp_path,
-                                                               capsys):
+                                                               capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)          # the relative --out new.png lands here, not in the repo
     path = tmp_path / name
     path.write_bytes(b"precious")
     code, _, err = run(main, [*argv, str(path)], capsys)
@@ -160,6 +161,8 @@ def test_existing_file_is_never_overwritten_without_overwrite(main, argv, name, 
     assert path.read_bytes() == b"precious" and not (tmp_path / "new.png").exists()
     code, _, _ = run(main, [*argv, str(path), "--overwrite"], capsys)
     assert code == 0 and path.read_bytes() != b"precious"
+    if "new.png" in argv:                # the figure of the --data case was written too
+        assert (tmp_path / "new.png").stat().st_size > 0
 
 
 @pytest.mark.parametrize("main, argv, name, words", [

@@ -14,7 +14,10 @@ from stability.cli import main as st_main
 
 
 def run(mod, *args):
-    return subprocess.run([sys.executable, "-m", mod, *args], capture_output=True, text=True, timeout=600)
+    """The command in a subprocess that imports this checkout (whatever the cwd)."""
+    from scan_helpers import ROOT, env
+    return subprocess.run([sys.executable, "-m", mod, *args], capture_output=True, text=True,
+                          timeout=600, cwd=ROOT, env=env())
 
 
 def test_basestate_json(capsys):

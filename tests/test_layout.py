@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ("harness", "basestates", "stability", "postbuckling")
+PACKAGES = ("harness", "pathfollow", "basestates", "stability", "postbuckling")
 #: each package may import only the packages before it
 LAYERS = {p: PACKAGES[:i] for i, p in enumerate(PACKAGES)}
 #: orchestration (scans, drivers, result files) and presentation (command
@@ -136,7 +136,7 @@ def test_no_import_cycles():
             visit(n)
 
 
-@pytest.mark.parametrize("pkg", ["harness", "basestates", "stability", "stability.scans",
+@pytest.mark.parametrize("pkg", ["harness", "pathfollow", "basestates", "stability", "stability.scans",
                                  "stability.cli", "postbuckling"])
 def test_no_attribute_shadows_a_submodule(pkg):
     package = importlib.import_module(pkg)

@@ -43,7 +43,7 @@ def test_branch_leaves_the_axisymmetric_state_at_the_bifurcation(branch):
 def test_supercritical_square_root_law(branch):
     """a ~ (d - d_w)^p with p = 1/2 off the bifurcation, and the onset
     coefficient C describes the first reported steps."""
-    assert branch.supercritical is True and branch.curvature > 0
+    assert branch.supercritical is True and branch.pitchfork > 0
     assert branch.amplitude_exponent == pytest.approx(0.5, abs=0.03)     # measured 0.520
     C = branch.amplitude_coefficient
     wr = [s for s in branch.steps if s.wrinkled][:2]

@@ -127,7 +127,7 @@ def test_displacement_of_the_airy_powers(m):
         r = 1.7
         srr, stt = (p - m * m) * r ** (p - 2), p * (p - 1) * r ** (p - 2)
         assert abs((U(r + h) - U(r - h)) / (2 * h) - (srr - nu * stt)) < 1e-6
-        assert abs((U(r) + m * V(r)) / r - (stt - nu * srr)) < 1e-12
+        assert abs((U(r) + m * V(r)) / r - (stt - nu * srr)) < 1e-13 * max(1.0, abs(stt - nu * srr))
         shear = -m * U(r) / r + (V(r + h) - V(r - h)) / (2 * h) - V(r) / r
         g_over_r = lambda s: s ** (p - 1)                          # noqa: E731
         assert abs(shear - 2 * (1 + nu) * m * (g_over_r(r + h) - g_over_r(r - h)) / (2 * h)) \

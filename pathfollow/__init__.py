@@ -1,0 +1,19 @@
+"""Path following below the physics: the one Newton corrector, the one
+bracketed root solve, and continuation with events and branch switching.
+
+Problem-agnostic (the packages give residuals, Jacobians and correctors):
+``linalg`` (equilibrated LU factors, kept for the tangent), ``nonlinear``
+(Newton's method with one convergence rule and one result type), ``roots``
+(bisection on a sign, then Brent), ``continuation`` (natural and
+pseudo-arclength continuation, events, branch switching).
+Imports nothing of the physics packages (tests/test_layout.py).
+"""
+from .linalg import Factors, SingularMatrix
+from .nonlinear import NewtonError, NewtonResult, Tolerances, newton
+from .roots import Root, bracketed_root, narrow
+from .continuation import (Crossings, Found, Path, Point, Projection, SignChange, Stop,
+                           arclength, bordered, natural, switch)
+
+__all__ = ["Factors", "SingularMatrix", "NewtonError", "NewtonResult", "Tolerances", "newton",
+           "Root", "bracketed_root", "narrow", "Point", "natural", "Projection", "Path",
+           "arclength", "bordered", "switch", "Crossings", "Stop", "SignChange", "Found"]

@@ -1,0 +1,332 @@
+"""Continuation of solutions x(p) of G(x, p) = 0 in a parameter p.
+
+Problem apart from path following (as BifurcationKit.jl keeps its
+``BifurcationProblem`` apart from PALC and event detection): a problem
+gives its corrector, the continuation here gives predictors, step control,
+events and branch switching.
+
+* :func:`natural`: p is the continuation variable; steps in log p (p > 0)
+  of at most the factor ``max_ratio``, a secant predictor in log p (the
+  tangent dx/dp for the first step when the problem gives it), a step
+  whose corrector fails is shortened (its ratio square-rooted).
+* :func:`arclength`: pseudo-arclength in a projection of the solution,
+  c(x, p) = C x + c p (e.g. (delta, amplitude)); predictor along the secant
+  t of the last two points, corrector on G = 0 and t . (c(x, p) - c_pred) = 0,
+  the step halved on failure and grown by 3/2 after an easy corrector;
+  events checked on every accepted step.
+* :func:`switch`: branch switching at a bifurcation (x_b, p_b) along its
+  null vector v: points at prescribed amplitudes row . x = eps, p free.
+* Events: :class:`Crossings` (report the solution at given values of p:
+  a solve at fixed p from the interpolated path), :class:`Stop` (a
+  condition that ends the path, e.g. a contact condition violated),
+  :class:`SignChange` (a test function changing sign, located by bisection
+  then Brent's method along the path).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .nonlinear import NewtonError, Tolerances, newton
+from .roots import bracketed_root
+
+__all__ = ["Point", "natural", "Projection", "Path", "arclength", "switch", "Crossings",
+           "Stop", "SignChange", "Found", "bordered"]
+
+
+@dataclass(frozen=True)
+class Point:
+    """A solution ``x`` at the parameter ``p``; ``result``: how it was found
+    (a :class:`pathfollow.NewtonResult`, or whatever the corrector returns)."""
+    p: float
+    x: np.ndarray
+    result: object = field(default=None, repr=False)
+
+    @property
+    def iterations(self) -> int:
+        return int(getattr(self.result, "iterations", 0))
+
+
+def bordered(residual, jacobian, dp, tolerances: Tolerances = Tolerances(), *, scale=None,
+             what: str = "", remedy: str = ""):
+    """The bordered corrector of a problem G(x, p) = 0 (for :func:`arclength`
+    and :func:`switch`): Newton on z = (x, p) for
+
+        G(x, p) = 0,   row_x . x + row_p p = target,
+
+    with the Jacobian [[G_x, G_p], [row_x, row_p]].  ``residual(x, p)``,
+    ``jacobian(x, p)`` (G_x) and ``dp(x, p)`` (G_p) are the problem's; the
+    scale of p in the update is max(1, |p|).  Returns ``correct(guess_x,
+    guess_p, row_x, row_p, target) -> Point`` whose ``result`` is the
+    NewtonResult on z."""
+    def correct(guess_x, guess_p, row_x, row_p, target):
+        n = len(guess_x)
+        row_x = np.asarray(row_x, dtype=float)
+
+        def F(z):
+            return np.append(residual(z[:n], z[n]), row_x @ z[:n] + row_p * z[n] - target)
+
+        def K(z):
+            return np.block([[jacobian(z[:n], z[n]), np.asarray(dp(z[:n], z[n]))[:, None]],
+                             [row_x[None, :], np.array([[row_p]])]])
+
+        def size(z):
+            inner = scale(z[:n]) if scale is not None else max(1.0, float(np.abs(z[:n]).max()))
+            return np.append(np.broadcast_to(inner, (n,)), max(1.0, abs(z[n])))
+
+        res = newton(F, K, np.append(guess_x, guess_p), tolerances, scale=size, what=what,
+                     remedy=remedy)
+        return Point(float(res.x[n]), res.x[:n], res)
+    return correct
+
+
+def natural(solve, start: Point, targets, *, max_ratio: float, tangent=None,
+            shortest: float = 1e-4) -> list:
+    """Points at each of the increasing parameters ``targets`` (>= start.p > 0).
+
+    Parameters
+    ----------
+    solve : callable(guess, p) -> Point
+        The corrector at fixed p; raises NewtonError when it fails.
+    start : Point
+        A solution at start.p.
+    max_ratio : float
+        The largest factor between consecutive parameters (> 1).
+    tangent : callable(Point) -> ndarray, optional
+        dx/dp at a solution: the predictor of the first step (else the
+        start itself).
+    shortest : float
+        A step of ratio below 1 + shortest that still fails re-raises the
+        corrector's NewtonError.
+
+    Returns
+    -------
+    list of Point, one per target (the start itself for a target equal to start.p).
+    """
+    if not max_ratio > 1:
+        raise ValueError(f"max_ratio = {max_ratio!r}: must be > 1")
+    targets = [float(t) for t in np.atleast_1d(targets)]
+    if any(not (math.isfinite(t) and t > 0) for t in targets):
+        raise ValueError(f"targets {targets}: the parameters must be finite and > 0")
+    if any(b <= a for a, b in zip(targets, targets[1:])):
+        raise ValueError("targets must increase strictly")
+    if targets and targets[0] < start.p:
+        raise ValueError(f"target {targets[0]:g} lies below the start {start.p:g}: continue "
+                         "from a point below it")
+    prev, cur = None, start
+    out = []
+    for target in targets:
+        while cur.p < target:
+            p = min(target, cur.p * max_ratio)
+            while True:
+                if prev is not None:
+                    w = math.log(p / cur.p) / math.log(cur.p / prev.p)
+                    guess = cur.x + w * (cur.x - prev.x)
+                elif tangent is not None:
+                    guess = cur.x + (p - cur.p) * tangent(cur)
+                else:
+                    guess = cur.x
+                try:
+                    new = solve(guess, p)
+                    break
+                except NewtonError:
+                    if p / cur.p < 1.0 + shortest:
+                        raise
+                    p = cur.p * math.sqrt(p / cur.p)
+            prev, cur = cur, new
+        out.append(cur)
+    return out
+
+
+@dataclass(frozen=True)
+class Projection:
+    """The coordinates c(x, p) = C x + c p in which arclength is measured."""
+    C: np.ndarray
+    c: np.ndarray
+
+    def __call__(self, x, p) -> np.ndarray:
+        return self.C @ x + self.c * p
+
+
+@dataclass(frozen=True)
+class Found:
+    """An event found on a step: its name, the parameter, the point there
+    (None when it is a stop) and a description."""
+    name: str
+    p: float
+    point: Point | None
+    message: str = ""
+
+
+class Crossings:
+    """Report the solution at each value of ``values`` that the path crosses:
+    ``solve(guess, p)`` at that p from the linear interpolation of the
+    step's two points, handed to ``emit(point)``.  A failed solve stops the path."""
+
+    name = "crossing"
+
+    def __init__(self, values, solve, emit, label: str = "p"):
+        self.pending = sorted(float(v) for v in values)
+        self.solve, self.emit, self.label = solve, emit, label
+
+    def __call__(self, a: Point, b: Point):
+        crossed = [v for v in self.pending if (a.p < v <= b.p) or (b.p <= v < a.p)]
+        for v in sorted(crossed, reverse=b.p < a.p):
+            w = (v - a.p) / (b.p - a.p)
+            try:
+                point = self.solve(a.x + w * (b.x - a.x), v)
+            except NewtonError as exc:
+                return Found("stop", v, None,
+                             f"no converged state at {self.label} = {v:g}: {exc}")
+            self.emit(point)
+            self.pending.remove(v)
+        return None
+
+    @property
+    def done(self) -> bool:
+        return not self.pending
+
+
+class Stop:
+    """End the path at the first point where ``check(point)`` returns a reason."""
+
+    name = "stop"
+
+    def __init__(self, check):
+        self.check = check
+
+    def __call__(self, a: Point, b: Point):
+        why = self.check(b)
+        return Found("stop", b.p, None, why) if why else None
+
+
+class SignChange:
+    """A test function ``test(point)`` changing sign between two points of the
+    path, located by Brent's method on the segment: the points in between are
+    corrected at fixed fractions ``w`` of the step by ``between(a, b, w)``
+    (e.g. the pseudo-arclength corrector on the interpolated hyperplane).
+    ``stop``: the path ends there (else it goes on and the event is recorded)."""
+
+    def __init__(self, name, test, between, *, stop: bool = False, xtol: float = 1e-10):
+        self.name, self.test, self.between = name, test, between
+        self.stop, self.xtol = stop, xtol
+
+    def __call__(self, a: Point, b: Point):
+        ta, tb = self.test(a), self.test(b)
+        if ta == 0 or tb == 0 or (ta > 0) == (tb > 0):
+            return None
+        root = bracketed_root(lambda w: self._at(a, b, w), 0.0, 1.0, xtol=self.xtol,
+                              value=lambda pt_t: pt_t[1])
+        point = root.at_root[0]
+        return Found(self.name, point.p, point, "stop" if self.stop else "")
+
+    def _at(self, a, b, w):
+        point = a if w == 0 else b if w == 1 else self.between(a, b, w)
+        return point, self.test(point)
+
+
+@dataclass(frozen=True)
+class Path:
+    """The result of :func:`arclength`: the points, the events found (in
+    order), whether it ended because every event was satisfied (``complete``)
+    and otherwise why it stopped (``message``)."""
+    points: tuple
+    found: tuple
+    complete: bool
+    message: str
+    steps: int
+
+
+def arclength(correct, a: Point, b: Point, projection: Projection, *, step: float,
+              min_step: float, max_steps: int, easy: int = 4, events=(),
+              done=lambda: False, on_point=None, label: str = "p") -> Path:
+    """Pseudo-arclength continuation from the last two points a, b.
+
+    Parameters
+    ----------
+    correct : callable(guess_x, guess_p, row_x, row_p, target) -> Point
+        The bordered corrector: G(x, p) = 0 and row_x . x + row_p p = target;
+        raises NewtonError when it fails.
+    a, b : Point
+        The path so far (its secant is the first predictor).
+    projection : Projection
+        The coordinates in which the arclength is measured.
+    step, min_step : float
+        The largest step and the step below which the path is given up.
+    max_steps : int
+        Accepted steps before the path is given up.
+    easy : int
+        A corrector that needed at most this many iterations grows the step by 3/2.
+    events : sequence of callable(a, b) -> Found | None
+        Checked in order on every accepted step; a Found named 'stop' (or
+        from a SignChange with stop=True) ends the path.
+    done : callable() -> bool
+        True when the path has reached what it is for (e.g. every crossing).
+    on_point : callable(Point), optional
+        Called with every accepted point after its events.
+    label : str
+        The parameter's name in messages.
+
+    Returns
+    -------
+    Path
+    """
+    points, found = [a, b], []
+    ca, cb = projection(a.x, a.p), projection(b.x, b.p)
+    ds = min(step, 2 * float(np.linalg.norm(cb - ca)))
+    n = 0
+    while not done():
+        if n >= max_steps:
+            return Path(tuple(points), tuple(found), False,
+                        f"max_steps = {max_steps} arclength steps were not enough", n)
+        a, b = points[-2], points[-1]
+        ca, cb = projection(a.x, a.p), projection(b.x, b.p)
+        chord = cb - ca
+        length = float(np.linalg.norm(chord))
+        t = chord / length
+        target_c = cb + ds * t
+        f = ds / length
+        try:
+            new = correct(b.x + f * (b.x - a.x), b.p + f * (b.p - a.p), t @ projection.C,
+                          float(t @ projection.c), float(t @ target_c))
+        except NewtonError as exc:
+            ds /= 2
+            if ds < min_step:
+                return Path(tuple(points), tuple(found), False,
+                            f"the arclength step fell below min_step = {min_step:g} near "
+                            f"{label} = {b.p:.4g} (last corrector: {exc})", n)
+            continue
+        n += 1
+        for event in events:
+            hit = event(b, new)
+            if hit is None:
+                continue
+            found.append(hit)
+            if hit.name == "stop" or hit.message == "stop":
+                return Path(tuple(points), tuple(found), False, hit.message, n)
+        points.append(new)
+        if on_point is not None:
+            on_point(new)
+        if new.iterations <= easy:
+            ds = min(1.5 * ds, step)
+    return Path(tuple(points), tuple(found), True, "", n)
+
+
+def switch(correct, x_b, p_b: float, v, row, amplitudes) -> list:
+    """Branch switching at the bifurcation (x_b, p_b) along the null vector ``v``.
+
+    Points with ``row . x = eps`` for each eps of ``amplitudes`` (p free), the
+    first from the guess x_b + eps v, each next one from the previous point
+    scaled by the ratio of the amplitudes.  ``correct`` as in :func:`arclength`.
+    """
+    out = []
+    guess, last = np.asarray(x_b) + amplitudes[0] * np.asarray(v), None
+    for eps in amplitudes:
+        if last is not None:
+            guess = x_b + (eps / last[0]) * (last[1].x - x_b)
+        point = correct(guess, p_b, np.asarray(row), 0.0, float(eps))
+        out.append(point)
+        last = (eps, point)
+    return out

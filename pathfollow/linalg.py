@@ -1,0 +1,71 @@
+"""Dense LU factors, optionally after row and column equilibration.
+
+Collocation matrices mix rows of fourth derivatives with boundary rows and
+unknowns of very different size (the 2-D FvK rows and the Airy unknowns
+differ by ten orders of magnitude); scaling each row, then each column, by
+the inverse of its largest entry before the LU gains four to five orders of
+condition number.  The factors are kept so that the Newton corrector's last
+Jacobian also gives the tangent (one more solve, no refactorisation).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+
+__all__ = ["Factors", "SingularMatrix"]
+
+
+class SingularMatrix(np.linalg.LinAlgError):
+    """The matrix is singular to working precision (a zero or non-finite pivot)."""
+
+
+@dataclass(frozen=True)
+class Factors:
+    """LU factors of ``D_r A D_c`` with the diagonal scalings ``r`` and ``c``.
+
+    Solves ``A x = b`` as ``x = D_c (D_r A D_c)^(-1) D_r b``.
+    """
+
+    lu: tuple
+    r: np.ndarray
+    c: np.ndarray
+
+    @classmethod
+    def of(cls, A: np.ndarray, equilibrate: bool = True) -> "Factors":
+        """Factor ``A`` (after equilibration unless ``equilibrate`` is False).
+
+        Raises :class:`SingularMatrix` on a zero row or column, a zero or a
+        non-finite pivot.
+        """
+        A = np.asarray(A, dtype=float)
+        n = A.shape[0]
+        if not np.all(np.isfinite(A)):
+            raise SingularMatrix("a non-finite entry")
+        if equilibrate:
+            with np.errstate(divide="ignore"):
+                r = 1.0 / np.abs(A).max(axis=1)
+                As = A * r[:, None]
+                c = 1.0 / np.abs(As).max(axis=0)
+            if not (np.all(np.isfinite(r)) and np.all(np.isfinite(c))):
+                raise SingularMatrix("a zero (or non-finite) row or column")
+            As = As * c[None, :]
+        else:
+            r = c = np.ones(n)
+            As = A
+        try:
+            lu = sla.lu_factor(As, check_finite=False)
+        except (ValueError, np.linalg.LinAlgError) as exc:
+            raise SingularMatrix(str(exc)) from exc
+        pivots = np.diag(lu[0])
+        if not np.all(np.isfinite(lu[0])) or np.any(pivots == 0.0):
+            raise SingularMatrix("a zero or non-finite pivot")
+        return cls(lu, r, c)
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        """``x`` with ``A x = b``."""
+        b = np.asarray(b, dtype=float)
+        scale = self.r if b.ndim == 1 else self.r[:, None]
+        x = sla.lu_solve(self.lu, scale * b, check_finite=False)
+        return (self.c if b.ndim == 1 else self.c[:, None]) * x

@@ -1,0 +1,201 @@
+"""Newton's method: the one corrector of every solve and continuation step.
+
+Solves ``F(x) = 0`` from a guess ``x0`` with the Jacobian ``J(x)``.  One
+convergence rule, judged on the update (the residual of collocated fourth
+derivatives is rounding-dominated and only reported): with the scaled
+update ``s_k = max_i |dx_i| / scale_i`` of a full step,
+
+* ``s_k <= tol``: converged ("update below tol");
+* ``s_k < floor`` and ``s_k > s_{k-1} / 3``: converged at the rounding floor
+  ("rounding floor": the update no longer shrinks, as it would at least
+  threefold in Newton's quadratic regime, because rounding sets it);
+
+otherwise, after ``max_iter`` iterations, :class:`NewtonError`.  Options:
+``chord`` reuses the LU factors while a step contracts the residual tenfold
+(a chord step, the common case from a continuation predictor), ``damping``
+halves a step whose residual does not decrease, ``admissible`` refuses
+iterates outside the problem's domain (a trial step is shortened, a
+converged one is a failure).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .linalg import Factors, SingularMatrix
+
+__all__ = ["Tolerances", "NewtonResult", "NewtonError", "newton"]
+
+
+@dataclass(frozen=True)
+class Tolerances:
+    """When Newton's method has converged (see the module docstring).
+
+    Parameters
+    ----------
+    tol : float
+        The scaled update at which a full step is converged.
+    floor : float
+        Below it, an update that no longer shrinks threefold is the rounding floor.
+    max_iter : int
+        Iterations before the solve is given up.
+    """
+
+    tol: float = 1e-10
+    floor: float = 1e-7
+    max_iter: int = 12
+
+    def __post_init__(self):
+        if not (0 < self.tol <= self.floor < 1):
+            raise ValueError(f"Tolerances: need 0 < tol <= floor < 1 (tol = {self.tol!r}, "
+                             f"floor = {self.floor!r})")
+        if isinstance(self.max_iter, bool) or int(self.max_iter) != self.max_iter \
+                or self.max_iter < 1:
+            raise ValueError(f"max_iter = {self.max_iter!r}: must be an integer >= 1")
+
+
+@dataclass(frozen=True)
+class NewtonResult:
+    """What a Newton solve met.
+
+    Attributes
+    ----------
+    x : ndarray           the solution (or, in a NewtonError, the last iterate)
+    iterations : int      Newton steps taken
+    residual : float      max |F(x)|
+    update : float        the last scaled update s_k
+    converged : bool      the rule of :class:`Tolerances` was met
+    reason : str          'update below tol', 'rounding floor', or why it stopped
+    tolerances : Tolerances
+    jacobian : ndarray    the last Jacobian evaluated (at the iterate before x)
+    factors : Factors     its LU factors (the tangent is one more solve)
+    """
+
+    x: np.ndarray
+    iterations: int
+    residual: float
+    update: float
+    converged: bool
+    reason: str
+    tolerances: Tolerances
+    jacobian: np.ndarray | None = None
+    factors: Factors | None = None
+
+
+class NewtonError(RuntimeError):
+    """Newton's method did not converge; ``result`` holds the last iterate."""
+
+    def __init__(self, message: str, result: NewtonResult | None = None):
+        super().__init__(message)
+        self.result = result
+
+
+def _default_scale(x):
+    return max(1.0, float(np.abs(x).max()))
+
+
+def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, scale=None,
+           chord: bool = False, damping: bool = False, admissible=None,
+           equilibrate: bool = True, what: str = "", remedy: str = "") -> NewtonResult:
+    """Solve ``residual(x) = 0`` by Newton's method from ``x0``.
+
+    Parameters
+    ----------
+    residual, jacobian : callable(x) -> ndarray
+        F(x) and its Jacobian dF/dx.  ``residual`` may raise ValueError for an
+        x outside the problem's domain (a trial step is then shortened).
+    x0 : array_like
+        The guess.
+    tolerances : Tolerances
+        The convergence rule's numbers.
+    scale : callable(x) -> float or ndarray, optional
+        The size of each unknown for the scaled update (default
+        ``max(1, max |x|)`` for all).
+    chord : bool
+        Reuse the LU factors while a step contracts the residual tenfold.
+    damping : bool
+        Halve a step (down to 1e-3) whose residual does not decrease.
+    admissible : callable(x) -> bool, optional
+        False for an x outside the domain: a trial step is shortened (with
+        ``damping``) and a converged x outside is a failure.
+    equilibrate : bool
+        Row and column equilibration before the LU (:class:`Factors`).
+    what, remedy : str
+        The problem and the remedy, for the message of a failure.
+
+    Returns
+    -------
+    NewtonResult
+        ``converged`` True.  Raises :class:`NewtonError` (with the last
+        iterate in ``.result``) otherwise.
+    """
+    tolerances = tolerances if isinstance(tolerances, Tolerances) else Tolerances(**tolerances)
+    scale = scale or _default_scale
+    x = np.array(x0, dtype=float)
+    F = np.asarray(residual(x), dtype=float)
+    norm = float(np.abs(F).max())
+    previous = np.inf
+    factors = J = None
+    size = np.inf
+    reason = "the iterations ran out"
+    it = 0
+    for it in range(1, tolerances.max_iter + 1):
+        s = scale(x)
+        fresh = factors is None
+        if fresh:
+            J = np.asarray(jacobian(x), dtype=float)
+            try:
+                factors = Factors.of(J, equilibrate)
+            except SingularMatrix as exc:
+                reason = f"a singular Jacobian ({exc})"
+                break
+            # the residual level that rounding alone produces
+            rfloor = 1e2 * np.finfo(float).eps * float(np.abs(J).sum(axis=1).max()) \
+                * float(np.max(s))
+        dx = factors.solve(-F)
+        if not np.all(np.isfinite(dx)):
+            reason = "a non-finite update"
+            break
+        step, trial, Ft, nt = 1.0, x + dx, None, np.inf
+        while True:
+            trial = x + step * dx
+            nt = np.inf
+            if admissible is None or admissible(trial):
+                try:
+                    Ft = np.asarray(residual(trial), dtype=float)
+                    nt = float(np.abs(Ft).max())
+                except ValueError:
+                    nt = np.inf
+            if not damping or not fresh or nt < max(norm, rfloor) or step < 1e-3:
+                break
+            step *= 0.5
+        if chord and not fresh and not (nt < max(0.1 * norm, rfloor)):
+            factors = None                  # the chord step did not contract: refresh J
+            continue
+        if not np.isfinite(nt):
+            reason = "an iterate outside the domain" if admissible is not None or damping \
+                else "a non-finite residual"
+            break
+        if not chord or step < 1.0 or nt > 0.1 * norm:
+            factors_next = None             # a fresh Jacobian next
+        else:
+            factors_next = factors
+        x, F, norm = trial, Ft, nt
+        size = float(np.max(np.abs(step * dx) / s))
+        if step == 1.0 and size <= tolerances.tol:
+            reason = "update below tol"
+        elif step == 1.0 and tolerances.tol < size < tolerances.floor and size > previous / 3:
+            reason = "rounding floor"
+        else:
+            previous = size
+            factors = factors_next
+            continue
+        if admissible is not None and not admissible(x):
+            reason = "converged outside the domain"
+            break
+        return NewtonResult(x, it, norm, size, True, reason, tolerances, J, factors)
+    last = NewtonResult(x, it, norm, size, False, reason, tolerances, J, factors)
+    raise NewtonError(f"Newton did not converge{' ' + what if what else ''}: {reason} after "
+                      f"{it} iterations (last update {size:.2e} of the unknowns' size, "
+                      f"residual {norm:.2e})" + (f". {remedy}" if remedy else ""), last)

@@ -1,0 +1,236 @@
+"""pathfollow: Newton's convergence rule, the bracketed root, natural and
+pseudo-arclength continuation with events, branch switching: on problems
+whose answers are known in closed form."""
+import math
+
+import numpy as np
+import pytest
+
+import pathfollow as pf
+
+
+def _sqrt2(**kw):
+    return pf.newton(lambda x: x ** 2 - 2, lambda x: np.array([[2 * x[0]]]), [1.0], **kw)
+
+
+def test_newton_converges_quadratically_to_the_root():
+    res = _sqrt2(tolerances=pf.Tolerances(tol=1e-14, floor=1e-7))
+    assert res.converged and abs(res.x[0] - math.sqrt(2)) < 1e-15
+    assert res.reason in ("update below tol", "rounding floor")
+    assert 4 <= res.iterations <= 7 and res.residual < 1e-15
+
+
+def test_newton_tolerances_are_what_stops_it():
+    loose = _sqrt2(tolerances=pf.Tolerances(tol=1e-3, floor=1e-3))
+    tight = _sqrt2(tolerances=pf.Tolerances(tol=1e-12, floor=1e-7))
+    assert loose.iterations < tight.iterations and loose.update <= 1e-3
+    assert abs(loose.x[0] - math.sqrt(2)) > abs(tight.x[0] - math.sqrt(2))
+
+
+def test_newton_without_a_root_raises_with_the_last_iterate():
+    with pytest.raises(pf.NewtonError, match="did not converge for x2 . 1") as err:
+        pf.newton(lambda x: x ** 2 + 1, lambda x: np.array([[2 * x[0]]]), [0.5],
+                  pf.Tolerances(max_iter=8), what="for x2 + 1")
+    assert err.value.result is not None and not err.value.result.converged
+    assert err.value.result.iterations == 8
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")        # plain Newton overflows
+def test_damping_reaches_the_root_of_arctan_where_plain_newton_diverges():
+    F, J = (lambda x: np.arctan(x)), (lambda x: np.array([[1 / (1 + x[0] ** 2)]]))
+    with pytest.raises(pf.NewtonError):
+        pf.newton(F, J, [3.0])
+    res = pf.newton(F, J, [3.0], damping=True, tolerances=pf.Tolerances(max_iter=40))
+    assert res.converged and abs(res.x[0]) < 1e-12
+
+
+def test_chord_steps_reuse_the_factors_and_reach_the_same_root():
+    calls = []
+    F = lambda x: np.array([x[0] ** 3 - 8.0, x[1] - x[0]])
+
+    def J(x):
+        calls.append(1)
+        return np.array([[3 * x[0] ** 2, 0.0], [-1.0, 1.0]])
+    res = pf.newton(F, J, [2.05, 2.0], chord=True, damping=True,
+                    tolerances=pf.Tolerances(tol=1e-13, floor=1e-8, max_iter=40))
+    assert res.converged and np.allclose(res.x, 2.0, atol=1e-12)
+    assert len(calls) < res.iterations
+
+
+def test_an_inadmissible_iterate_is_refused():
+    # x^2 = 4 from x0 = 0.5 jumps to x = 4.25 first; the domain x < 3 refuses it
+    F, J = (lambda x: x ** 2 - 4), (lambda x: np.array([[2 * x[0]]]))
+    res = pf.newton(F, J, [0.5], damping=True, admissible=lambda x: x[0] < 3,
+                    tolerances=pf.Tolerances(max_iter=40))
+    assert res.converged and abs(res.x[0] - 2) < 1e-12
+
+
+@pytest.mark.parametrize("kw", [dict(tol=0.0), dict(tol=1e-6, floor=1e-8), dict(max_iter=0),
+                                dict(max_iter=True)])
+def test_tolerances_are_validated(kw):
+    with pytest.raises(ValueError):
+        pf.Tolerances(**kw)
+
+
+def test_equilibrated_factors_solve_a_badly_scaled_system():
+    """Rows and columns scaled over 16 and 12 decades: the solution is accurate
+    in the scaled unknowns, as for the unscaled matrix."""
+    rng = np.random.default_rng(1)
+    A = rng.standard_normal((30, 30))
+    rows, cols = 10.0 ** rng.uniform(-8, 8, 30), 10.0 ** rng.uniform(-6, 6, 30)
+    M = rows[:, None] * A * cols[None, :]
+    y = rng.standard_normal(30)
+    got = pf.Factors.of(M).solve(M @ (y / cols)) * cols
+    assert np.max(np.abs(got - y)) < 1e-12 * np.linalg.cond(A)
+    with pytest.raises(pf.SingularMatrix):
+        pf.Factors.of(np.zeros((3, 3)))
+    with pytest.raises(pf.SingularMatrix):
+        pf.Factors.of(np.array([[1.0, np.nan], [0.0, 1.0]]))
+
+
+def test_bracketed_root_and_narrow():
+    r = pf.bracketed_root(lambda x: (math.cos(x), "state"), 1.0, 2.0, xtol=1e-14,
+                          value=lambda v: v[0])
+    assert abs(r.x - math.pi / 2) < 1e-13 and r.at_root[1] == "state"
+    lo, hi = pf.narrow(lambda x: x > 0.3, 0.0, 1.0, 1e-3)
+    assert hi - lo <= 1e-3 and lo <= 0.3 <= hi
+    with pytest.raises(ValueError, match="no sign change"):
+        pf.bracketed_root(lambda x: x * x + 1, -1.0, 1.0, xtol=1e-12)
+    with pytest.raises(ValueError, match="no sign change"):
+        pf.narrow(lambda x: True, 0.0, 1.0, 1e-3)
+
+
+def _cubic_solver(calls=None, fail_above=None):
+    """x^3 + x = p: one real root for every p, dx/dp = 1 / (3 x^2 + 1)."""
+    def solve(guess, p):
+        if calls is not None:
+            calls.append(p)
+        if fail_above is not None and abs(math.log(p) - math.log(solve.last)) > fail_above:
+            raise pf.NewtonError("step too long (mocked)")
+        res = pf.newton(lambda x: x ** 3 + x - p, lambda x: np.array([[3 * x[0] ** 2 + 1]]),
+                        guess, pf.Tolerances(tol=1e-13, floor=1e-8))
+        solve.last = p
+        return pf.Point(p, res.x, res)
+    solve.last = 0.1
+    return solve
+
+
+def _root(p):
+    return float(np.real(np.roots([1, 0, 1, -p])[np.isreal(np.roots([1, 0, 1, -p]))][0]))
+
+
+def test_natural_continuation_lands_every_target():
+    solve = _cubic_solver()
+    start = solve(np.array([0.1]), 0.1)
+    out = pf.natural(solve, start, [0.1, 0.5, 3.0, 40.0], max_ratio=1.5,
+                     tangent=lambda pt: np.array([1 / (3 * pt.x[0] ** 2 + 1)]))
+    assert [pt.p for pt in out] == [0.1, 0.5, 3.0, 40.0]
+    for pt in out:
+        assert abs(pt.x[0] - _root(pt.p)) < 1e-12
+
+
+def test_natural_continuation_shortens_a_failed_step():
+    calls = []
+    solve = _cubic_solver(calls, fail_above=math.log(1.2))
+    start = solve(np.array([0.1]), 0.1)
+    out = pf.natural(solve, start, [1.0], max_ratio=2.0)
+    assert abs(out[-1].x[0] - _root(1.0)) < 1e-12
+    ratios = [b / a for a, b in zip(calls, calls[1:])]
+    assert max(ratios) > 1.2 and any(r < 1.2 for r in ratios)     # 2 refused, sqrt(2) taken
+
+
+def test_natural_continuation_refuses_a_target_below_the_start():
+    solve = _cubic_solver()
+    start = solve(np.array([1.0]), 2.0)
+    with pytest.raises(ValueError, match="below the start"):
+        pf.natural(solve, start, [1.0, 3.0], max_ratio=1.5)
+    with pytest.raises(ValueError, match="increase"):
+        pf.natural(solve, start, [3.0, 2.5], max_ratio=1.5)
+
+
+# the circle x^2 + p^2 = 1: a fold in p at p = 1 (x = 0)
+CIRCLE = dict(residual=lambda x, p: np.array([x[0] ** 2 + p ** 2 - 1]),
+              jacobian=lambda x, p: np.array([[2 * x[0]]]),
+              dp=lambda x, p: np.array([2 * p]))
+
+
+def _circle_start():
+    a = pf.Point(0.0, np.array([-1.0]))
+    p = 0.05
+    b = pf.Point(p, np.array([-math.sqrt(1 - p * p)]))
+    return a, b
+
+
+def test_arclength_passes_a_fold_and_reports_both_crossings():
+    correct = pf.bordered(**CIRCLE, tolerances=pf.Tolerances(tol=1e-13, floor=1e-8))
+    fixed = lambda guess, p: pf.Point(p, pf.newton(lambda x: CIRCLE["residual"](x, p),
+                                                   lambda x: CIRCLE["jacobian"](x, p), guess).x)
+    got = []
+    crossings = pf.Crossings([0.5, 0.5 + 1e-9], fixed, got.append)
+    crossings.pending = [0.5]            # one value, crossed twice: on the way up and down
+    seen = []
+
+    def on_the_way_back(a, b):
+        if b.x[0] > 0.5 and not seen:
+            seen.append(b)
+            crossings.pending.append(0.5)
+        return None
+    a, b = _circle_start()
+    proj = pf.Projection(np.array([[0.0], [1.0]]), np.array([1.0, 0.0]))
+    path = pf.arclength(correct, a, b, proj, step=0.1, min_step=1e-6, max_steps=200,
+                        events=[on_the_way_back, crossings], done=lambda: len(got) == 2)
+    assert path.complete
+    assert [pt.p for pt in got] == [0.5, 0.5]
+    assert got[0].x[0] == pytest.approx(-math.sqrt(0.75), abs=1e-10)
+    assert got[1].x[0] == pytest.approx(math.sqrt(0.75), abs=1e-10)
+    assert max(pt.p for pt in path.points) <= 1.0 + 1e-12       # stayed on the circle
+
+
+def test_sign_change_event_locates_the_fold():
+    correct = pf.bordered(**CIRCLE, tolerances=pf.Tolerances(tol=1e-13, floor=1e-8))
+    proj = pf.Projection(np.array([[0.0], [1.0]]), np.array([1.0, 0.0]))
+
+    def between(a, b, w):
+        ca, cb = proj(a.x, a.p), proj(b.x, b.p)
+        t = (cb - ca) / np.linalg.norm(cb - ca)
+        c = ca + w * (cb - ca)
+        return correct(a.x + w * (b.x - a.x), a.p + w * (b.p - a.p), t @ proj.C,
+                       float(t @ proj.c), float(t @ c))
+    fold = pf.SignChange("fold", lambda pt: pt.x[0], between, stop=True, xtol=1e-14)
+    a, b = _circle_start()
+    path = pf.arclength(correct, a, b, proj, step=0.1, min_step=1e-6, max_steps=200,
+                        events=[fold])
+    assert not path.complete and path.found[-1].name == "fold"
+    assert path.found[-1].p == pytest.approx(1.0, abs=1e-10)
+    assert abs(path.found[-1].point.x[0]) < 1e-8
+
+
+def test_stop_event_ends_the_path_with_its_reason():
+    correct = pf.bordered(**CIRCLE)
+    proj = pf.Projection(np.array([[0.0], [1.0]]), np.array([1.0, 0.0]))
+    a, b = _circle_start()
+    path = pf.arclength(correct, a, b, proj, step=0.1, min_step=1e-6, max_steps=200,
+                        events=[pf.Stop(lambda pt: "p passed 0.7" if pt.p > 0.7 else "")])
+    assert not path.complete and path.message == "p passed 0.7"
+    assert all(pt.p <= 0.7 for pt in path.points)
+
+
+def test_arclength_gives_up_below_min_step():
+    def correct(*args):
+        raise pf.NewtonError("never (mocked)")
+    a, b = _circle_start()
+    proj = pf.Projection(np.array([[0.0], [1.0]]), np.array([1.0, 0.0]))
+    path = pf.arclength(correct, a, b, proj, step=0.1, min_step=1e-3, max_steps=10)
+    assert not path.complete and "min_step" in path.message and path.steps == 0
+
+
+def test_switch_follows_the_pitchfork():
+    """(p - 1) x - x^3 = 0: the branch x^2 = p - 1 leaves x = 0 at p = 1."""
+    correct = pf.bordered(lambda x, p: (p - 1) * x - x ** 3,
+                          lambda x, p: np.array([[p - 1 - 3 * x[0] ** 2]]),
+                          lambda x, p: x, tolerances=pf.Tolerances(tol=1e-13, floor=1e-8))
+    pts = pf.switch(correct, np.array([0.0]), 1.0, np.array([1.0]), np.array([1.0]),
+                    [0.1, 0.2])
+    for pt, eps in zip(pts, (0.1, 0.2)):
+        assert pt.x[0] == pytest.approx(eps, abs=1e-13)
+        assert pt.p == pytest.approx(1 + eps ** 2, abs=1e-12)

@@ -11,12 +11,11 @@ import math
 
 import numpy as np
 
-from scipy.optimize import brentq
 
 from . import chebyshev as cheb
 from . import slipfront
 from harness.blas import single_threaded
-from pathfollow import Point, natural
+from pathfollow import Point, bracketed_root, natural
 
 from .contact import LiftOff
 from .lifted import N_BASE_DEFAULT, NewtonError, check_points, newton, plate_guess
@@ -212,4 +211,4 @@ def slip_onset(problem: Problem, N: int = N_BASE_DEFAULT, delta_max: float = 1e3
         pool[delta] = s
         return _front_gap(s)
 
-    return float(brentq(gap, prev.delta, nxt.delta, xtol=1e-10 * nxt.delta, rtol=1e-12))
+    return bracketed_root(gap, prev.delta, nxt.delta, xtol=1e-10 * nxt.delta, rtol=1e-12).x

@@ -5,6 +5,8 @@ Modules: ``options`` (exit codes, number and range parsing: the option layer
 of every command line), ``files`` (result files: checked first, written
 atomically, never overwritten by accident), ``jsonable`` (the JSON
 convention), ``blas`` (one BLAS thread for small dense solves), ``tables``
-(the README's generated tables and their comparison as numbers).
+(the README's generated tables and their comparison as numbers),
+``settings`` (the validated base of every package's frozen Settings: one
+rule set for counts, numbers, bounds and messages).
 Imports nothing of the physics packages (tests/test_layout.py).
 """

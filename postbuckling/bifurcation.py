@@ -22,9 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
-from scipy.optimize import brentq
 
 from harness.blas import single_threaded
+from pathfollow import bracketed_root, narrow
 
 from .axisymmetric import axisymmetric_branch, spread
 from .fvk import Discretisation, harmonic_rows, jacobian
@@ -108,8 +108,10 @@ def locate(disc: Discretisation, bracket, axi_start=None, xtol: float = 1e-9):
     on that sign narrows the bracket to the relative width NARROW; there the
     bordered test function g (border: the singular vectors of J_1 at the
     narrowed bracket's middle, nearly the null vectors) is smooth and Brent's
-    method converges it; the root is accepted only if det J_1 changes sign
-    across it.
+    method converges it (``pathfollow.narrow`` then
+    ``pathfollow.bracketed_root``).  The root is accepted only where g
+    vanishes there, |g| below 1e-3 of its values at the bracket's ends (a
+    pole of g, where it also changes sign, is refused: RuntimeError).
     """
     one, two = disc.with_theta(1), disc.with_theta(2)
     lo, hi = (float(b) for b in bracket)
@@ -127,30 +129,25 @@ def locate(disc: Discretisation, bracket, axi_start=None, xtol: float = 1e-9):
     def sign(delta):
         return np.linalg.slogdet(J1(delta))[0]
 
-    s_lo, s_hi = sign(lo), sign(hi)
-    if s_lo == s_hi:
+    try:
+        lo, hi = narrow(sign, lo, hi, NARROW * hi)
+    except ValueError:
         raise ValueError(f"no bifurcation of m = {disc.m} between d/h = {lo:g} and {hi:g} "
-                         "(det J_1 keeps its sign)")
-    while hi - lo > NARROW * hi:
-        mid = 0.5 * (lo + hi)
-        if sign(mid) == s_lo:
-            lo = mid
-        else:
-            hi = mid
+                         "(det J_1 keeps its sign)") from None
     border = Border.of(J1(0.5 * (lo + hi)))
-    cache = {}
-
-    def g(delta):
-        if delta not in cache:
-            cache[delta] = border.solve(J1(delta))
-        return cache[delta][0]
-
-    if np.sign(g(lo)) == np.sign(g(hi)):
+    try:
+        found = bracketed_root(lambda d: border.solve(J1(d)), lo, hi, xtol=xtol, rtol=1e-13,
+                               value=lambda gv: gv[0])
+    except ValueError:
         raise RuntimeError(f"m = {disc.m}: det J_1 changes sign in d/h = [{lo:.6g}, {hi:.6g}] "
-                           "but the bordered test function does not (a double root?)")
-    root = brentq(g, lo, hi, xtol=xtol, rtol=1e-13)
-    g(root)
-    v = cache[root][1]
+                           "but the bordered test function does not (a double root?)") from None
+    root = found.x
+    g_root, v = found.at_root
+    ends = max(abs(found.values[lo][0]), abs(found.values[hi][0]))
+    if not abs(g_root) <= 1e-3 * ends:
+        raise RuntimeError(f"m = {disc.m}: the bordered test function changes sign at d/h = "
+                           f"{root:.8g} without vanishing there (|g| = {abs(g_root):.2e}, "
+                           f"{ends:.2e} at the bracket's ends): a pole, not a bifurcation")
     n_w = disc.n_in
     v = v / v[:n_w][np.argmax(np.abs(v[:n_w]))]
     s = state(root)

@@ -4,16 +4,20 @@ Every default and every limit of the 2-D solver lives here: the resolution
 (Chebyshev points on the lifted and on the flat patch, angular points), the
 Newton tolerance, the branch-switching amplitude, the arclength step control
 and the circle on which the wrinkle amplitude is measured.  The defaults were
-chosen by the convergence study of docs/postbuckling.md section 5.
+chosen by the convergence study of docs/postbuckling.md section 5.  The
+fields are checked by the toolkit's one rule set
+(:class:`harness.settings.ValidatedSettings`, from :data:`LIMITS`,
+:data:`INTEGERS` and :data:`HELP`); numpy scalars are stored as int / float.
 """
 from __future__ import annotations
 
-import math
-from dataclasses import asdict, dataclass, fields, replace
+from dataclasses import dataclass
 
-__all__ = ["Settings", "DEFAULTS", "LIMITS", "HELP"]
+from harness.settings import ValidatedSettings
 
-#: (low, high) of every setting; integers for the counts
+__all__ = ["Settings", "DEFAULTS", "LIMITS", "INTEGERS", "HELP"]
+
+#: (low, high) of every setting, both included; integers for the counts
 LIMITS = {
     "n_in": (16, 160),        # a fourth-order pair: 4 boundary rows each, n - 4 interior
     "n_out": (8, 96),
@@ -26,11 +30,25 @@ LIMITS = {
     "max_steps": (1, 10000),
     "circle": (0.2, 0.999),   # amplitude circle, as a fraction of the mean R
 }
-_INTEGERS = ("n_in", "n_out", "n_theta", "max_iter", "max_steps")
+#: the counts (int or numpy integer); the others are finite numbers
+INTEGERS = frozenset(("n_in", "n_out", "n_theta", "max_iter", "max_steps"))
+#: what each setting is (in the refusals and the command line's help)
+HELP = {
+    "n_in": "Chebyshev points on the lifted patch",
+    "n_out": "Chebyshev points on the flat contact patch",
+    "n_theta": "angular points on the sector",
+    "tol": "Newton tolerance",
+    "max_iter": "Newton iterations per step",
+    "seed": "first wrinkle amplitude in h",
+    "step": "largest arclength step",
+    "min_step": "smallest arclength step",
+    "max_steps": "arclength steps",
+    "circle": "amplitude circle as a fraction of the mean detachment radius",
+}
 
 
 @dataclass(frozen=True)
-class Settings:
+class Settings(ValidatedSettings):
     """Resolution and continuation controls of :func:`postbuckling.follow`.
 
     Parameters
@@ -58,46 +76,19 @@ class Settings:
     max_steps: int = 400
     circle: float = 0.9
 
-    def __post_init__(self):
-        for f in fields(self):
-            value = getattr(self, f.name)
-            low, high = LIMITS[f.name]
-            if f.name in _INTEGERS:
-                ok = isinstance(value, int) and not isinstance(value, bool)
-                kind = "an integer"
-            else:
-                ok = isinstance(value, (int, float)) and not isinstance(value, bool) \
-                    and math.isfinite(value)
-                kind = "a number"
-            if not ok or not (low <= value <= high):
-                raise ValueError(f"{f.name} = {value!r}: must be {kind} in [{low:g}, {high:g}]"
-                                 f" ({HELP[f.name]})")
+    LIMITS = LIMITS
+    INTEGERS = INTEGERS
+    HELP = HELP
+
+    def _check_rules(self) -> None:
         if self.min_step > self.step:
             raise ValueError(f"min_step = {self.min_step:g} exceeds step = {self.step:g}")
 
-    def with_(self, **changes) -> "Settings":
-        return replace(self, **changes)
-
-    def to_dict(self) -> dict:
-        return asdict(self)
-
     @classmethod
     def from_dict(cls, d: dict) -> "Settings":
-        names = {f.name for f in fields(cls)}
+        """The settings of a :meth:`to_dict`; keys that are not settings are ignored."""
+        names = set(cls._names())
         return cls(**{k: v for k, v in d.items() if k in names})
 
-
-HELP = {
-    "n_in": "Chebyshev points on the lifted patch",
-    "n_out": "Chebyshev points on the flat contact patch",
-    "n_theta": "angular points on the sector",
-    "tol": "Newton tolerance",
-    "max_iter": "Newton iterations per step",
-    "seed": "first wrinkle amplitude in h",
-    "step": "largest arclength step",
-    "min_step": "smallest arclength step",
-    "max_steps": "arclength steps",
-    "circle": "amplitude circle as a fraction of the mean detachment radius",
-}
 
 DEFAULTS = Settings()

@@ -7,19 +7,23 @@ bracketing grid in d / h.  :func:`stability.find_threshold`,
 :func:`stability.scans.scan`, the stability map, the command lines (their
 defaults and help texts) and the result metadata all take a Settings or
 derive from one; the numerical core (operator, spectrum) takes its defaults
-from :data:`DEFAULTS`.
+from :data:`DEFAULTS`.  The numeric fields are checked by the toolkit's one
+rule set (:class:`harness.settings.ValidatedSettings`, from :data:`LIMITS`,
+:data:`INTEGERS` and :data:`HELP`), the rest and the rules between fields
+here.
 """
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, fields, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from basestates import N_BASE_DEFAULT, N_BASE_MAX, N_BASE_MIN
+from harness.settings import ValidatedSettings, check_number
 
 __all__ = ["Settings", "DEFAULTS", "MODELS", "MIN_MODE", "BACKENDS", "METHODS", "N_MODE_MIN",
-           "N_MODE_MAX", "SettingsView"]
+           "N_MODE_MAX", "LIMITS", "INTEGERS", "HELP", "SettingsView"]
 
 #: the two linearisations (docs/derivation.md sections 4 and 6): the paper's
 #: Eq. 29 and the fully coupled one, which is the default
@@ -39,22 +43,59 @@ N_MODE_MIN = 10
 #: eigenvalue is converged to its rounding floor (1e-8) by N ~ 24-48
 N_MODE_MAX = 256
 
+#: (low, high) of every numeric setting; the low bound is excluded for
+#: :data:`OPEN_LOW`.  N_base_max is also >= N_base, and the resolution check
+#: needs 3N/2 <= N_MODE_MAX (rules of :meth:`Settings._check_rules`)
+LIMITS = {
+    "N": (N_MODE_MIN, N_MODE_MAX),
+    "N_base": (N_BASE_MIN, N_BASE_MAX),
+    "N_base_max": (N_BASE_MIN, N_BASE_MAX),
+    "delta_lo": (0.0, math.inf),
+    "delta_max": (0.0, math.inf),
+    "max_step": (1.0, math.inf),
+    "m_tol": (0.0, math.inf),
+    "ratio": (1.0, math.inf),
+    "span": (1.0, math.inf),
+    "xtol": (0.0, math.inf),
+    "drift_tol": (0.0, math.inf),
+    "resolution_tol": (0.0, math.inf),
+}
+#: the counts (int or numpy integer); the others are finite numbers
+INTEGERS = frozenset(("N", "N_base", "N_base_max"))
+#: lengths and tolerances > 0, factors > 1
+OPEN_LOW = frozenset(LIMITS) - INTEGERS
+#: what each numeric setting is (quoted when it is refused)
+HELP = {
+    "N": "Chebyshev points of the mode f and phi",
+    "N_base": "Chebyshev points of the base state",
+    "N_base_max": "largest N_base the Newton method raises N_base to, at least N_base",
+    "delta_lo": "d / h where the search starts",
+    "delta_max": "d / h where the search ends, --d-max",
+    "max_step": "largest factor of one Newton step in d / h",
+    "m_tol": "tolerance of the minimiser m_c",
+    "ratio": "geometric step of the bracketing grid in d / h",
+    "span": "modes stable at span x the first threshold are reported stable",
+    "xtol": "relative tolerance of the root d_w(m)",
+    "drift_tol": "largest drift ratio that passes the resolution check",
+    "resolution_tol": "largest relative change of d_w from N to 3N/2 that passes the check",
+}
+_BASE_WHY = ("the dense Newton Jacobian of the base state is (2N + 2)^2 and the state is "
+             "resolved to 1e-10 by N ~ 96-256")
 
-def _integer(name, value, low, high=None, why=""):
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-        raise ValueError(f"{name} = {value!r}: must be an integer >= {low}")
-    if value < low:
-        raise ValueError(f"{name} = {value}: must be an integer >= {low}")
-    if high is not None and value > high:
-        raise ValueError(f"{name} = {value}: at most {high}; {why}")
-    return int(value)
+
+def _why_n(n: int) -> str:
+    cost = f" ({n}: ~{(n / 48) ** 3 * 3e-3:.3g} s a solve, hundreds a threshold)" \
+        if n < 10 ** 9 else ""
+    return (f"the dense eigen-solve costs O(N^3) time and O(N^2) memory{cost} and "
+            "lambda_min is converged to 1e-8 by N ~ 24-48 (README, spectral convergence)")
 
 
-def _positive(name, value, low=0.0):
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)) \
-            or not (math.isfinite(value) and value > low):
-        raise ValueError(f"{name} = {value!r}: must be a finite number > {low:g}")
-    return float(value)
+#: why the upper bounds
+WHY = {
+    "N": _why_n,
+    "N_base": _BASE_WHY,
+    "N_base_max": _BASE_WHY,
+}
 
 
 def _modes(modes, model) -> tuple:
@@ -82,7 +123,7 @@ def _modes(modes, model) -> tuple:
 
 
 @dataclass(frozen=True)
-class Settings:
+class Settings(ValidatedSettings):
     """Solver settings of a wrinkling threshold (all dimensionless).
 
     Parameters
@@ -122,7 +163,7 @@ class Settings:
     N_base_max : int or None
         method 'newton': N_base is raised by 3/2 up to this when the base
         state is not resolved (large d / h); >= N_base.  None (the default):
-        max(256, N_base).
+        max(256, N_base), also after :meth:`with_` changes N_base.
     ratio : float
         Geometric step of that grid (> 1).
     span : float
@@ -154,33 +195,30 @@ class Settings:
     drift_tol: float = 1e-5
     resolution_tol: float = 1e-4
 
-    def __post_init__(self):
-        if self.model not in MODELS:
-            raise ValueError(f"model = {self.model!r}: choose one of {MODELS}")
-        if self.backend not in BACKENDS:
-            raise ValueError(f"backend = {self.backend!r}: choose one of {BACKENDS}")
-        if self.method not in METHODS:
-            raise ValueError(f"method = {self.method!r}: choose one of {METHODS}")
-        set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731 (frozen)
-        set_("N", _integer("N", self.N, N_MODE_MIN, N_MODE_MAX,
-                           f"the dense eigen-solve costs O(N^3) time and O(N^2) memory "
-                           f"({self.N}: ~{(self.N / 48) ** 3 * 3e-3:.3g} s a solve, "
-                           "hundreds a threshold) and lambda_min is converged to 1e-8 "
-                           "by N ~ 24-48 (README, spectral convergence)"))
-        set_("N_base", _integer("N_base", self.N_base, N_BASE_MIN, N_BASE_MAX,
-                                "the dense Newton Jacobian of the base state is (2N + 2)^2 "
-                                "and the state is resolved to 1e-10 by N ~ 96-256"))
-        set_("modes", _modes(self.modes, self.model))
-        if not isinstance(self.check, (bool, np.bool_)):
-            raise ValueError(f"check = {self.check!r}: must be True or False")
-        set_("check", bool(self.check))
-        if not isinstance(self.table, (bool, np.bool_)):
-            raise ValueError(f"table = {self.table!r}: must be True or False")
-        set_("table", bool(self.table))
+    LIMITS = LIMITS
+    INTEGERS = INTEGERS
+    OPEN_LOW = OPEN_LOW
+    HELP = HELP
+    WHY = WHY
+
+    def _check_rules(self) -> None:
+        """After the numeric fields (:data:`LIMITS`): the choices, the modes, the
+        flags, and the rules between fields."""
+        for name, choices in (("model", MODELS), ("backend", BACKENDS), ("method", METHODS)):
+            value = getattr(self, name)
+            if not isinstance(value, str) or value not in choices:
+                raise ValueError(f"{name} = {value!r}: choose one of {choices}")
+        self._set("modes", _modes(self.modes, self.model))
+        for name in ("check", "table"):
+            value = getattr(self, name)
+            if not isinstance(value, (bool, np.bool_)):
+                raise ValueError(f"{name} = {value!r}: must be True or False")
+            self._set(name, bool(value))
         if self.N_base_max is None:
-            set_("N_base_max", max(256, self.N_base))
-        set_("N_base_max", _integer("N_base_max", self.N_base_max, self.N_base, N_BASE_MAX,
-                                    "the base state's N may not exceed it"))
+            self._set("N_base_max", max(256, self.N_base))
+        self._set("N_base_max", check_number("N_base_max", self.N_base_max, self.N_base,
+                                             N_BASE_MAX, integer=True,
+                                             help=HELP["N_base_max"], why=_BASE_WHY))
         if self.check and (3 * self.N) // 2 > N_MODE_MAX:
             raise ValueError(f"N = {self.N}: the resolution check solves at 3N/2 = "
                              f"{(3 * self.N) // 2} > {N_MODE_MAX}; use N <= "
@@ -191,12 +229,7 @@ class Settings:
                 raise ValueError(f"N_base = {self.N_base}: the resolution check solves the "
                                  f"base state at 3 N_base/2 > {N_BASE_MAX}; use N_base <= "
                                  f"{top} or check=False (--no-check)")
-            set_("N_base_max", max(self.N_base, top))   # room for the 3/2 check
-        for name in ("delta_lo", "delta_max", "xtol", "drift_tol", "resolution_tol",
-                     "m_tol"):
-            set_(name, _positive(name, getattr(self, name)))
-        for name in ("ratio", "span", "max_step"):
-            set_(name, _positive(name, getattr(self, name), 1.0))
+            self._set("N_base_max", max(self.N_base, top))   # room for the 3/2 check
         if not self.delta_lo < self.delta_max:
             raise ValueError(f"delta_lo = {self.delta_lo:g} must be below delta_max = "
                              f"{self.delta_max:g}")
@@ -208,32 +241,29 @@ class Settings:
         if not isinstance(base, Settings):
             raise TypeError(f"settings must be a stability.Settings, got "
                             f"{type(base).__name__}")
-        unknown = sorted(set(overrides) - {f.name for f in fields(cls)})
-        if unknown:
-            raise TypeError(f"unknown setting(s) {', '.join(unknown)}; the settings are "
-                            + ", ".join(f.name for f in fields(cls)))
-        return replace(base, **overrides) if overrides else base
+        return base.with_(**overrides) if overrides else base
 
     def with_(self, **changes) -> "Settings":
-        """A copy with some fields changed (validated again)."""
-        return Settings.make(self, **changes)
+        """A copy with some fields changed (validated again); an N_base_max left
+        at its default follows a new N_base."""
+        if ("N_base" in changes and "N_base_max" not in changes
+                and self.N_base_max == max(256, self.N_base)):
+            changes["N_base_max"] = None
+        return super().with_(**changes)
 
     def refined(self) -> "Settings":
-        """The settings of the resolution check: N and N_base times 3/2."""
+        """The settings of the resolution check: N and N_base times 3/2 (not
+        checked again)."""
         nb = (3 * self.N_base) // 2
         return replace(self, N=(3 * self.N) // 2, N_base=nb,
-                       N_base_max=max(nb, self.N_base_max))
-
-    def to_dict(self) -> dict:
-        d = asdict(self)
-        d["modes"] = list(self.modes)
-        return d
+                       N_base_max=max(nb, self.N_base_max), check=False)
 
     @classmethod
     def from_dict(cls, d: dict) -> "Settings":
         d = dict(d)
-        d["modes"] = tuple(int(m) for m in d["modes"])
-        return cls(**d)
+        if "modes" in d:
+            d["modes"] = tuple(int(m) for m in d["modes"])
+        return super().from_dict(d)
 
 
 #: the defaults, for the numerical core's keyword arguments

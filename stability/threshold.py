@@ -29,11 +29,11 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import brentq
 
 import basestates as bs
 from basestates import BaseState, Problem
 from harness.blas import single_threaded
+from pathfollow import bracketed_root
 from basestates.contact import LiftOff
 from basestates.continuation import PLATE_RATIO
 from harness.jsonable import jsonable
@@ -174,9 +174,9 @@ def _root(problem, m, bracket, settings, states=None):
         states[delta] = st
         return lambda_min(st, m, settings)
 
-    root = brentq(g, lo.delta, hi.delta, xtol=settings.xtol * lo.delta,
-                  rtol=4 * np.finfo(float).eps, maxiter=100)
-    return root, states
+    root = bracketed_root(g, lo.delta, hi.delta, xtol=settings.xtol * lo.delta,
+                          rtol=4 * np.finfo(float).eps)
+    return root.x, states
 
 
 def _parabola_min(modes, values):

@@ -187,7 +187,7 @@ def _follow(args) -> int:
         if bar is not None:
             bar.close()
     text = _json(branch, sheet) if args.json else _text(branch)
-    if args.out and not save(args.out, lambda tmp: store._write(tmp, branch), text):
+    if args.out and not save(args.out, lambda tmp: store.create(tmp, branch), text):
         return EXIT_WRITE
     print(text)
     if branch.converged:

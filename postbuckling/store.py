@@ -10,20 +10,18 @@ is ever stored.
 """
 from __future__ import annotations
 
-import json
-import math
 from dataclasses import asdict
 
 import numpy as np
 
 from basestates import Problem
-from harness.files import atomic_write
-from harness.jsonable import jsonable
+from harness import store
+from harness.jsonable import unjson_float
 
 from .branch import STORED_KEYS, Branch, PathPoint, Step
 from .settings import Settings
 
-__all__ = ["write", "read", "FORMAT", "SUFFIXES"]
+__all__ = ["create", "write", "read", "FORMAT", "SUFFIXES"]
 
 FORMAT = "postbuckling-branch-2"     # 2: the pitchfork coefficient is "pitchfork"
 SUFFIXES = (".h5", ".hdf5")
@@ -31,54 +29,49 @@ _OPTIONAL = ("d_w_over_h", "supercritical", "pitchfork", "amplitude_coefficient"
              "amplitude_exponent")
 
 
-def _write(path, branch: Branch) -> None:
-    import h5py
-    with h5py.File(path, "w") as f:
-        f.attrs["format"] = FORMAT
-        f.attrs["problem"] = json.dumps(jsonable(asdict(branch.problem)))
-        f.attrs["settings"] = json.dumps(branch.settings.to_dict())
-        f.attrs["d_range"] = json.dumps(list(branch.d_range))
-        f.attrs["m"] = branch.m
-        for key in _OPTIONAL:
-            value = getattr(branch, key)
-            if value is not None:
-                f.attrs[key] = float(value)
-        f.attrs["complete"] = branch.complete
-        f.attrs["message"] = branch.message
-        g = f.create_group("steps")
-        for key in STORED_KEYS:
-            g[key] = np.array([getattr(s, key) for s in branch.steps])
-        n_theta = branch.settings.n_theta
-        size = len(branch.steps[0].q) if branch.steps else 0
-        g["R_over_lg"] = np.array([s.R_over_lg for s in branch.steps]).reshape(-1, n_theta)
-        g["q"] = np.array([s.q for s in branch.steps]).reshape(len(branch.steps), size)
-        f["theta"] = branch.steps[0].theta if branch.steps else np.zeros(0)
-        p = f.create_group("path")
-        p["delta"] = np.array([x.delta for x in branch.path])
-        p["epsilon"] = np.array([x.epsilon for x in branch.path])
-        size = len(branch.path[0].q) if branch.path else 0
-        p["q"] = np.array([x.q for x in branch.path]).reshape(len(branch.path), size)
+def _fill(f, branch: Branch) -> None:
+    f.attrs["format"] = FORMAT
+    store.set_json(f.attrs, "problem", asdict(branch.problem))
+    store.set_json(f.attrs, "settings", branch.settings.to_dict())
+    store.set_json(f.attrs, "d_range", list(branch.d_range))
+    f.attrs["m"] = branch.m
+    for key in _OPTIONAL:
+        value = getattr(branch, key)
+        if value is not None:
+            f.attrs[key] = float(value)
+    f.attrs["complete"] = branch.complete
+    f.attrs["message"] = branch.message
+    g = f.create_group("steps")
+    for key in STORED_KEYS:
+        g[key] = np.array([getattr(s, key) for s in branch.steps])
+    n_theta = branch.settings.n_theta
+    size = len(branch.steps[0].q) if branch.steps else 0
+    g["R_over_lg"] = np.array([s.R_over_lg for s in branch.steps]).reshape(-1, n_theta)
+    g["q"] = np.array([s.q for s in branch.steps]).reshape(len(branch.steps), size)
+    f["theta"] = branch.steps[0].theta if branch.steps else np.zeros(0)
+    p = f.create_group("path")
+    p["delta"] = np.array([x.delta for x in branch.path])
+    p["epsilon"] = np.array([x.epsilon for x in branch.path])
+    size = len(branch.path[0].q) if branch.path else 0
+    p["q"] = np.array([x.q for x in branch.path]).reshape(len(branch.path), size)
+
+
+def create(path, branch: Branch) -> None:
+    """Write ``branch`` to a new file ``path`` (in place; see :func:`write`)."""
+    store.create(path, lambda f: _fill(f, branch))
 
 
 def write(path, branch: Branch) -> None:
     """Write ``branch`` to ``path`` atomically (the file is whole or absent)."""
-    atomic_write(path, lambda tmp: _write(tmp, branch))
+    store.write(path, lambda f: _fill(f, branch))
 
 
 def read(path) -> Branch:
     """The branch stored at ``path`` (ValueError if it is not one)."""
-    import h5py
-    try:
-        f = h5py.File(path, "r")
-    except OSError as exc:
-        raise ValueError(f"{str(path)!r} is not an HDF5 branch file ({exc})")
-    with f:
-        if f.attrs.get("format") != FORMAT:
-            raise ValueError(f"{str(path)!r} is not a postbuckling branch file "
-                             f"(format {f.attrs.get('format')!r}, expected {FORMAT!r})")
-        problem = json.loads(f.attrs["problem"])
-        problem = Problem(**{k: (math.inf if v == "inf" else v) for k, v in problem.items()})
-        settings = Settings.from_dict(json.loads(f.attrs["settings"]))
+    with store.opened(path, "a postbuckling branch file", FORMAT) as f:
+        problem = store.get_json(f.attrs, "problem")
+        problem = Problem(**{k: unjson_float(v) for k, v in problem.items()})
+        settings = Settings.from_dict(store.get_json(f.attrs, "settings"))
         opt = {}
         for key in _OPTIONAL:
             opt[key] = float(f.attrs[key]) if key in f.attrs else None
@@ -94,7 +87,7 @@ def read(path) -> Branch:
         path = tuple(PathPoint(float(d), float(e), q) for d, e, q in
                      zip(p["delta"][()], p["epsilon"][()], p["q"][()]))
         return Branch(problem, int(f.attrs["m"]), settings,
-                      tuple(json.loads(f.attrs["d_range"])), opt["d_w_over_h"],
+                      tuple(store.get_json(f.attrs, "d_range")), opt["d_w_over_h"],
                       opt["supercritical"], opt["pitchfork"], opt["amplitude_coefficient"],
                       opt["amplitude_exponent"], tuple(steps), path, bool(f.attrs["complete"]), str(f.attrs["message"]))
 

@@ -72,7 +72,7 @@ def test_resume_of_a_foreign_file_is_refused(capsys, tmp_path):
     target.write_text("not hdf5")
     code, _, err = run(["follow", "--m", "7", "--d-range", "8:9:2", *FIG2, *COARSE,
                         "--out", str(target), "--resume"], capsys)
-    assert code == 2 and "not an HDF5 branch file" in err
+    assert code == 2 and "is not an HDF5 file" in err and "a postbuckling branch file" in err
 
 
 def test_axisymmetric_json(capsys):
@@ -155,7 +155,8 @@ def test_unwritable_result_is_printed_and_exits_3(capsys, tmp_path, monkeypatch)
         raise OSError("disk full")
 
     monkeypatch.setattr(files, "atomic_write", refuse)
-    monkeypatch.setattr(store, "atomic_write", refuse)
+    import harness.store as hdf5
+    monkeypatch.setattr(hdf5, "atomic_write", refuse)
     code, out, err = run(["follow", "--m", "7", "--d-range", "8,9", *FIG2, *COARSE,
                           "--no-progress", "--json", "--out", str(tmp_path / "b.h5")], capsys)
     assert code == 3 and "disk full" in err

@@ -66,6 +66,7 @@ from pathlib import Path
 
 import numpy as np
 
+from harness import store
 from harness.files import atomic_write
 from harness.jsonable import jsonable, unjson_float
 from ..settings import Settings, SettingsView
@@ -80,7 +81,6 @@ TIMING_COLUMNS = ("seconds",)
 FILL = -1
 TYPES = ("float", "int", "bool", "str")
 _HDF5_SUFFIXES = (".h5", ".hdf5", ".hdf")
-_HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
 
 
 def file_format(path) -> str:
@@ -397,44 +397,42 @@ class ScanTable(SettingsView):
         ``fill_value``), ``/mask/<column>`` for numeric columns (True =
         missing) and ``/stable`` [row, mode].
         """
-        h5py = _h5py()
-        atomic_write(Path(path), lambda p: self._write_h5(h5py, p))
+        store.write(Path(path), self._fill_h5)
 
-    def _write_h5(self, h5py, path) -> None:
-        with h5py.File(path, "w", track_order=True) as f:
-            f.attrs["meta"] = json.dumps(self.meta(), sort_keys=True)
-            f.attrs["description"] = self.description
-            f.attrs["toolkit_version"] = self.version
-            for name in ("model", "backend", "kind"):
-                f.attrs[name] = getattr(self, name)
-            f.attrs["N"], f.attrs["N_base"] = self.N, self.N_base
-            f.attrs["grid_keys"] = ",".join(self.keys)
-            g = f.create_group("grid")
-            for k, v in self.grid:
-                g.create_dataset(k, data=np.array(v, dtype=np.float64))
-            f.create_dataset("modes", data=np.array(self.modes, dtype=np.int64))
-            t, m = f.create_group("table", track_order=True), f.create_group("mask")
-            for j, (name, kind) in enumerate(zip(self.columns, self.types)):
-                vals = [r[j] for r in self.rows]
-                if kind == "str":
-                    ds = t.create_dataset(name, data=np.array(vals, dtype=object),
-                                          dtype=h5py.string_dtype("utf-8"))
-                else:
-                    col = self.column(name, masked=True)
-                    fill = False if kind == "bool" else FILL
-                    ds = t.create_dataset(name, data=col.filled(fill))
-                    ds.attrs["fill_value"] = fill
-                    m.create_dataset(name, data=np.ma.getmaskarray(col))
-                ds.attrs["type"] = kind
-            st = f.create_dataset("stable", data=self.stable())
-            st.attrs["description"] = ("True where mode /modes[k] is still stable in the "
-                                       "searched range of d (its d_w_m<m> is missing)")
+    def _fill_h5(self, f) -> None:
+        h5py = store.h5py()
+        store.set_json(f.attrs, "meta", self.meta())
+        f.attrs["description"] = self.description
+        f.attrs["toolkit_version"] = self.version
+        for name in ("model", "backend", "kind"):
+            f.attrs[name] = getattr(self, name)
+        f.attrs["N"], f.attrs["N_base"] = self.N, self.N_base
+        f.attrs["grid_keys"] = ",".join(self.keys)
+        g = f.create_group("grid")
+        for k, v in self.grid:
+            g.create_dataset(k, data=np.array(v, dtype=np.float64))
+        f.create_dataset("modes", data=np.array(self.modes, dtype=np.int64))
+        t, m = f.create_group("table", track_order=True), f.create_group("mask")
+        for j, (name, kind) in enumerate(zip(self.columns, self.types)):
+            vals = [r[j] for r in self.rows]
+            if kind == "str":
+                ds = t.create_dataset(name, data=np.array(vals, dtype=object),
+                                      dtype=h5py.string_dtype("utf-8"))
+            else:
+                col = self.column(name, masked=True)
+                fill = False if kind == "bool" else FILL
+                ds = t.create_dataset(name, data=col.filled(fill))
+                ds.attrs["fill_value"] = fill
+                m.create_dataset(name, data=np.ma.getmaskarray(col))
+            ds.attrs["type"] = kind
+        st = f.create_dataset("stable", data=self.stable())
+        st.attrs["description"] = ("True where mode /modes[k] is still stable in the "
+                                   "searched range of d (its d_w_m<m> is missing)")
 
     @classmethod
     def _read_h5(cls, path) -> "ScanTable":
-        h5py = _h5py()
-        with h5py.File(path, "r") as f:
-            table = cls.empty(json.loads(f.attrs["meta"]))
+        with store.opened(path, f"a {FORMAT} file") as f:
+            table = cls.empty(store.get_json(f.attrs, "meta"))
             cols = []
             for name, kind in zip(table.columns, table.types):
                 ds = f["table"][name]
@@ -463,7 +461,7 @@ class ScanTable(SettingsView):
         """
         path = Path(path)
         with open(path, "rb") as fh:
-            is_h5 = fh.read(8) == _HDF5_SIGNATURE
+            is_h5 = fh.read(8) == store.SIGNATURE
         try:
             return cls._read_h5(path) if is_h5 else cls._read_csv(path, strict)
         except ValueError as exc:
@@ -473,15 +471,6 @@ class ScanTable(SettingsView):
         except (OSError, KeyError, TypeError, UnicodeDecodeError) as exc:
             raise ValueError(f"{path}: not a readable {FORMAT} file ({type(exc).__name__}: "
                              f"{exc})") from None
-
-
-def _h5py():
-    try:
-        import h5py
-    except ImportError as exc:
-        raise ImportError("HDF5 output needs h5py: pip install h5py "
-                          "(or 'sheet-stability[io]'); or write .csv") from exc
-    return h5py
 
 
 def _span(values) -> str:

@@ -34,7 +34,7 @@ import numpy as np
 from pathfollow import NewtonError, Tolerances, newton as _newton
 
 from . import chebyshev as cheb
-from . import contact
+from . import contact, plate
 from .sheet import Problem
 
 __all__ = ["NewtonError", "residual", "jacobian", "newton", "plate_guess", "N_BASE_MIN",
@@ -193,12 +193,9 @@ def newton(u0, problem: Problem, delta: float, N: int, *, X_fixed=None,
 
 
 def plate_guess(problem: Problem, delta: float, N: int, X_fixed=None):
-    """Initial guess from the linear plate (Eqs. 15-17): X = x0 + 2^(3/2) delta^(1/4)."""
-    X = problem.x0 + 2.0 ** 1.5 * delta ** 0.25 if X_fixed is None else X_fixed
-    x = cheb.to_interval(cheb.nodes(N), problem.x0, X)
-    xi = (x - problem.x0) / (X - problem.x0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        W = delta * (1.0 - xi ** 4 + 4.0 * xi ** 2 * np.where(xi > 0, np.log(xi), 0.0))
+    """Initial guess from the linear plate (Eqs. 15-17, :mod:`basestates.plate`)."""
+    X = plate.radius(problem.x0, delta) if X_fixed is None else X_fixed
+    W = plate.deflection(delta, cheb.to_interval(cheb.nodes(N), problem.x0, X), problem.x0, X)
     Psi = np.zeros(N)
-    F = 4.0 * math.pi * math.sqrt(delta) + math.pi * problem.x0 ** 2
+    F = plate.force(problem.x0, delta)
     return np.concatenate([W, Psi, [F, X] if X_fixed is None else [F]])

@@ -29,11 +29,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .linalg import Factors
 from .nonlinear import NewtonError, Tolerances, newton
 from .roots import bracketed_root
 
 __all__ = ["Point", "natural", "Projection", "Path", "arclength", "switch", "Crossings",
-           "Stop", "SignChange", "Found", "bordered"]
+           "Stop", "SignChange", "Found", "bordered", "tangent"]
 
 
 @dataclass(frozen=True)
@@ -47,6 +48,16 @@ class Point:
     @property
     def iterations(self) -> int:
         return int(getattr(self.result, "iterations", 0))
+
+
+def tangent(jacobian, dp, equilibrate: bool = True) -> np.ndarray:
+    """dx/dp of a solution of G(x, p) = 0: G_x dx/dp = -G_p.
+
+    ``jacobian``: G_x at the solution (a matrix, or its :class:`Factors`);
+    ``dp``: G_p there.  The predictor of :func:`natural` and the exact
+    sensitivity of a converged state."""
+    factors = jacobian if isinstance(jacobian, Factors) else Factors.of(jacobian, equilibrate)
+    return factors.solve(-np.asarray(dp, dtype=float))
 
 
 def bordered(residual, jacobian, dp, tolerances: Tolerances = Tolerances(), *, scale=None,

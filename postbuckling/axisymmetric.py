@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from basestates import plate
 from harness.blas import single_threaded
 from pathfollow import Point, natural
 
@@ -26,12 +27,13 @@ GROWTH = 1.35
 
 
 def plate_guess(disc: Discretisation, delta: float) -> np.ndarray:
-    """The linear plate's solution as a starting guess (Eqs. 15-17)."""
-    X = max(2 ** 1.5 * delta ** 0.25, 2 * disc.problem.x0)
+    """The linear plate's solution as a starting guess (Eqs. 15-17,
+    :mod:`basestates.plate`, the same as the 1-D solver's)."""
+    x0 = disc.problem.x0
+    X = plate.radius(x0, delta)
     R = np.full(disc.n_theta, X)
     inner, _ = disc.patches(R)
-    xi = inner.x / X
-    W = delta * (1 - xi ** 4 + 4 * xi ** 2 * np.log(xi))
+    W = plate.deflection(delta, inner.x, x0, X)
     return disc.pack(Fields(W, 0 * W, np.zeros((disc.n_out, disc.n_theta)), R))
 
 

@@ -154,7 +154,7 @@ def _blocks(disc, f: Fields, delta, d: Fields | None = None) -> list:
     in the field directions d (batched, R held fixed)."""
     pr = disc.problem
     inner, outer = disc.patches(f.R)
-    kappa = pr.kappa / 2
+    ww = pr.kappa / 2          # 6 (1 - nu^2): the coefficient of [W, W] in compatibility
     lin = d is not None
     W, Pi, Po = (d.W, d.phi_in, d.phi_out) if lin else (f.W, f.phi_in, f.phi_out)
     sc_in = _per_theta((inner.length / 2) ** 4, W)
@@ -168,10 +168,10 @@ def _blocks(disc, f: Fields, delta, d: Fields | None = None) -> list:
         dP0 = {k: _batch(v, W) for k, v in dP0.items()}
         dW, dP = inner.derivatives(W), inner.derivatives(Pi)
         eq_w = inner.biharmonic(W) - inner.bracket(dP0, dW, W) - inner.bracket(dP, dW0, W)
-        eq_p = inner.biharmonic(Pi) + 2 * kappa * inner.bracket(dW0, dW, W)
+        eq_p = inner.biharmonic(Pi) + 2 * ww * inner.bracket(dW0, dW, W)
     else:
         eq_w = inner.biharmonic(W) - inner.bracket(dP0, dW0, W) + pr.gravity
-        eq_p = inner.biharmonic(Pi) + kappa * inner.bracket(dW0, dW0, W)
+        eq_p = inner.biharmonic(Pi) + ww * inner.bracket(dW0, dW0, W)
     eq_w = sc_in * np.tensordot(P_in, eq_w, axes=(1, 0))
     eq_p = sc_in * np.tensordot(P_in, eq_p, axes=(1, 0))
 

@@ -19,7 +19,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from basestates.contact import LiftOff
-from pathfollow import Factors, NewtonError, Point, Tolerances, bordered, newton
+from pathfollow import NewtonError, Point, Tolerances, bordered, newton
+from pathfollow import tangent as pathfollow_tangent
 
 from .fvk import Discretisation, jacobian, residual
 
@@ -117,4 +118,4 @@ def solve_bordered(disc: Discretisation, q0, delta0: float, row, row_delta: floa
 def tangent(disc: Discretisation, sol: Solution) -> np.ndarray:
     """dq/d delta at a converged solution: J dq = -dG/d delta = e (the rows
     W(x0) - delta)."""
-    return Factors.of(sol.jacobian).solve(-_delta_column(disc))
+    return pathfollow_tangent(sol.jacobian, _delta_column(disc))

@@ -26,6 +26,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
+import pathfollow
 from basestates import contact
 from basestates.state import lifted_fields
 from basestates.lifted import jacobian
@@ -75,9 +76,9 @@ def tangent(state) -> np.ndarray:
     """
     N = state.N
     J = jacobian(state.vector, state.problem, state.delta, N)
-    e = np.zeros(J.shape[0])
-    e[N - 3] = 1.0
-    return np.linalg.solve(J, e)
+    dR = np.zeros(J.shape[0])
+    dR[N - 3] = -1.0
+    return pathfollow.tangent(J, dR, equilibrate=False)
 
 
 def pencil_derivative(base, m, model: str, N: int, dU=None, dm: float = 0.0):

@@ -12,8 +12,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from scipy.optimize import brentq
-
 __all__ = ["Root", "bracketed_root", "narrow"]
 
 
@@ -80,6 +78,7 @@ def bracketed_root(g, lo: float, hi: float, *, xtol: float, rtol: float = 1e-13,
         return Root(float(hi), cache)
     if (a > 0) == (b > 0):
         raise ValueError(f"no sign change in [{lo:.6g}, {hi:.6g}] ({a:.3g}, {b:.3g})")
+    from scipy.optimize import brentq       # on first use: scipy.optimize is slow to import
     x = float(brentq(scalar, lo, hi, xtol=xtol, rtol=rtol))
     scalar(x)
     return Root(x, cache)

@@ -18,7 +18,6 @@ from dataclasses import dataclass, field
 from typing import Protocol, runtime_checkable
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from basestates import chebyshev as cheb
 
@@ -140,6 +139,7 @@ class Profile:
             s = 2.0 * (np.asarray(xq) - self.x_in) / (self.x_out - self.x_in) - 1.0
             return cheb.interp(self.x.size, s) @ v
         if name not in self._interp:
+            from scipy.interpolate import CubicSpline    # on use: slow to import
             self._interp[name] = CubicSpline(self.x, v)
         return self._interp[name](xq)
 

@@ -7,8 +7,6 @@ import json
 from harness.jsonable import jsonable
 from harness.options import fail, parse_float
 
-from ..fit import fit
-from ..scans import ScanTable
 
 __all__ = ["add_parser", "run"]
 
@@ -47,6 +45,8 @@ def run(args) -> int:
             if not sep:
                 raise ValueError(f"--where {item!r}: give KEY=VALUE, e.g. A=33.5")
             where[key.strip()] = parse_float(value)
+        from ..fit import fit                  # on use: scipy.stats is slow to import
+        from ..scans import ScanTable
         table = ScanTable.read(args.file, strict=True)
         res = fit(table, m0=args.m0, d_w0=args.d_w0, tau_max=args.tau_max, where=where)
     except FileNotFoundError:

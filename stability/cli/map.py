@@ -20,7 +20,6 @@ from basestates.state import Unresolved
 from harness.files import check_output, save
 from harness.options import EXIT_WRITE, range_type
 
-from ..modemap import mode_curve, neutral_curve
 from .options import add_solver_arguments, settings_from_args
 
 __all__ = ["add_parser", "run", "FORMATS"]
@@ -77,6 +76,7 @@ def run(args) -> int:
     deltas = _grid(args.d_range, getattr(args, "d_spacing", "linear"))
     modes = settings.modes
     try:
+        from ..modemap import mode_curve
         deltas, _, lam = mode_curve(problem, deltas, settings)
     except Unresolved as exc:
         raise Unresolved(f"{exc} (--N-base is {args.N_base}; the top of --d-range, "
@@ -102,6 +102,7 @@ def run(args) -> int:
                     f"{list(modes)}\nlambda_min = {lam.tolist()}", "--data")
     if not ok:
         return EXIT_WRITE
+    from ..modemap import neutral_curve
     dw = neutral_curve(deltas, lam)
     if np.isfinite(dw).any():
         j = int(np.nanargmin(dw))

@@ -1,7 +1,6 @@
 """``python -m stability validate``: the README's validation table, recomputed."""
 from __future__ import annotations
 
-from .. import validate
 
 __all__ = ["add_parser", "run"]
 
@@ -18,6 +17,7 @@ def add_parser(sub):
 
 
 def run(args) -> int:
+    from .. import validate
     if args.figure:
         validate.convergence_figure(args.figure)
     table = validate.render()

@@ -160,3 +160,25 @@ def test_no_bifurcation_in_range_gives_an_axisymmetric_branch():
     assert all(not s.wrinkled for s in b.steps)
     assert force(discretisation(FIG2, 7, COARSE), b.steps[0].q) == \
         pytest.approx(b.steps[0].F_tilde)
+
+
+def test_amplitude_is_the_fourier_coefficient_of_w_on_the_circle(branch):
+    """The reported amplitude against an independent measure: W sampled at 256
+    equally spaced angles round the whole disk on r = circle <R>, its cos(m theta)
+    coefficient by the FFT (exact for the represented harmonics), and max - min
+    from the same samples; the sampler itself reproduces the collocation values."""
+    from postbuckling.observables import sample
+    disc = discretisation(FIG2, 7, COARSE)
+    for s in [s for s in branch.steps if s.wrinkled]:
+        f = disc.unpack(s.q)
+        inner, _ = disc.patches(f.R)
+        assert np.allclose(sample(disc, s.q, inner.x, disc.basis.points[None, :]), f.W,
+                           rtol=0, atol=1e-10 * np.abs(f.W).max())
+        theta = 2 * np.pi * np.arange(256) / 256
+        r = COARSE.circle * float(np.mean(f.R))
+        w = sample(disc, s.q, np.full(256, r), theta)
+        c = np.fft.rfft(w) / 128
+        assert abs(c[7]) == pytest.approx(s.amplitude_over_h, rel=1e-6)
+        assert np.all(np.abs(c[1:7]) < 1e-8 * abs(c[7]))   # m-fold: no harmonic below m
+        dense = sample(disc, s.q, np.full(2048, r), np.linspace(0, 2 * np.pi, 2048))
+        assert np.ptp(dense) == pytest.approx(s.peak_to_peak_over_h, rel=1e-4)

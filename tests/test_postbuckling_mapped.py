@@ -59,3 +59,29 @@ def test_operators_act_on_batches_as_on_single_fields():
     u = rng.normal(size=(p.n, b.n, 3))
     for j in range(3):
         assert np.allclose(p.biharmonic(u)[..., j], p.biharmonic(u[..., j]))
+
+
+@pytest.mark.parametrize("m", [2, 3])
+def test_bracket_and_biharmonic_of_harmonic_polynomials(m):
+    """A manufactured check of every term of the polar bracket (the twist term
+    -2 (a_xt/x - a_t/x^2)(b_xt/x - b_t/x^2) included) and of the biharmonic on
+    a patch whose outer curve depends on theta (the mapping's beta != 0),
+    against Cartesian results: for a = Re f(z), b = Re g(z),
+    [a, b] = a_XX b_YY + a_YY b_XX - 2 a_XY b_XY = -2 Re(f'' conj(g'')).
+    With f = z^m, g = z^(2m):
+        [a, b] = -4 m^2 (m - 1)(2m - 1) x^(3m-4) cos(m theta),
+        [a, a] = -2 m^2 (m - 1)^2 x^(2m-4),
+    and grad^4 (x^(m+4) cos(m theta)) = (8m + 16)(4m + 4) x^m cos(m theta)."""
+    b = Sector(m, 10)
+    p = Patch(16, b, np.full(10, 0.5), 3 + 0.3 * np.cos(m * b.points))
+    x, th = p.x, b.points[None, :]
+    a = x ** m * np.cos(m * th)
+    g = x ** (2 * m) * np.cos(2 * m * th)
+    da, dg = p.derivatives(a), p.derivatives(g)
+    ab = -4 * m ** 2 * (m - 1) * (2 * m - 1) * x ** (3 * m - 4) * np.cos(m * th)
+    aa = -2 * m ** 2 * (m - 1) ** 2 * x ** (2 * m - 4) + 0 * th
+    assert np.max(np.abs(p.bracket(da, dg, a) - ab)) < 1e-8 * np.abs(ab).max()
+    assert np.max(np.abs(p.bracket(da, da, a) - aa)) < 1e-8 * np.abs(aa).max()
+    u = x ** (m + 4) * np.cos(m * th)
+    bh = (8 * m + 16) * (4 * m + 4) * x ** m * np.cos(m * th)
+    assert np.max(np.abs(p.biharmonic(u) - bh)) < 1e-7 * np.abs(bh).max()

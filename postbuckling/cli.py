@@ -68,7 +68,7 @@ def _parser() -> argparse.ArgumentParser:
     f.add_argument("--d-range", type=range_type("--d-range"), required=True,
                    metavar="START:STOP:COUNT",
                    help="the lifts d/h to report: start:stop:count or a comma list")
-    add_problem_arguments(f, outer=False)
+    add_problem_arguments(f, outer=False, slip=False)       # frictionless: no slip to choose
     _resolution(f)
     o = f.add_argument_group("output")
     o.add_argument("--out", metavar="FILE.h5", help="write the branch (HDF5) after every step")
@@ -79,7 +79,7 @@ def _parser() -> argparse.ArgumentParser:
     f.set_defaults(run=_follow)
     a = sub.add_parser("axisymmetric", help="one axisymmetric state of the 2-D discretisation")
     a.add_argument("--d-over-h", type=parse_float, required=True, help="the lift d/h (> 0)")
-    add_problem_arguments(a, outer=False)
+    add_problem_arguments(a, outer=False, slip=False)
     _resolution(a)
     a.add_argument("--json", action="store_true", help="print the state as JSON")
     a.set_defaults(run=_axisymmetric)
@@ -136,15 +136,8 @@ def _json(branch: Branch, sheet) -> str:
     return json.dumps(jsonable(d), indent=1)
 
 
-def _no_loose_mu(args, sheet) -> None:
-    if sheet is None and args.mu is not None:
-        raise ValueError(f"--mu {args.mu:g} needs a sheet in SI (--material or --E ...); the "
-                         "dimensionless problem takes --tau (0 for stage 1)")
-
-
 def _follow(args) -> int:
     problem, sheet = problem_from_args(args)
-    _no_loose_mu(args, sheet)
     settings = _settings(args)
     check_problem(problem, args.m)
     check_range(args.d_range)
@@ -199,7 +192,6 @@ def _follow(args) -> int:
 
 def _axisymmetric(args) -> int:
     problem, sheet = problem_from_args(args)
-    _no_loose_mu(args, sheet)
     check_problem(problem, 2)
     if not (math.isfinite(args.d_over_h) and args.d_over_h > 0):
         raise ValueError(f"--d-over-h {args.d_over_h:g}: the lift must be finite and > 0")

@@ -28,6 +28,35 @@ SHEET = ["--material", "mold_star_15", "--h", "2.7e-4", "--a", "0.104"]
 
 # ------------------------------------------------------ out-of-range physics ----
 
+# an option that would not apply is refused by name (one rule, basestates.arguments)
+@pytest.mark.parametrize("main, argv, words", [
+    (st_main, ["threshold", "--a-over-lg", "33.5", "--mu", "0.3"],
+     ["--mu 0.3 is an SI sheet parameter", "needs a sheet", "--tau"]),
+    (st_main, ["threshold", "--h", "2.7e-4", "--a", "0.104", "--rho", "1200"],
+     ["--h 0.00027, --a 0.104, --rho 1200 are SI sheet parameters"]),   # forgot --E
+    (st_main, ["threshold", "--r-ind", "1e-3"], ["--r-ind 0.001 is an SI sheet parameter"]),
+    (st_main, ["map", "--d-range", "12:20:3", "--g", "9.81", "--out", "/tmp/never_map.png"],
+     ["--g 9.81 is an SI sheet parameter"]),
+    (bs_main, ["--d-over-h", "15", "--outer", "clamped", "--a-over-lg", "5"],
+     ["--outer clamped", "--a-over-lg would not apply"]),
+    (bs_main, ["--d-over-h", "15", "--outer", "clamped", "--tau", "1", "--slip", "partial"],
+     ["--tau, --slip would not apply"]),
+    (bs_main, ["--d-over-h", "4", "--mu", "0.3"], ["--mu 0.3 is an SI sheet parameter"]),
+])
+def test_an_option_that_would_not_apply_is_refused(main, argv, words, capsys):
+    code, _, err = run(main, argv, capsys)
+    assert code == 2
+    for w in words:
+        assert w in err
+
+
+def test_the_frictionless_2d_solver_offers_no_slip(capsys):
+    from postbuckling.cli import main as pb_main
+    code, _, err = run(pb_main, ["follow", "--m", "7", "--slip", "partial",
+                                 "--d-range", "10:12:2"], capsys)
+    assert code == 2 and "--slip" in err
+
+
 @pytest.mark.parametrize("main, argv, words", [
     (bs_main, ["--d-over-h", "4", "--nu", "0.7"], ["nu = 0.7", "(-1, 0.5]"]),
     (bs_main, ["--d-over-h", "4", "--nu", "-1"], ["nu = -1.0"]),

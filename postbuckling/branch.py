@@ -7,6 +7,7 @@ import numpy as np
 
 from basestates import Problem
 
+from .indicators import Indicators
 from .settings import Settings
 
 __all__ = ["Step", "PathPoint", "Branch", "STEP_KEYS", "STORED_KEYS"]
@@ -14,7 +15,8 @@ __all__ = ["Step", "PathPoint", "Branch", "STEP_KEYS", "STORED_KEYS"]
 #: the scalar fields of a Step, in file and JSON order
 STEP_KEYS = ("d_over_h", "F_tilde", "F_axisymmetric", "amplitude_over_h",
              "peak_to_peak_over_h", "R_mean_over_lg", "R_min_over_lg", "R_max_over_lg",
-             "energy", "iterations", "converged", "wrinkled", "feasible")
+             "energy", "iterations", "energy_gap", "radial_tail", "angular_tail",
+             "converged", "wrinkled", "feasible")
 #: the scalar fields of a Step as stored (the mean of R is derived from R_over_lg)
 STORED_KEYS = tuple(k for k in STEP_KEYS if k != "R_mean_over_lg")
 
@@ -38,8 +40,13 @@ class Step:
         a lobe's tip and trough lie at theta = 0, pi/m, off the points)
     energy : total potential energy in B h^2 / l_g^2
     iterations : Newton iterations
-    converged : Newton converged (always True: a lift that does not converge is
-        not reported; the Branch's ``message`` says where the path stopped)
+    energy_gap, radial_tail, angular_tail : the error indicators
+        (postbuckling.indicators): |F~ - dE/d delta| / F~ and the largest
+        coefficient tails of W and Phi
+    converged : every indicator met its tolerance (Settings.energy_tol,
+        tail_tol); Newton converged for every reported step (a lift that
+        does not converge is not reported: the Branch's ``message`` says where
+        the path stopped)
     wrinkled : on the wrinkled branch (False: axisymmetric)
     feasible : the contact conditions hold (postbuckling.contact)
     q : the discrete unknowns (postbuckling.fvk.Discretisation.unpack)
@@ -56,6 +63,9 @@ class Step:
     R_max_over_lg: float
     energy: float
     iterations: int
+    energy_gap: float
+    radial_tail: float
+    angular_tail: float
     converged: bool
     wrinkled: bool
     feasible: bool
@@ -127,7 +137,19 @@ class Branch:
 
     @property
     def converged(self) -> bool:
+        """Complete, and every step converged (its indicators within the
+        Settings' tolerances) and feasible (the contact conditions hold)."""
         return self.complete and all(s.converged and s.feasible for s in self.steps)
+
+    def unresolved(self) -> list:
+        """The steps whose indicators missed their tolerance:
+        [(d_over_h, [(indicator, value, tolerance, remedy), ...]), ...]."""
+        out = []
+        for s in self.steps:
+            failed = Indicators(s.energy_gap, s.radial_tail, s.angular_tail).failed(self.settings)
+            if failed:
+                out.append((s.d_over_h, failed))
+        return out
 
     def column(self, key: str) -> np.ndarray:
         return np.array([getattr(s, key) for s in self.steps], dtype=float)

@@ -25,6 +25,7 @@ from .axisymmetric import axisymmetric_branch
 from .branch import Branch
 from .continuation import check_problem, check_range, discretisation, follow
 from .newton import LiftOff, NewtonError
+from .indicators import indicators
 from .observables import energy, force
 from .settings import DEFAULTS, HELP, Settings
 from . import store
@@ -38,17 +39,20 @@ EXIT_CODES = ("exit codes: 0 done, 1 computed but not converged (the path stoppe
 
 
 RESOLUTION = ("n_in", "n_out", "n_theta")
+#: the tolerances of a converged step (postbuckling.indicators)
+TOLERANCES = ("energy_tol", "tail_tol")
 
 
 def _resolution(p) -> None:
-    g = p.add_argument_group("resolution (docs/postbuckling.md section 5)")
-    for name in RESOLUTION:
-        g.add_argument("--" + name.replace("_", "-"), type=int, default=getattr(DEFAULTS, name),
+    g = p.add_argument_group("resolution and its tolerances (docs/postbuckling.md section 5)")
+    for name in RESOLUTION + TOLERANCES:
+        g.add_argument("--" + name.replace("_", "-"), type=int if name in RESOLUTION else
+                       parse_float, default=getattr(DEFAULTS, name),
                        help=f"{HELP[name]} (default {getattr(DEFAULTS, name)})")
 
 
 def _settings(args) -> Settings:
-    return Settings(**{name: getattr(args, name) for name in RESOLUTION})
+    return Settings(**{name: getattr(args, name) for name in RESOLUTION + TOLERANCES})
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -117,12 +121,13 @@ def _text(branch: Branch) -> str:
         lines.append(f"m = {branch.m}: the wrinkled branch leaves the axisymmetric one at "
                      f"d_w/h = {branch.d_w_over_h:.6g} ({kind}{coef})")
     lines.append(f"{'d/h':>8} {'F~':>10} {'F~ axisym':>10} {'a/h':>8} {'ptp/h':>8} "
-                 f"{'R_min':>8} {'R_max':>8} {'its':>4} {'ok':>3}")
+                 f"{'R_min':>8} {'R_max':>8} {'its':>4} {'E gap':>8} {'tail':>8} {'ok':>3}")
     for s in branch.steps:
         ok = "yes" if s.converged and s.feasible else "no"
         lines.append(f"{s.d_over_h:8.4g} {s.F_tilde:10.5g} {s.F_axisymmetric:10.5g} "
                      f"{s.amplitude_over_h:8.4f} {s.peak_to_peak_over_h:8.4f} "
-                     f"{s.R_min_over_lg:8.4f} {s.R_max_over_lg:8.4f} {s.iterations:4d} {ok:>3}")
+                     f"{s.R_min_over_lg:8.4f} {s.R_max_over_lg:8.4f} {s.iterations:4d} "
+                     f"{s.energy_gap:8.1e} {max(s.radial_tail, s.angular_tail):8.1e} {ok:>3}")
     if branch.message:
         lines.append(f"stopped: {branch.message}")
     return "\n".join(lines)
@@ -185,8 +190,16 @@ def _follow(args) -> int:
     print(text)
     if branch.converged:
         return EXIT_OK
-    print(f"error: the branch is not complete: {branch.message or 'a step failed the contact checks'}",
-          file=sys.stderr)
+    if not branch.complete:
+        print(f"error: the branch is not complete: {branch.message}", file=sys.stderr)
+    for d, failed in branch.unresolved():
+        print(f"error: the state at d/h = {d:g} is not resolved: " + "; ".join(
+            f"{name} {value:.1e} > {tol:g} ({remedy})" for name, value, tol, remedy in failed),
+            file=sys.stderr)
+    for s in branch.steps:
+        if not s.feasible:
+            print(f"error: the state at d/h = {s.d_over_h:g} fails the contact checks",
+                  file=sys.stderr)
     return EXIT_NOT_CONVERGED
 
 
@@ -199,9 +212,13 @@ def _axisymmetric(args) -> int:
     one = discretisation(problem, 2, settings, 1)
     s = axisymmetric_branch(one, [args.d_over_h])[0]
     R = float(one.unpack(s.q).R[0])
-    out = {"d_over_h": args.d_over_h, "R_over_lg": R, "F_tilde": force(one, s.q),
+    F = force(one, s.q)
+    ind = indicators(one, s.q, s.delta, F, s.jacobian)
+    failed = ind.failed(settings)
+    out = {"d_over_h": args.d_over_h, "R_over_lg": R, "F_tilde": F,
            "energy": energy(one, s.q, s.delta), "iterations": s.iterations,
-           "converged": True, "n_in": settings.n_in, "n_out": settings.n_out}
+           "energy_gap": ind.energy_gap, "radial_tail": ind.radial_tail,
+           "converged": not failed, "n_in": settings.n_in, "n_out": settings.n_out}
     if sheet is not None:
         out["si"] = {"d_m": args.d_over_h * sheet.h, "R_m": R * sheet.l_g,
                      "F_N": out["F_tilde"] * sheet.force_unit}
@@ -209,7 +226,13 @@ def _axisymmetric(args) -> int:
         print(json.dumps(jsonable(out), indent=1))
     else:
         print(f"d/h = {args.d_over_h:g}: R/l_g = {R:.8g}, F~ = {out['F_tilde']:.8g} "
-              f"(n_in = {settings.n_in}, n_out = {settings.n_out})")
+              f"(n_in = {settings.n_in}, n_out = {settings.n_out}; energy identity "
+              f"{ind.energy_gap:.1e}, radial tail {ind.radial_tail:.1e})")
+    if failed:
+        print(f"error: the state at d/h = {args.d_over_h:g} is not resolved: " + "; ".join(
+            f"{name} {value:.1e} > {tol:g} ({remedy.replace('--n-theta and ', '')})"
+            for name, value, tol, remedy in failed), file=sys.stderr)
+        return EXIT_NOT_CONVERGED
     return EXIT_OK
 
 

@@ -33,6 +33,7 @@ from .branch import Branch, PathPoint, Step
 from .contact import violations
 from .fvk import Discretisation
 from .newton import LiftOff, NewtonError, corrector, solve
+from .indicators import indicators
 from .observables import amplitude, contact_extremes, energy, force
 from .settings import DEFAULTS, Settings
 
@@ -81,13 +82,20 @@ def check_range(d_range) -> tuple:
     return tuple(float(x) for x in d)
 
 
-def _step(disc, q, delta, its, wrinkled, settings, F_axi) -> Step:
+def _step(disc, sol, wrinkled, settings, F_axi) -> Step:
+    """The reported Step of a converged Solution of ``disc`` (for an
+    axisymmetric state: of the one-point discretisation, spread to disc's)."""
+    delta = sol.delta
+    F = force(disc if wrinkled else disc.with_theta(1), sol.q)
+    ind = indicators(disc if wrinkled else disc.with_theta(1), sol.q, delta, F, sol.jacobian)
+    q = sol.q if wrinkled else spread(disc, sol.q)
     a, p2p = amplitude(disc, q, settings.circle) if wrinkled else (0.0, 0.0)
     v = violations(disc, q, delta)
     R = disc.unpack(q).R
-    return Step(float(delta), force(disc, q), float(F_axi), a, p2p, R.copy(),
+    return Step(float(delta), F, float(F_axi), a, p2p, R.copy(),
                 disc.basis.points.copy(), *contact_extremes(disc, q), energy(disc, q, delta),
-                int(its), True, bool(wrinkled), v.ok, q)
+                int(sol.iterations), ind.energy_gap, ind.radial_tail, ind.angular_tail,
+                not ind.failed(settings), bool(wrinkled), v.ok, q)
 
 
 def _scan_axisymmetric(disc, d_range):
@@ -102,6 +110,10 @@ def _scan_axisymmetric(disc, d_range):
             s = axisymmetric_branch(one, [d], start=states[-1] if states else None)[0]
         except LiftOff as exc:
             why = str(exc)
+            break
+        except NewtonError as exc:
+            why = (f"the axisymmetric state did not converge at d/h <= {d:g} ({exc}); raise "
+                   "--n-in / --n-out")
             break
         states.append(s)
         signs.append(np.linalg.slogdet(restricted_jacobian(two, spread(two, s.q), d))[0])
@@ -183,15 +195,20 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
 
     states, bracket, why = _scan_axisymmetric(disc, d_range)
     by_delta = {s.delta: s for s in states}
+    cut = None                              # the axisymmetric path is reported below it
     F_axi = {d: force(one, by_delta[d].q) for d in d_range if d in by_delta}
     if bracket is not None:
-        bif = locate(disc, (bracket[0].delta, bracket[1].delta), axi_start=bracket[0])
-        d_w = bif.delta
+        try:
+            bif = locate(disc, (bracket[0].delta, bracket[1].delta), axi_start=bracket[0])
+            d_w = cut = bif.delta
+        except (NewtonError, RuntimeError) as exc:
+            why = (f"the bifurcation in d/h = [{bracket[0].delta:g}, {bracket[1].delta:g}] was "
+                   f"not located: {exc}")
+            cut, bracket = bracket[0].delta, None          # report the states below it
     for d in d_range:                       # the axisymmetric part of the path
-        if d in done or d not in by_delta or (d_w is not None and d >= d_w):
+        if d in done or d not in by_delta or (cut is not None and d >= cut):
             continue
-        emit(_step(disc, spread(disc, by_delta[d].q), d, by_delta[d].iterations, False,
-                   settings, F_axi[d]))
+        emit(_step(disc, by_delta[d], False, settings, F_axi[d]))
     if bracket is None:
         return _branch(not why and len(done) == len(d_range), why)
 
@@ -201,7 +218,7 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
     for d in [d for d in d_range if d >= d_w and d not in F_axi]:
         try:
             last = axisymmetric_branch(one, [d], start=last)[0]
-        except LiftOff as exc:
+        except (LiftOff, NewtonError) as exc:
             beyond = f"{exc} (the lifts from d/h = {d:g} on are not followed)"
             break
         F_axi[d] = force(one, last.q)
@@ -216,8 +233,8 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
         sol = solve(disc, guess, d, settings.tol, settings.max_iter)
         return Point(sol.delta, sol.q, sol)
 
-    crossings = Crossings(targets, at, lambda p: emit(_step(
-        disc, p.x, p.p, p.result.iterations, True, settings, F_axi[p.p])), label="d/h")
+    crossings = Crossings(targets, at, lambda p: emit(_step(disc, p.result, True, settings,
+                                                            F_axi[p.p])), label="d/h")
     raw = corrector(disc, settings.tol, settings.max_iter)
     lift_off = []
 

@@ -29,6 +29,8 @@ LIMITS = {
     "min_step": (1e-6, 1.0),
     "max_steps": (1, 10000),
     "circle": (0.2, 0.999),   # amplitude circle, as a fraction of the mean R
+    "energy_tol": (1e-10, 1.0),   # |F~ - dE/d delta| / F~ of a converged step
+    "tail_tol": (1e-12, 1.0),     # coefficient tails of a converged step
 }
 #: the counts (int or numpy integer); the others are finite numbers
 INTEGERS = frozenset(("n_in", "n_out", "n_theta", "max_iter", "max_steps"))
@@ -44,6 +46,8 @@ HELP = {
     "min_step": "smallest arclength step",
     "max_steps": "arclength steps",
     "circle": "amplitude circle as a fraction of the mean detachment radius",
+    "energy_tol": "tolerance of the energy identity |F - dE/d delta| / F",
+    "tail_tol": "tolerance of the radial and angular coefficient tails",
 }
 
 
@@ -63,6 +67,9 @@ class Settings(ValidatedSettings):
     min_step : float the step below which the path is given up (not converged)
     max_steps : int  arclength steps before the path is given up
     circle : float   the amplitude circle r = circle * mean R (fraction of R)
+    energy_tol : float  a step is converged when |F~ - dE/d delta| / F~ <= energy_tol
+    tail_tol : float    ... and its radial and angular coefficient tails are <= tail_tol
+                        (postbuckling.indicators)
     """
 
     n_in: int = 64
@@ -75,6 +82,8 @@ class Settings(ValidatedSettings):
     min_step: float = 1e-3
     max_steps: int = 400
     circle: float = 0.9
+    energy_tol: float = 1e-4
+    tail_tol: float = 1e-4
 
     LIMITS = LIMITS
     INTEGERS = INTEGERS

@@ -23,7 +23,7 @@ from .settings import Settings
 
 __all__ = ["create", "write", "read", "FORMAT", "SUFFIXES"]
 
-FORMAT = "postbuckling-branch-2"     # 2: the pitchfork coefficient is "pitchfork"
+FORMAT = "postbuckling-branch-3"     # 2: "pitchfork"; 3: the error indicators per step
 SUFFIXES = (".h5", ".hdf5")
 _OPTIONAL = ("d_w_over_h", "supercritical", "pitchfork", "amplitude_coefficient",
              "amplitude_exponent")

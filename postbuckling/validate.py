@@ -81,6 +81,17 @@ def _num(value, fmt):
     return "-" if value is None else format(value, fmt)
 
 
+def _why(branch) -> str:
+    """Why a branch is not converged: where it stopped, or from which lift its
+    states miss which indicator's tolerance."""
+    if not branch.complete:
+        return branch.message
+    bad = branch.unresolved()
+    names = sorted({name for _, f in bad for name, *_ in f})
+    return f"unresolved from d/h = {bad[0][0]:.2f} ({', '.join(names)})" if bad else \
+        "a contact check failed"
+
+
 def branch_rows(linear):
     """The m* branch to 1.5 d_w, and the onset of m*-1, m*+1."""
     rows, table = [], []
@@ -91,18 +102,20 @@ def branch_rows(linear):
         kind = {True: "yes", False: "no (subcritical)", None: "no bifurcation"}[b.supercritical]
         rows.append([str(m), _num(b.d_w_over_h, ".4f"), kind, _num(b.pitchfork, ".2f"),
                      _num(b.amplitude_exponent, ".4f"), _num(b.amplitude_coefficient, ".4f"),
-                     "yes" if b.converged else f"no: {b.message}"])
+                     "yes" if b.converged else f"no: {_why(b)}"])
         if m == linear.m:
             by_lift = {s.d_over_h: s for s in b.steps}
             for f in lifts:
                 s = by_lift.get(f * d_w)
                 if s is None:
-                    table.append([f"{f:.2f}", f"{f * d_w:.3f}"] + ["not reached"] * 6)
+                    table.append([f"{f:.2f}", f"{f * d_w:.3f}"] + ["not reached"] * 8)
                     continue
                 table.append([f"{f:.2f}", f"{s.d_over_h:.3f}", f"{s.F_tilde:.2f}",
                               f"{s.F_axisymmetric:.2f}", _pct(s.F_tilde, s.F_axisymmetric),
                               f"{s.amplitude_over_h:.4f}", f"{s.peak_to_peak_over_h:.4f}",
-                              f"{s.R_min_over_lg:.3f} - {s.R_max_over_lg:.3f}"])
+                              f"{s.R_min_over_lg:.3f} - {s.R_max_over_lg:.3f}",
+                              _e(s.energy_gap), _e(max(s.radial_tail, s.angular_tail)),
+                              "yes" if s.converged else "no"])
     return rows, table
 
 
@@ -141,9 +154,13 @@ def render() -> str:
                        br_rows),
         "",
         f"Check 4: F(d) on the m* = {linear.m} branch against the axisymmetric state at "
-        "the same lift (d in units of the linear d_w).",
+        "the same lift (d in units of the linear d_w), with each state's error indicators "
+        "(`postbuckling.indicators`): the energy identity |F~ - dE/d delta| / F~ and the "
+        "largest coefficient tail of W and Phi; converged: both within the default "
+        f"tolerances (energy_tol = {d.energy_tol:g}, tail_tol = {d.tail_tol:g}).",
         "",
         markdown_table(("d/d_w", "d/h", "F~ wrinkled", "F~ axisymmetric", "difference",
-                        "a/h", "max - min of w/h", "R/l_g"), f_rows),
+                        "a/h", "max - min of w/h", "R/l_g", "energy identity", "tail",
+                        "converged"), f_rows),
         END]
     return "\n".join(parts)

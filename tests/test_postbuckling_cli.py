@@ -13,7 +13,9 @@ from postbuckling.cli import main
 from cli_helpers import run as run_main
 
 FIG2 = ["--nu", "0.47", "--x0", "0.32", "--a-over-lg", "33.5", "--tau", "0"]
-COARSE = ["--n-in", "40", "--n-theta", "4"]
+#: coarse for speed, with the tolerances loosened to what it reaches (see
+#: tests/test_postbuckling_continuation.py: the indicators at n_in = 40)
+COARSE = ["--n-in", "40", "--n-theta", "4", "--energy-tol", "1e-2", "--tail-tol", "0.1"]
 
 
 def run(argv, capsys):
@@ -161,3 +163,37 @@ def test_unwritable_result_is_printed_and_exits_3(capsys, tmp_path, monkeypatch)
                           "--no-progress", "--json", "--out", str(tmp_path / "b.h5")], capsys)
     assert code == 3 and "disk full" in err
     assert [s["d_over_h"] for s in json.loads(out)["steps"]] == [8, 9]
+
+
+def test_an_unresolved_branch_exits_1_naming_the_indicator_and_the_remedy(capsys):
+    """The coarse branch at the default tolerances: computed, every step
+    reported with its indicators, exit 1 with what failed and what to raise."""
+    code, out, err = run(["follow", "--m", "7", "--d-range", "15,16.5", *FIG2, "--n-in", "40",
+                          "--n-theta", "4", "--no-progress", "--json"], capsys)
+    assert code == 1
+    steps = json.loads(out)["steps"]
+    assert [s["converged"] for s in steps] == [False, False]
+    assert all(s["energy_gap"] > 1e-4 for s in steps)
+    assert "d/h = 16.5 is not resolved" in err and "energy_gap" in err
+    assert "angular_tail" in err and "raise --n-theta" in err
+
+
+def test_a_diverged_newton_is_not_called_lift_off(capsys):
+    """The state exists (R = 12.17 l_g < a = 33.5 l_g at d/h = 16): an
+    unresolved discretisation that does not converge says so, and never that
+    the sheet lifts off (which only a converged state beyond the edge is)."""
+    code, _, err = run(["axisymmetric", "--d-over-h", "16", *FIG2, "--n-in", "20",
+                        "--n-out", "8"], capsys)
+    assert code == 1 and "did not converge" in err and "lifts off" not in err
+
+
+def test_follow_that_does_not_converge_returns_the_steps_done(capsys):
+    """n_in = n_out = 16: the axisymmetric scan fails above d/h ~ 9.7; follow
+    returns the partial branch (exit 1, the reason, the lift reached)
+    instead of raising."""
+    from basestates import Problem
+    from postbuckling import Settings, follow
+    b = follow(Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0), 7, [8.0, 12.0, 16.0],
+               Settings(n_in=16, n_out=16, n_theta=4))
+    assert not b.complete and "did not converge" in b.message and "raise --n-in" in b.message
+    assert [s.d_over_h for s in b.steps] == [8.0] and b.d_w_over_h is None

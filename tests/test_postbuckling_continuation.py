@@ -16,7 +16,9 @@ from postbuckling.newton import solve
 from postbuckling.observables import energy, force
 
 FIG2 = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0)
-COARSE = Settings(n_in=40, n_out=16, n_theta=4)
+#: coarse for speed, with the tolerances loosened to what it reaches (energy gap
+#: 2e-3 .. 5e-3, angular tail up to 7e-2 at d/h = 18): the tests of the path
+COARSE = Settings(n_in=40, n_out=16, n_theta=4, energy_tol=1e-2, tail_tol=0.1)
 LIFTS = (14.0, 15.0, 16.0, 16.5, 17.0, 18.0)
 
 
@@ -182,3 +184,35 @@ def test_amplitude_is_the_fourier_coefficient_of_w_on_the_circle(branch):
         assert np.all(np.abs(c[1:7]) < 1e-8 * abs(c[7]))   # m-fold: no harmonic below m
         dense = sample(disc, s.q, np.full(2048, r), np.linspace(0, 2 * np.pi, 2048))
         assert np.ptp(dense) == pytest.approx(s.peak_to_peak_over_h, rel=1e-4)
+
+
+def test_a_coarse_branch_is_not_called_converged_at_the_default_tolerances(branch):
+    """The same states judged by the default tolerances (1e-4): every step
+    fails the energy identity (n_in = 40), the wrinkled ones the angular tail
+    too, and each failure names its remedy."""
+    strict = follow(FIG2, 7, LIFTS, COARSE.with_(energy_tol=1e-4, tail_tol=1e-4),
+                    resume=None)
+    assert strict.complete and not strict.converged
+    bad = dict(strict.unresolved())
+    assert sorted(bad) == list(LIFTS)
+    for s in strict.steps:
+        names = {name for name, *_ in bad[s.d_over_h]}
+        assert "energy_gap" in names
+        assert ("angular_tail" in names) == s.wrinkled
+        assert not s.converged
+    remedies = {r for f in bad.values() for *_, r in f}
+    assert remedies == {"raise --n-theta and --n-in", "raise --n-theta"}
+
+
+def test_energy_identity_falls_with_the_radial_resolution():
+    """F~ = dE/d delta on the axisymmetric state at d/h = 12 (the tangent
+    difference of postbuckling.indicators): the gap falls from ~2e-3 at
+    n_in = 40 to ~5e-6 at n_in = 64."""
+    from postbuckling.indicators import indicators
+    gaps = []
+    for n in (40, 48, 56, 64):
+        one = discretisation(FIG2, 7, Settings(n_in=n), 1)
+        s = axisymmetric_branch(one, [12.0])[0]
+        gaps.append(indicators(one, s.q, 12.0, force(one, s.q), s.jacobian).energy_gap)
+    assert all(b < a for a, b in zip(gaps, gaps[1:])), gaps
+    assert gaps[0] > 1e-3 and gaps[-1] < 2e-5

@@ -77,3 +77,16 @@ def test_energy_derivative_is_the_indenter_force():
     gap closes with resolution (measured 1.1e-4 at n_in = 48, 1.7e-6 at 64)."""
     coarse, fine = _energy_slope_error(48), _energy_slope_error(64)
     assert fine < 1e-5 and fine < coarse / 10
+
+
+def test_axisymmetric_branch_refuses_a_lift_below_its_start():
+    """It used to return the start state for a lower lift ([16, 8] -> [16, 16])."""
+    from postbuckling.axisymmetric import axisymmetric_branch
+    from postbuckling.continuation import discretisation
+    from postbuckling import Settings
+    one = discretisation(Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0), 7, Settings(n_in=40), 1)
+    start = axisymmetric_branch(one, [16.0])[0]
+    with pytest.raises(ValueError, match="below the start"):
+        axisymmetric_branch(one, [8.0], start=start)
+    two = axisymmetric_branch(one, [16.5, 17.0], start=start)
+    assert [s.delta for s in two] == [16.5, 17.0]

@@ -12,8 +12,8 @@ from .linalg import Factors, SingularMatrix
 from .nonlinear import NewtonError, NewtonResult, Tolerances, newton
 from .roots import Root, bracketed_root, narrow
 from .continuation import (Crossings, Found, Path, Point, Projection, SignChange, Stop,
-                           arclength, bordered, natural, switch, tangent)
+                           arclength, bordered, natural, secant, switch, tangent)
 
 __all__ = ["Factors", "SingularMatrix", "NewtonError", "NewtonResult", "Tolerances", "newton",
            "Root", "bracketed_root", "narrow", "Point", "natural", "Projection", "Path",
-           "arclength", "bordered", "switch", "tangent", "Crossings", "Stop", "SignChange", "Found"]
+           "arclength", "bordered", "secant", "switch", "tangent", "Crossings", "Stop", "SignChange", "Found"]

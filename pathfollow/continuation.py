@@ -34,7 +34,7 @@ from .nonlinear import NewtonError, Tolerances, newton
 from .roots import bracketed_root
 
 __all__ = ["Point", "natural", "Projection", "Path", "arclength", "switch", "Crossings",
-           "Stop", "SignChange", "Found", "bordered", "tangent"]
+           "Stop", "SignChange", "Found", "bordered", "tangent", "secant"]
 
 
 @dataclass(frozen=True)
@@ -93,9 +93,19 @@ def bordered(residual, jacobian, dp, tolerances: Tolerances = Tolerances(), *, s
     return correct
 
 
+def secant(p: float, near: Point, far: Point, log: bool = True) -> np.ndarray:
+    """The secant predictor at p through two solutions (in log p by default):
+    x = near.x + w (near.x - far.x), w = (p - p_near) / (p_near - p_far)."""
+    if log:
+        w = math.log(p / near.p) / math.log(near.p / far.p)
+    else:
+        w = (p - near.p) / (near.p - far.p)
+    return near.x + w * (near.x - far.x)
+
+
 def natural(solve, start: Point, targets, *, max_ratio: float, tangent=None,
             shortest: float = 1e-4) -> list:
-    """Points at each of the increasing parameters ``targets`` (>= start.p > 0).
+    """Points at each of the parameters ``targets`` (> 0), monotone away from start.p.
 
     Parameters
     ----------
@@ -103,11 +113,14 @@ def natural(solve, start: Point, targets, *, max_ratio: float, tangent=None,
         The corrector at fixed p; raises NewtonError when it fails.
     start : Point
         A solution at start.p.
+    targets : sequence of float
+        Strictly increasing from start.p upwards, or strictly decreasing from
+        it downwards (the first target sets the direction).
     max_ratio : float
         The largest factor between consecutive parameters (> 1).
     tangent : callable(Point) -> ndarray, optional
         dx/dp at a solution: the predictor of the first step (else the
-        start itself).
+        start itself); later steps take the secant in log p.
     shortest : float
         A step of ratio below 1 + shortest that still fails re-raises the
         corrector's NewtonError.
@@ -121,20 +134,19 @@ def natural(solve, start: Point, targets, *, max_ratio: float, tangent=None,
     targets = [float(t) for t in np.atleast_1d(targets)]
     if any(not (math.isfinite(t) and t > 0) for t in targets):
         raise ValueError(f"targets {targets}: the parameters must be finite and > 0")
-    if any(b <= a for a, b in zip(targets, targets[1:])):
-        raise ValueError("targets must increase strictly")
-    if targets and targets[0] < start.p:
-        raise ValueError(f"target {targets[0]:g} lies below the start {start.p:g}: continue "
-                         "from a point below it")
+    up = not targets or targets[0] >= start.p
+    if any((b <= a) if up else (b >= a) for a, b in zip(targets, targets[1:])):
+        raise ValueError(f"targets must {'increase' if up else 'decrease'} strictly away from "
+                         f"the start {start.p:g}")
+    ratio = max_ratio if up else 1.0 / max_ratio
     prev, cur = None, start
     out = []
     for target in targets:
-        while cur.p < target:
-            p = min(target, cur.p * max_ratio)
+        while (cur.p < target) if up else (cur.p > target):
+            p = min(target, cur.p * ratio) if up else max(target, cur.p * ratio)
             while True:
                 if prev is not None:
-                    w = math.log(p / cur.p) / math.log(cur.p / prev.p)
-                    guess = cur.x + w * (cur.x - prev.x)
+                    guess = secant(p, cur, prev)
                 elif tangent is not None:
                     guess = cur.x + (p - cur.p) * tangent(cur)
                 else:
@@ -143,7 +155,7 @@ def natural(solve, start: Point, targets, *, max_ratio: float, tangent=None,
                     new = solve(guess, p)
                     break
                 except NewtonError:
-                    if p / cur.p < 1.0 + shortest:
+                    if abs(math.log(p / cur.p)) < math.log1p(shortest):
                         raise
                     p = cur.p * math.sqrt(p / cur.p)
             prev, cur = cur, new

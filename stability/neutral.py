@@ -40,6 +40,8 @@ from basestates import BaseState, Problem
 from basestates.contact import LiftOff
 from basestates.continuation import PLATE_RATIO
 from basestates.state import Unresolved
+from pathfollow import Point, natural
+
 from .operator import assemble
 from .sensitivity import eigenvalue_derivative, left_vector, pencil_derivative, tangent
 from .settings import MIN_MODE, Settings
@@ -81,8 +83,9 @@ class Evaluation:
 class Family:
     """Base states of one problem at one N_base, continued along delta.
 
-    A new state is one Newton solve from the nearest known state, predicted
-    along its exact tangent dU/d delta; a failed Newton halves the step.
+    A new state is continued (``pathfollow.natural``) from the nearest known
+    state, predicted along its exact tangent dU/d delta; a failed Newton
+    shortens the step.
     """
 
     def __init__(self, problem: Problem, settings: Settings, N_base: int, start=None):
@@ -120,18 +123,19 @@ class Family:
             self.tangents[st.delta] = tangent(st)
         return self.tangents[st.delta]
 
-    def at(self, delta: float, depth: int = 0) -> BaseState:
+    def at(self, delta: float) -> BaseState:
+        """The state at delta by ``pathfollow.natural`` from the nearest known
+        state (up or down), its exact tangent predicting the first step."""
         if delta in self.states:
             return self.states[delta]
         near = min(self.states.values(), key=lambda t: abs(math.log(t.delta / delta)))
-        guess = near.vector + self.tangent(near) * (delta - near.delta)
-        try:
-            return self._add(bs.solve(self.problem, delta, N=self.N_base, start=guess))
-        except bs.NewtonError:
-            if depth > 6:
-                raise
-        self.at(math.sqrt(near.delta * delta), depth + 1)        # halve the step
-        return self.at(delta, depth + 1)
+
+        def solve(guess, d):
+            st = bs.solve(self.problem, d, N=self.N_base, start=guess)
+            return Point(d, st.vector, st)
+        point = natural(solve, Point(near.delta, near.vector, near), [delta],
+                        max_ratio=self.s.max_step, tangent=lambda p: self.tangent(p.result))[0]
+        return self._add(point.result)
 
 
 def evaluate(fam: Family, delta: float, m: float, derivatives=("delta", "m")) -> Evaluation:

@@ -139,13 +139,22 @@ def test_natural_continuation_shortens_a_failed_step():
     assert max(ratios) > 1.2 and any(r < 1.2 for r in ratios)     # 2 refused, sqrt(2) taken
 
 
-def test_natural_continuation_refuses_a_target_below_the_start():
+def test_natural_continuation_goes_down_as_well_as_up():
     solve = _cubic_solver()
     start = solve(np.array([1.0]), 2.0)
-    with pytest.raises(ValueError, match="below the start"):
+    down = pf.natural(solve, start, [1.5, 0.2], max_ratio=1.5)
+    assert [pt.p for pt in down] == [1.5, 0.2]
+    assert all(abs(pt.x[0] - _root(pt.p)) < 1e-12 for pt in down)
+    with pytest.raises(ValueError, match="decrease strictly"):
         pf.natural(solve, start, [1.0, 3.0], max_ratio=1.5)
-    with pytest.raises(ValueError, match="increase"):
+    with pytest.raises(ValueError, match="increase strictly"):
         pf.natural(solve, start, [3.0, 2.5], max_ratio=1.5)
+
+
+def test_secant_predictor_is_exact_on_a_line():
+    a, b = pf.Point(1.0, np.array([2.0])), pf.Point(2.0, np.array([4.0]))
+    assert pf.secant(3.0, b, a, log=False)[0] == pytest.approx(6.0)
+    assert pf.secant(4.0, b, a)[0] == pytest.approx(6.0)      # linear in log p
 
 
 # the circle x^2 + p^2 = 1: a fold in p at p = 1 (x = 0)

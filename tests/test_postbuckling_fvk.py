@@ -79,14 +79,20 @@ def test_energy_derivative_is_the_indenter_force():
     assert fine < 1e-5 and fine < coarse / 10
 
 
-def test_axisymmetric_branch_refuses_a_lift_below_its_start():
-    """It used to return the start state for a lower lift ([16, 8] -> [16, 16])."""
+def test_axisymmetric_branch_below_its_start_is_the_state_there():
+    """It used to return the start state for a lower lift ([16, 8] -> [16, 16]):
+    now it continues down to it, the same state as from the plate; a lift on
+    the wrong side of the first is refused."""
     from postbuckling.axisymmetric import axisymmetric_branch
     from postbuckling.continuation import discretisation
     from postbuckling import Settings
     one = discretisation(Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0), 7, Settings(n_in=40), 1)
     start = axisymmetric_branch(one, [16.0])[0]
-    with pytest.raises(ValueError, match="below the start"):
-        axisymmetric_branch(one, [8.0], start=start)
+    down = axisymmetric_branch(one, [8.0], start=start)[0]
+    fresh = axisymmetric_branch(one, [8.0])[0]
+    assert down.delta == 8.0
+    assert np.max(np.abs(down.q - fresh.q)) < 1e-8 * np.abs(fresh.q).max()
+    with pytest.raises(ValueError, match="decrease strictly"):
+        axisymmetric_branch(one, [8.0, 17.0], start=start)
     two = axisymmetric_branch(one, [16.5, 17.0], start=start)
     assert [s.delta for s in two] == [16.5, 17.0]

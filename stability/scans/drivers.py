@@ -44,6 +44,7 @@ from tqdm import tqdm
 
 import basestates as bs
 from basestates import Problem, Sheet
+import pathfollow
 from harness.blas import single_threaded
 from harness.files import OutputError, check_output
 from .. import eigen
@@ -93,8 +94,11 @@ def _guess(point: Point, points, previous_row, earlier_row):
         return d1, m1
     t, t1, t0 = point.values[-1][1], prev.values[-1][1], points[prev.previous].values[-1][1]
     d0, m0 = earlier_row["d_w_over_h"], earlier_row["m_continuous"]
-    f = (t - t1) / (t1 - t0)
-    return d1 + (d1 - d0) * f, (None if m1 is None or m0 is None else m1 + (m1 - m0) * f)
+    both = m1 is not None and m0 is not None
+    near, far = (pathfollow.Point(t1, np.array([d1, m1 if both else 0.0])),
+                 pathfollow.Point(t0, np.array([d0, m0 if both else 0.0])))
+    d, m = pathfollow.secant(t, near, far, log=False)
+    return float(d), (float(m) if both else None)
 
 
 def _threshold(point: Point, start, settings: Settings, guess=None):

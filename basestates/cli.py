@@ -13,12 +13,12 @@ import sys
 
 from harness.files import check_output, save
 from harness.jsonable import jsonable
-from harness.options import (EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK, EXIT_WRITE, fail,
-                             parse_args, parse_float)
+from harness.options import (EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK, EXIT_WRITE,
+                             ComputationFailed, computing, fail, parse_args, parse_float)
 
 from .arguments import add_problem_arguments, problem_from_args
-from .continuation import solve
-from .lifted import N_BASE_DEFAULT, N_BASE_MAX, N_BASE_MIN, NewtonError
+from .continuation import check_lift, solve
+from .lifted import N_BASE_DEFAULT, N_BASE_MAX, N_BASE_MIN, NewtonError, check_points
 from .state import BASE_TAIL_TOL
 
 __all__ = ["main"]
@@ -75,8 +75,11 @@ def main(argv=None) -> int:
             delta = args.d / sheet.h
         else:
             delta = args.d_over_h
-        state = solve(problem, delta, N=args.N)
-    except NewtonError as exc:                 # computed, did not converge
+        check_lift(delta)                  # validated before computing (exit 2)
+        check_points(args.N)
+        with computing():
+            state = solve(problem, delta, N=args.N)
+    except (NewtonError, ComputationFailed) as exc:     # computed, no resolved state
         fail(str(exc), EXIT_NOT_CONVERGED)
     except ValueError as exc:
         fail(str(exc))

@@ -22,7 +22,7 @@ from .lifted import N_BASE_DEFAULT, NewtonError, check_points, newton, plate_gue
 from .sheet import Problem
 from .state import BaseState
 
-__all__ = ["solve", "branch", "solve_fixed_radius", "slip_onset", "DELTA_START",
+__all__ = ["solve", "branch", "solve_fixed_radius", "slip_onset", "check_lift", "DELTA_START",
            "PLATE_RATIO"]
 
 #: First lift of a continuation: nearly linear plate, so the plate guess converges.
@@ -65,7 +65,8 @@ def _unknowns(start, N: int) -> np.ndarray:
     return np.concatenate([E @ start.W, E @ start.Psi, [start.F, start.X]])
 
 
-def _check_delta(delta):
+def check_lift(delta) -> None:
+    """Refuse a lift that is not positive and finite (ValueError naming delta)."""
     if not (math.isfinite(delta) and delta > 0):
         raise ValueError(f"delta = d/h = {delta}: the lift must be positive and finite")
 
@@ -84,7 +85,7 @@ def branch(problem: Problem, deltas, N: int = N_BASE_DEFAULT, start: BaseState |
     check_points(N)
     deltas = [float(d) for d in np.atleast_1d(deltas)]
     for d in deltas:
-        _check_delta(d)
+        check_lift(d)
     if any(b <= a for a, b in zip(deltas, deltas[1:])):
         raise ValueError("deltas must increase strictly")
     solve_at = _corrector(problem, N, X_fixed)
@@ -110,7 +111,7 @@ def solve(problem: Problem, delta: float, N: int = N_BASE_DEFAULT, start=None) -
     raises :class:`NewtonError` if it does not converge.  Without, continuation
     from the small-lift plate solution (:func:`branch`).
     """
-    _check_delta(delta)
+    check_lift(delta)
     check_points(N)
     if start is None:
         return branch(problem, [delta], N)[-1]

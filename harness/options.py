@@ -10,6 +10,7 @@ Nothing here knows the physics: the problem options are
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import sys
 
@@ -17,7 +18,7 @@ import numpy as np
 
 __all__ = ["EXIT_OK", "EXIT_NOT_CONVERGED", "EXIT_BAD_INPUT", "EXIT_WRITE",
            "EXIT_INTERRUPTED", "parse_float", "fail", "parse_args", "parse_range",
-           "range_type"]
+           "range_type", "ComputationFailed", "computing"]
 
 #: exit codes of every command line of the toolkit (README, "Exit codes")
 EXIT_OK = 0
@@ -145,3 +146,19 @@ def range_type(option: str, kind: str = "values"):
         return parse_range(text, option, kind)
     convert.__name__ = kind             # argparse names the type in some messages
     return convert
+
+
+class ComputationFailed(RuntimeError):
+    """The input was accepted and the computation ran, but gave no result
+    (exit 1, EXIT_NOT_CONVERGED): a ValueError raised while computing."""
+
+
+@contextlib.contextmanager
+def computing():
+    """The computing phase of a command: everything before it validates the
+    input (a ValueError there is a refusal, exit 2), a ValueError raised
+    inside it is a failed computation (:class:`ComputationFailed`, exit 1)."""
+    try:
+        yield
+    except ValueError as exc:
+        raise ComputationFailed(str(exc)) from exc

@@ -19,7 +19,8 @@ from basestates.arguments import add_problem_arguments, problem_from_args
 from harness.files import OutputError, check_output, save
 from harness.jsonable import jsonable
 from harness.options import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK,
-                             EXIT_WRITE, fail, parse_args, parse_float, range_type)
+                             EXIT_WRITE, ComputationFailed, computing, fail, parse_args,
+                             parse_float, range_type)
 
 from .axisymmetric import axisymmetric_branch
 from .branch import Branch
@@ -179,8 +180,9 @@ def _follow(args) -> int:
                 print(f"warning: --out {args.out!r} could not be written ({exc}); "
                       "computing on", file=sys.stderr)
     try:
-        branch = follow(problem, args.m, args.d_range, settings, progress=progress,
-                        on_step=on_step, resume=resume)
+        with computing():
+            branch = follow(problem, args.m, args.d_range, settings, progress=progress,
+                            on_step=on_step, resume=resume)
     finally:
         if bar is not None:
             bar.close()
@@ -210,7 +212,8 @@ def _axisymmetric(args) -> int:
         raise ValueError(f"--d-over-h {args.d_over_h:g}: the lift must be finite and > 0")
     settings = _settings(args)
     one = discretisation(problem, 2, settings, 1)
-    s = axisymmetric_branch(one, [args.d_over_h])[0]
+    with computing():
+        s = axisymmetric_branch(one, [args.d_over_h])[0]
     R = float(one.unpack(s.q).R[0])
     F = force(one, s.q)
     ind = indicators(one, s.q, s.delta, F, s.jacobian)
@@ -240,7 +243,7 @@ def main(argv=None) -> int:
     args = parse_args(_parser(), argv)
     try:
         return args.run(args)
-    except (NewtonError, LiftOff) as exc:       # computed: no state, or the sheet lifts off
+    except (NewtonError, LiftOff, ComputationFailed) as exc:   # computed: no state
         fail(str(exc), EXIT_NOT_CONVERGED)
     except ValueError as exc:
         fail(str(exc), EXIT_BAD_INPUT)

@@ -66,7 +66,6 @@ def test_the_frictionless_2d_solver_offers_no_slip(capsys):
     (bs_main, ["--d-over-h", "4", "--x0", "0.3", "--a-over-lg", "0.2"],
      ["A = a / l_g = 0.2", "wider than the sheet"]),
     (bs_main, ["--d-over-h", "4", *SHEET, "--r-ind", "0.2"], ["r_ind = 0.2", "a = 0.104"]),
-    (bs_main, ["--d-over-h", "16", "--a-over-lg", "5"], ["whole sheet lifts off"]),
     (bs_main, ["--d-over-h", "4", "--x0", "0"], ["x0", "x0 = 0.1"]),
     (bs_main, ["--d-over-h", "4", "--tau", "inf"], ["tau = inf", "finite"]),
     (bs_main, ["--d-over-h", "-3"], ["delta = d/h = -3.0"]),
@@ -401,3 +400,17 @@ def test_basestate_newton_failure_exits_1(capsys, monkeypatch):
     monkeypatch.setattr(cli, "solve", fails)
     code, _, err = run(bs_main, ["--d-over-h", "4"], capsys)
     assert code == 1 and "did not converge" in err
+
+
+@pytest.mark.parametrize("main, argv, words", [
+    (bs_main, ["--d-over-h", "16", "--a-over-lg", "5"], ["whole sheet lifts off"]),
+    (st_main, ["threshold", "--tau", "3", "--d-max", "40", "--modes", "5:9"],
+     ["goes unstable below d/h = 40"]),
+])
+def test_a_computation_without_result_exits_1_not_2(main, argv, words, capsys):
+    """The input was accepted and computed on: exit 1 with the reason (exit 2
+    is only for a refusal before computing)."""
+    code, _, err = run(main, argv, capsys)
+    assert code == 1
+    for w in words:
+        assert w in err

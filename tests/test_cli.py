@@ -42,8 +42,8 @@ def test_basestate_si_and_csv(tmp_path, capsys):
 def test_basestate_bad_input_names_parameter():
     r = run("basestates", "--d-over-h", "4", "--nu", "0.7")
     assert r.returncode == 2 and "nu = 0.7" in r.stderr
-    r = run("basestates", "--d-over-h", "16", "--a-over-lg", "5")
-    assert r.returncode == 2 and "whole sheet lifts off" in r.stderr
+    r = run("basestates", "--d-over-h", "16", "--a-over-lg", "5")   # computed: lifts off
+    assert r.returncode == 1 and "whole sheet lifts off" in r.stderr
     r = run("basestates", "--d", "1e-3")
     assert r.returncode == 2 and "needs a sheet" in r.stderr
 

@@ -46,6 +46,8 @@ def main(argv=None) -> int:
     except SlepcMissing as exc:
         fail(str(exc))
     except (Unresolved, NewtonError, RuntimeError) as exc:   # computed, did not converge
+        # (RuntimeError includes harness.options.ComputationFailed: a ValueError
+        # raised while computing, after every input was accepted)
         fail(str(exc), EXIT_NOT_CONVERGED)
     except ValueError as exc:
         fail(str(exc), EXIT_BAD_INPUT)

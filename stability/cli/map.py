@@ -18,7 +18,7 @@ import numpy as np
 from basestates.arguments import add_problem_arguments, problem_from_args
 from basestates.state import Unresolved
 from harness.files import check_output, save
-from harness.options import EXIT_WRITE, range_type
+from harness.options import EXIT_WRITE, computing, range_type
 
 from .options import add_solver_arguments, settings_from_args
 
@@ -77,7 +77,8 @@ def run(args) -> int:
     modes = settings.modes
     try:
         from ..modemap import mode_curve
-        deltas, _, lam = mode_curve(problem, deltas, settings)
+        with computing():
+            deltas, _, lam = mode_curve(problem, deltas, settings)
     except Unresolved as exc:
         raise Unresolved(f"{exc} (--N-base is {args.N_base}; the top of --d-range, "
                          f"d/h = {deltas[-1]:g}, needs the most)") from exc

@@ -8,7 +8,7 @@ import sys
 from basestates.arguments import add_problem_arguments, problem_from_args
 from harness.files import check_output, save
 from harness.jsonable import jsonable
-from harness.options import EXIT_NOT_CONVERGED, EXIT_OK, EXIT_WRITE
+from harness.options import EXIT_NOT_CONVERGED, EXIT_OK, EXIT_WRITE, computing
 
 from ..threshold import find_threshold
 from .options import add_solver_arguments, settings_from_args
@@ -66,7 +66,8 @@ def run(args) -> int:
     settings = settings_from_args(args)
     if args.modes is not None and not settings.table:
         settings = settings.with_(table=True)      # --modes given: the per-mode table
-    res = find_threshold(problem, settings)
+    with computing():
+        res = find_threshold(problem, settings)
     out = res.to_dict()
     d_star, why = res.d_star_over_h, res.d_star_note
     if sheet is not None:

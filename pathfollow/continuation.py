@@ -264,7 +264,8 @@ class Path:
 
 def arclength(correct, a: Point, b: Point, projection: Projection, *, step: float,
               min_step: float, max_steps: int, easy: int = 4, events=(),
-              done=lambda: False, on_point=None, label: str = "p") -> Path:
+              done=lambda: False, on_point=None, label: str = "p",
+              max_turn: float = 1.0) -> Path:
     """Pseudo-arclength continuation from the last two points a, b.
 
     Parameters
@@ -291,6 +292,13 @@ def arclength(correct, a: Point, b: Point, projection: Projection, *, step: floa
         Called with every accepted point after its events.
     label : str
         The parameter's name in messages.
+    max_turn : float
+        Continuity: a corrected point farther than ``max_turn * ds`` from the
+        predicted one, in the projection or in the state (scaled by the
+        predictor's own step), is a jump to another branch: the step is
+        refused and halved.  A path that cannot go on without jumping stops
+        with a 'snap' event (the last point and the state the corrector
+        jumped to).
 
     Returns
     -------
@@ -311,8 +319,9 @@ def arclength(correct, a: Point, b: Point, projection: Projection, *, step: floa
         t = chord / length
         target_c = cb + ds * t
         f = ds / length
+        guess = b.x + f * (b.x - a.x)
         try:
-            new = correct(b.x + f * (b.x - a.x), b.p + f * (b.p - a.p), t @ projection.C,
+            new = correct(guess, b.p + f * (b.p - a.p), t @ projection.C,
                           float(t @ projection.c), float(t @ target_c))
         except NewtonError as exc:
             ds /= 2
@@ -320,6 +329,21 @@ def arclength(correct, a: Point, b: Point, projection: Projection, *, step: floa
                 return Path(tuple(points), tuple(found), False,
                             f"the arclength step fell below min_step = {min_step:g} near "
                             f"{label} = {b.p:.4g} (last corrector: {exc})", n)
+            continue
+        off = float(np.linalg.norm(projection(new.x, new.p) - target_c)) / ds
+        scale = max(1.0, float(np.abs(guess).max()))
+        moved = float(np.abs(guess - b.x).max()) / scale
+        off_state = float(np.abs(new.x - guess).max()) / scale / max(moved, 1e-300)
+        if off > max_turn or off_state > max(max_turn, 1.0) * 4:
+            ds /= 2
+            if ds < min_step:
+                snap = Found("snap", b.p, new,
+                             f"snap near {label} = {b.p:.6g}: no continuous path on (the "
+                             f"corrector jumps to a state at {label} = {new.p:.6g}, "
+                             f"{off:.2g} step lengths off the predicted point); a fold or "
+                             "a loss of stability")
+                found.append(snap)
+                return Path(tuple(points), tuple(found), False, snap.message, n)
             continue
         n += 1
         for event in events:

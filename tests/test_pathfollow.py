@@ -243,3 +243,28 @@ def test_switch_follows_the_pitchfork():
     for pt, eps in zip(pts, (0.1, 0.2)):
         assert pt.x[0] == pytest.approx(eps, abs=1e-13)
         assert pt.p == pytest.approx(1 + eps ** 2, abs=1e-12)
+
+
+def test_a_jump_to_another_branch_is_refused_and_reported_as_a_snap():
+    """x^3 - x = p followed in p alone (the projection sees only p): at the
+    fold p = 2 / (3 sqrt 3) the corrector can only land on the far branch; the
+    path refuses that jump, halves its step down to min_step, and stops with a
+    'snap' event at the fold instead of continuing on the other branch."""
+    def correct(guess, p_guess, row_x, row_p, target):      # exact: the real root nearest
+        p = target / row_p                                   # the guess (the far one only,
+        return pf.Point(p, np.array([_real_root(p, guess[0])]))   # past the fold)
+    a = pf.Point(-0.2, np.array([_real_root(-0.2, -1.2)]))
+    b = pf.Point(-0.1, np.array([_real_root(-0.1, -1.2)]))
+    proj = pf.Projection(np.array([[0.0]]), np.array([1.0]))
+    path = pf.arclength(correct, a, b, proj, step=0.1, min_step=1e-4, max_steps=500)
+    fold = 2 / (3 * math.sqrt(3))
+    assert not path.complete and path.found[-1].name == "snap" and "snap near p" in path.message
+    assert abs(path.points[-1].p - fold) < 1e-2
+    assert all(pt.x[0] < -1 / math.sqrt(3) for pt in path.points)   # never left the branch
+    assert path.found[-1].point.x[0] > 0                             # what it would jump to
+
+
+def _real_root(p, near):
+    roots = np.roots([1, 0, -1, -p])
+    roots = roots[np.abs(roots.imag) < 1e-12].real
+    return float(roots[np.argmin(np.abs(roots - near))])

@@ -326,12 +326,12 @@ def neutral_minimum(fam: Family, e: Evaluation, m_range: tuple) -> tuple:
 
 
 def _integer_minimum(fam: Family, mc: float, d_c: float, curvature: float, modes: tuple,
-                     known: dict) -> int:
+                     known: dict, stable: set) -> int:
     """m* over the integers around m_c within ``modes`` (their Neutral points
     added to ``known``), widened until the minimum is interior to the computed
     set (or at an end of ``modes``).  An integer that stays stable up to
-    delta_max is no candidate (and ends the widening on its side); raises
-    NoInstability if every integer tried is stable."""
+    delta_max is no candidate (and ends the widening on its side; it is added
+    to ``stable``); raises NoInstability if every integer tried is stable."""
     allowed = set(modes)
     first = [k for k in sorted({math.floor(mc), math.ceil(mc)}) if k in allowed]
     if not first:                                  # m_c outside the searched modes
@@ -349,8 +349,6 @@ def _integer_minimum(fam: Family, mc: float, d_c: float, curvature: float, modes
             j = near[0]
             return j.delta + j.slope * (k - j.m) + 0.5 * curvature * (k - j.m) ** 2
         return d_c + 0.5 * curvature * (k - mc) ** 2
-
-    stable = set()
 
     def compute(k):
         if k not in known and k not in stable:
@@ -383,7 +381,8 @@ class Search:
     """What :func:`search` found (:func:`stability.find_threshold` makes the result).
 
     m : m*;  star : Evaluation at d_w(m*) (lambda ~ 0);  integers : {k: Neutral}
-    of the integers computed;  m_c, d_c : the minimiser over real m and
+    of the integers computed;  stable : the integers proved stable up to
+    delta_max;  m_c, d_c : the minimiser over real m and
     d_w(m_c);  m_c_converged;  edge : m* an end of the searched modes;
     continued : started from a guess or start;  family : the base states.
     """
@@ -397,6 +396,7 @@ class Search:
     edge: bool
     continued: bool
     family: Family
+    stable: frozenset = frozenset()
 
 
 def search(problem: Problem, settings: Settings, *, start: BaseState | None = None,
@@ -444,8 +444,8 @@ def search(problem: Problem, settings: Settings, *, start: BaseState | None = No
     tried = set()
     while True:
         mc, d_c, curvature, ok = neutral_minimum(fam, e, m_range)
-        known = {}
-        m_star = _integer_minimum(fam, mc, d_c, curvature, modes, known)
+        known, stable = {}, set()
+        m_star = _integer_minimum(fam, mc, d_c, curvature, modes, known, stable)
         n = known[m_star]
         star = n.e if n.delta == n.e.delta else evaluate(fam, n.delta, m_star, ())
         earlier = None
@@ -462,4 +462,5 @@ def search(problem: Problem, settings: Settings, *, start: BaseState | None = No
                                               low=s.delta_lo).e)
     edge = m_star in (modes[0], modes[-1])
     return Search(m=int(m_star), star=star, integers=known, m_c=float(mc), d_c=float(d_c),
-                  m_c_converged=ok, edge=bool(edge), continued=continued, family=fam)
+                  m_c_converged=ok, edge=bool(edge), continued=continued, family=fam,
+                  stable=frozenset(stable))

@@ -49,10 +49,18 @@ __all__ = ["ModeThreshold", "ThresholdResult", "lambda_min", "find_threshold"]
 
 @dataclass(frozen=True)
 class ModeThreshold:
-    """d_w(m) / h of one mode; ``None`` when it does not go unstable in the searched range."""
+    """d_w(m) / h of one computed mode; ``None`` when the search proved it
+    stable up to ``stable_to`` (d/h).  A mode that was not computed is not
+    in ``ThresholdResult.modes`` at all."""
 
     m: int
     d_w_over_h: float | None
+    stable_to: float | None = None
+
+    def __post_init__(self):
+        if (self.d_w_over_h is None) == (self.stable_to is None):
+            raise ValueError(f"ModeThreshold m = {self.m}: give d_w_over_h (unstable) or "
+                             "stable_to (proved stable up to there), not both or neither")
 
 
 @dataclass(frozen=True, eq=False)
@@ -127,7 +135,8 @@ class ThresholdResult(SettingsView):
         d_w_over_h) comes last, so that the end of a long line still shows it."""
         p = self.problem
         return jsonable(dict(
-            modes=[dict(m=t.m, d_w_over_h=t.d_w_over_h) for t in self.modes],
+            modes=[dict(m=t.m, d_w_over_h=t.d_w_over_h, stable_to=t.stable_to)
+                   for t in self.modes],
             nu=p.nu, x0=p.x0, A=p.A, tau=p.tau, slip=p.slip,
             slip_front_over_lg=self.base_state.slip_front_over_lg,
             complete_slip=self.base_state.complete_slip,
@@ -313,7 +322,9 @@ def _sweep(problem, s, start, progress) -> ThresholdResult:
     if not roots:
         raise RuntimeError(f"no mode of {s.modes[0]}..{s.modes[-1]} goes unstable below "
                            f"d/h = {searched:g}; the search ended at {stopped}")
-    table = tuple(ModeThreshold(m, roots[m][0] if m in roots else None) for m in s.modes)
+    # a mode that did not go unstable is stable up to where the grid got (proved)
+    table = tuple(ModeThreshold(m, roots[m][0]) if m in roots else
+                  ModeThreshold(m, None, float(searched)) for m in s.modes)
     m_star = min(roots, key=lambda m: roots[m][0])
     d_w, cache = roots[m_star]
     (lo_star, _), (hi_star, _) = brackets[m_star]
@@ -410,7 +421,8 @@ def _newton_table(found, s):
             out[k] = known[k].delta
         except neutral.NoInstability:
             out[k] = None
-    return tuple(ModeThreshold(k, None if out[k] is None else float(out[k])) for k in s.modes)
+    return tuple(ModeThreshold(k, float(out[k])) if out[k] is not None else
+                 ModeThreshold(k, None, float(s.span * d_w)) for k in s.modes)
 
 
 def _newton(problem, s, start, guess) -> ThresholdResult:
@@ -418,8 +430,12 @@ def _newton(problem, s, start, guess) -> ThresholdResult:
     if s.table:
         table = _newton_table(found, s)
     else:
-        table = tuple(ModeThreshold(k, float(found.integers[k].delta))
-                      for k in sorted(found.integers))
+        # the integers computed around m_c: unstable ones, and those proved
+        # stable up to delta_max; every other mode was not computed
+        table = tuple(sorted([ModeThreshold(k, float(found.integers[k].delta))
+                              for k in found.integers]
+                             + [ModeThreshold(k, None, float(s.delta_max))
+                                for k in found.stable], key=lambda t: t.m))
     drift = change = None
     if s.check:
         drift, change = _newton_check(problem, s, found)

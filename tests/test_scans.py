@@ -104,20 +104,23 @@ def test_existing_file_needs_resume_or_overwrite(tmp_path):
 # ----------------------------------------------------------- table ----
 
 def _table(kind="problem") -> ScanTable:
-    """A table with a stable mode, a failed point and A = inf, nothing computed."""
+    """A table with a mode proved stable, a failed point, a mode not computed
+    and A = inf."""
     cols = ("tau", "A", "nu", "x0", "m", "d_w_over_h", "m_continuous", "R_over_lg",
-            "d_w_m6", "d_w_m7", "converged", "edge", "drift", "resolution_change",
-            "continued", "error", "backend", "model", "N", "N_base", "seconds")
-    types = ("float",) * 4 + ("int",) + ("float",) * 5 + ("bool", "bool", "float", "float",
-                                                          "bool", "str", "str", "str", "int",
-                                                          "int", "float")
-    rows = [(0.0, math.inf, 0.47, 0.3, 7, 16.3, 6.9, 11.8, None, 16.3, True, False, 1e-7,
-             1e-7, False, "", "dense", "coupled", 32, 64, 0.5),
-            (0.5, math.inf, 0.47, 0.3, None, None, None, None, None, None, False, False, None,
-             None, True, "NewtonError: no convergence, at d/h = 3", "dense", "coupled", 32,
-             64, 0.25)]
+            "d_w_m6", "d_w_m7", "modes_computed", "stable_to_over_h", "converged", "edge",
+            "drift", "resolution_change", "continued", "error", "backend", "model", "N",
+            "N_base", "seconds")
+    types = ("float",) * 4 + ("int",) + ("float",) * 5 + ("str", "float") + (
+        "bool", "bool", "float", "float", "bool", "str", "str", "str", "int", "int", "float")
+    rows = [(0.0, math.inf, 0.47, 0.3, 7, 16.3, 6.9, 11.8, None, 16.3, "6,7", 26.0, True,
+             False, 1e-7, 1e-7, False, "", "dense", "coupled", 32, 64, 0.5),
+            (0.5, math.inf, 0.47, 0.3, None, None, None, None, None, None, "", None, False,
+             False, None, None, True, "NewtonError: no convergence, at d/h = 3", "dense",
+             "coupled", 32, 64, 0.25),
+            (1.0, math.inf, 0.47, 0.3, 7, 17.0, 7.1, 12.0, None, 17.0, "7", None, True,
+             False, 1e-7, 1e-7, True, "", "dense", "coupled", 32, 64, 0.5)]
     return ScanTable(columns=cols, types=types, rows=tuple(rows),
-                     grid=(("tau", (0.0, 0.5)),),
+                     grid=(("tau", (0.0, 0.5, 1.0)),),
                      fixed=(("nu", 0.47), ("x0", 0.3), ("A", math.inf),
                             ("outer", "sliding"), ("gravity", 1.0)),
                      kind=kind, settings=Settings(N=32, N_base=64, modes=(6, 7)), chain=4,
@@ -136,11 +139,13 @@ def test_table_round_trip_without_nan(tmp_path, name):
         text = path.read_text()
         data = [line for line in text.splitlines() if not line.startswith("#")]
         assert not any("nan" in line.lower() for line in data)
-        assert "0.0,inf,0.47,0.3,7,16.3,6.9,11.8,,16.3,True" in text
+        assert '0.0,inf,0.47,0.3,7,16.3,6.9,11.8,,16.3,"6,7",26.0,True' in text
     d = back.column("d_w_m6")
     assert np.isnan(d).all() and back.column("m").dtype == float
-    assert back.column("m", masked=True).mask.tolist() == [False, True]
-    assert back.stable().tolist() == [[True, False], [False, False]]
+    assert back.column("m", masked=True).mask.tolist() == [False, True, False]
+    # stable: proved (row 0, mode 6); not: unstable, failed (row 1), not computed (row 2)
+    assert back.stable().tolist() == [[True, False], [False, False], [False, False]]
+    assert back.computed().tolist() == [[True, True], [False, False], [False, True]]
 
 
 def test_hdf5_layout_fill_mask_stable(tmp_path):
@@ -150,11 +155,13 @@ def test_hdf5_layout_fill_mask_stable(tmp_path):
     with h5py.File(path, "r") as f:
         assert f.attrs["toolkit_version"] == "0.1.0" and "never NaN" in f.attrs["description"]
         assert f["table/d_w_m6"].attrs["fill_value"] == FILL
-        assert f["table/d_w_m6"][()].tolist() == [FILL, FILL]
-        assert f["mask/d_w_m6"][()].tolist() == [True, True]
-        assert f["stable"][()].tolist() == [[True, False], [False, False]]
+        assert f["table/d_w_m6"][()].tolist() == [FILL, FILL, FILL]
+        assert f["mask/d_w_m6"][()].tolist() == [True, True, True]
+        assert f["stable"][()].tolist() == [[True, False], [False, False], [False, False]]
+        assert [s.decode() if isinstance(s, bytes) else s
+                for s in f["table/modes_computed"][()]] == ["6,7", "", "7"]
         assert f["modes"][()].tolist() == [6, 7]
-        assert f["grid/tau"][()].tolist() == [0.0, 0.5]
+        assert f["grid/tau"][()].tolist() == [0.0, 0.5, 1.0]
         for name in f["table"]:
             data = f["table"][name][()]
             if data.dtype.kind == "f":
@@ -165,15 +172,15 @@ def test_csv_reader_drops_a_partly_written_last_line(tmp_path):
     path = tmp_path / "t.csv"
     _table().to_csv(path)
     with open(path, "a") as fh:
-        fh.write("1.0,inf,0.47,0.3,7,16")
-    assert len(ScanTable.read(path)) == 2
+        fh.write("1.5,inf,0.47,0.3,7,16")
+    assert len(ScanTable.read(path)) == 3
 
 
 def test_same_as_ignores_only_timing():
     t = _table()
     slower = t.with_rows([r[:-1] + (99.0,) for r in t.rows])
     assert t.same_as(slower) and not t.same_as(slower, ignore=())
-    other = t.with_rows([(0.0,) + t.rows[0][1:], (0.75,) + t.rows[1][1:]])
+    other = t.with_rows([(0.0,) + t.rows[0][1:], (0.75,) + t.rows[1][1:], t.rows[2]])
     assert "row 1 column tau" in " ".join(t.differences(other))
 
 

@@ -110,3 +110,30 @@ def test_unsorted_modes_give_the_same_threshold():
     a = find_threshold(Problem(nu=0.47, x0=0.3), modes=[8, 6, 7], check=False)
     b = find_threshold(Problem(nu=0.47, x0=0.3), modes=[6, 7, 8], check=False)
     assert a.m_continuous == b.m_continuous and [t.m for t in a.modes] == [6, 7, 8]
+
+
+def test_a_mode_is_called_stable_only_up_to_where_the_search_proved_it():
+    """The sweep over 5..25 stops once m* is bracketed: m = 25 is then stable
+    only up to the lift the grid reached, which lies below its own d_w(25)."""
+    from stability import find_threshold as ft
+    p = Problem(nu=0.47, x0=0.3)
+    r = ft(p, method="sweep", modes=range(5, 26), check=False)
+    top = {t.m: t for t in r.modes}[25]
+    alone = ft(p, method="sweep", modes=[25], check=False).d_w_over_h
+    assert top.d_w_over_h is None and top.stable_to == pytest.approx(r.delta_searched)
+    assert top.stable_to < alone                      # d_w(25) = 33.2 h lies above it
+
+
+def test_modes_not_computed_are_absent_not_stable():
+    """Method newton without the table computes the integers around m_c only:
+    the others are not in the result, and a scan row says they were not
+    computed (neither stable nor unstable)."""
+    from stability.scans import scan
+    p = Problem(nu=0.47, x0=0.32, A=33.5)
+    r = find_threshold(p, check=False)
+    computed = [t.m for t in r.modes]
+    assert set(computed) < set(r.settings.modes) and r.m in computed
+    t = scan(p, {"tau": [0.0]}, check=False, progress=False)
+    done = t.computed()[0]
+    assert [m for m, c in zip(t.modes, done) if c] == computed
+    assert not t.stable()[0].any()                    # nothing was proved stable here

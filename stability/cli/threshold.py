@@ -108,7 +108,8 @@ def run(args) -> int:
                                              "modes)"))
     for t in res.modes:
         mark = "  <- m*" if t.m == res.m else ""
-        val = "   stable" if t.d_w_over_h is None else f"{t.d_w_over_h:9.4f}"
+        val = (f"   stable up to d/h = {t.stable_to:.4g}" if t.d_w_over_h is None
+               else f"{t.d_w_over_h:9.4f}")
         print(f"  {t.m:4d} {val}{mark}")
     return _verdict(res)
 

@@ -25,6 +25,7 @@ def columns(kind: str, keys: tuple, modes: tuple) -> tuple:
     cols += [("m_continuous", "float"), ("R_over_lg", "float"), ("slip_front_over_lg", "float"),
              ("complete_slip", "bool"), ("d_star_over_h", "float")]
     cols += [(f"d_w_m{m}", "float") for m in modes]
+    cols += [("modes_computed", "str"), ("stable_to_over_h", "float")]
     cols += [("converged", "bool"), ("edge", "bool"), ("drift", "float"),
              ("resolution_change", "float"),
              ("continued", "bool"), ("error", "str"), ("backend", "str"), ("model", "str"),
@@ -75,5 +76,9 @@ def row(point: Point, res, continued: bool, error: str, settings: Settings,
         out["d_w"] = res.d_w_over_h * point.sheet.h if ok else None
     for m in settings.modes:
         out[f"d_w_m{m}"] = per_mode.get(m)
+    computed = sorted(per_mode) if ok else []
+    out["modes_computed"] = ",".join(map(str, computed))
+    bounds = [t.stable_to for t in res.modes if t.stable_to is not None] if ok else []
+    out["stable_to_over_h"] = min(bounds) if bounds else None
     return {k: (float(v) if isinstance(v, (float, np.floating)) else v)
             for k, v in out.items()}

@@ -21,8 +21,13 @@ complete_slip       the whole contact region slides at d_w
 d_star_over_h       d* / h, where r* reaches a (0: slides from the start; empty:
                     the sheet lifts off first)
 d_w_m{m}            d_w(m) / h of every scanned mode m (method newton without
-                    Settings.table: the integers around m_c only; an empty
-                    cell is a mode not computed or still stable)
+                    Settings.table computes the integers around m_c only)
+modes_computed      the modes whose d_w_m{m} was computed, e.g. "6,7,8": an empty
+                    d_w_m{m} cell of a mode listed here is a mode proved stable up
+                    to stable_to_over_h; of a mode not listed, a mode not computed
+stable_to_over_h    the lift d/h up to which the empty cells of the computed
+                    modes were proved stable (empty: every computed mode went
+                    unstable)
 converged           the threshold passed its resolution checks (empty: not
                     checked, the scan ran with check=False)
 edge                m* is an end of the searched modes (never converged then)
@@ -39,7 +44,8 @@ seconds             wall time of the point [s]; the only run-dependent column
 ==================  =====================================================
 
 Missing values are never written as NaN.  A missing value means, in a
-``d_w_m{m}`` column, that mode m is still stable in the searched range of d;
+``d_w_m{m}`` column, that mode m is stable up to ``stable_to_over_h`` if it
+is in ``modes_computed``, and that it was not computed otherwise;
 in ``converged``, ``drift`` and ``resolution_change``, that the check was not
 run; in a result column of a failed point (``error`` not empty), that nothing
 was computed.  In CSV a missing value is an empty cell.  In HDF5 every numeric
@@ -47,7 +53,9 @@ column ``/table/<name>`` holds the fill value ``FILL`` (-1, attribute
 ``fill_value``) there (a boolean column: False) and ``/mask/<name>`` is True;
 in addition the boolean
 dataset ``/stable`` [row, mode] (modes in ``/modes``) is True exactly where
-a mode is stable in range, and ``/grid/<key>`` holds the scanned values.
+a mode was proved stable up to ``stable_to_over_h`` (False where it went
+unstable, failed or was not computed), and ``/grid/<key>`` holds the
+scanned values.
 Both formats carry the same JSON metadata (CSV: the ``# meta:`` comment
 line; HDF5: the root attribute ``meta``) with the grid, the fixed parameters,
 the solver :class:`~stability.settings.Settings` and the toolkit version
@@ -74,7 +82,7 @@ from ..settings import Settings, SettingsView
 __all__ = ["ScanTable", "TIMING_COLUMNS", "FILL", "FORMAT", "FORMAT_VERSION", "file_format"]
 
 FORMAT = "sheet-stability scan"
-FORMAT_VERSION = 2
+FORMAT_VERSION = 3          # 3: modes_computed, stable_to_over_h (not computed != stable)
 #: columns that legitimately differ between two runs of the same scan
 TIMING_COLUMNS = ("seconds",)
 #: the HDF5 fill value of a missing numeric entry (all stored quantities are >= 0)
@@ -231,13 +239,20 @@ class ScanTable(SettingsView):
             return np.array(vals, dtype=np.int64)
         return np.array([np.nan if v is None else v for v in vals], dtype=np.float64)
 
+    def computed(self) -> np.ndarray:
+        """bool [row, mode]: mode ``modes[k]`` was computed at that point."""
+        listed = [set() if not text else {int(v) for v in text.split(",")}
+                  for text in self.column("modes_computed")]
+        return np.array([[m in got for m in self.modes] for got in listed], dtype=bool) \
+            .reshape(len(self), len(self.modes))
+
     def stable(self) -> np.ndarray:
-        """bool [row, mode]: mode ``modes[k]`` is stable in the searched range."""
+        """bool [row, mode]: mode ``modes[k]`` was proved stable up to the
+        row's ``stable_to_over_h`` (not: unstable, failed, or not computed)."""
         err = self.column("error")
-        out = np.zeros((len(self), len(self.modes)), dtype=bool)
+        out = self.computed() & (err == "")[:, None]
         for k, m in enumerate(self.modes):
-            d = self.column(f"d_w_m{m}", masked=True)
-            out[:, k] = np.ma.getmaskarray(d) & (err == "")
+            out[:, k] &= np.ma.getmaskarray(self.column(f"d_w_m{m}", masked=True))
         return out
 
     # -- comparison -------------------------------------------------------
@@ -426,8 +441,9 @@ class ScanTable(SettingsView):
                 m.create_dataset(name, data=np.ma.getmaskarray(col))
             ds.attrs["type"] = kind
         st = f.create_dataset("stable", data=self.stable())
-        st.attrs["description"] = ("True where mode /modes[k] is still stable in the "
-                                   "searched range of d (its d_w_m<m> is missing)")
+        st.attrs["description"] = ("True where mode /modes[k] was proved stable up to "
+                                   "stable_to_over_h (its d_w_m<m> is missing and it is "
+                                   "in modes_computed)")
 
     @classmethod
     def _read_h5(cls, path) -> "ScanTable":

@@ -46,10 +46,12 @@ class Factors:
         if equilibrate:
             with np.errstate(divide="ignore"):
                 r = 1.0 / np.abs(A).max(axis=1)
+                if not np.all(np.isfinite(r)):
+                    raise SingularMatrix("a zero row")
                 As = A * r[:, None]
                 c = 1.0 / np.abs(As).max(axis=0)
-            if not (np.all(np.isfinite(r)) and np.all(np.isfinite(c))):
-                raise SingularMatrix("a zero (or non-finite) row or column")
+            if not np.all(np.isfinite(c)):
+                raise SingularMatrix("a zero column")
             As = As * c[None, :]
         else:
             r = c = np.ones(n)

@@ -175,10 +175,28 @@ class Block:
         """The block as the file ``path`` holds it ('' if none)."""
         return current(path, self.start, self.end)
 
+    def check(self, path: str, option: str = "--write") -> None:
+        """Refuse, before computing, a file the block cannot be written into
+        (ValueError naming the option): missing, without the markers, or not
+        writable."""
+        import os
+        if not os.path.isfile(path):
+            raise ValueError(f"{option} {path!r}: no such file (the block is written into "
+                             "an existing file between its markers)")
+        if not self.published(path):
+            raise ValueError(f"{option} {path!r} has no {self.start} ... {self.end} block: "
+                             "add the two marker lines where the table goes")
+        if not os.access(path, os.W_OK):
+            raise ValueError(f"{option} {path!r} is not writable")
+
+    def spliced(self, path: str, table: str) -> str:
+        """The text of the file ``path`` with its block replaced by ``table``."""
+        with open(path) as f:
+            return splice(f.read(), table, self.start, self.end)
+
     def write(self, path: str, table: str) -> None:
         """Replace the block in the file ``path`` by ``table``."""
-        with open(path) as f:
-            text = splice(f.read(), table, self.start, self.end)
+        text = self.spliced(path, table)
         with open(path, "w") as f:
             f.write(text)
 

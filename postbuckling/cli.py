@@ -97,9 +97,14 @@ def _parser() -> argparse.ArgumentParser:
 
 def _validate(args) -> int:
     from . import validate
-    table = validate.render()
-    if args.write:
-        validate.BLOCK.write(args.write, table)
+    if args.write:                          # checked before computing (~2 min)
+        validate.BLOCK.check(args.write)
+    with computing():
+        table = validate.render()
+    if args.write:                          # atomically; on failure the table on stdout
+        text = validate.BLOCK.spliced(args.write, table)
+        if not save(args.write, lambda tmp: tmp.write_text(text), table, "--write"):
+            return EXIT_WRITE
     print(table)
     return EXIT_OK
 

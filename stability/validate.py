@@ -283,7 +283,7 @@ def convergence_figure(path):
             errs.append(float(np.min(np.abs(eigen.solve(P.lhs, P.rhs).values - lam_ref)) / abs(lam_ref)))
         series[f"lambda_min, m = {m}, coupled"] = (mn, errs)
     fig = convergence(series, title="nu = 0.47, x0 = 0.3, a/l_g = inf")
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, format="png")
 
 
 def _partial_block():

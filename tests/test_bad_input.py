@@ -414,3 +414,23 @@ def test_a_computation_without_result_exits_1_not_2(main, argv, words, capsys):
     assert code == 1
     for w in words:
         assert w in err
+
+
+@pytest.mark.parametrize("command", ["stability", "postbuckling"])
+def test_validate_checks_its_destinations_before_computing(command, tmp_path, capsys):
+    """validate --write into a file without the markers, or --figure over an
+    existing file, is refused at once (it used to compute for a minute first,
+    then fail, or replace the figure)."""
+    from postbuckling.cli import main as pb_main
+    entry = st_main if command == "stability" else pb_main
+    plain = tmp_path / "plain.md"
+    plain.write_text("no markers here\n")
+    code, out, err = run(entry, ["validate", "--write", str(plain)], capsys)
+    assert code == 2 and "has no <!--" in err and "marker" in err and out == ""
+    code, _, err = run(entry, ["validate", "--write", str(tmp_path / "missing.md")], capsys)
+    assert code == 2 and "no such file" in err
+    if command == "stability":
+        fig = tmp_path / "c.png"
+        fig.write_bytes(b"precious")
+        code, _, err = run(entry, ["validate", "--figure", str(fig)], capsys)
+        assert code == 2 and "--overwrite" in err and fig.read_bytes() == b"precious"

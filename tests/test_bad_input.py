@@ -434,3 +434,11 @@ def test_validate_checks_its_destinations_before_computing(command, tmp_path, ca
         fig.write_bytes(b"precious")
         code, _, err = run(entry, ["validate", "--figure", str(fig)], capsys)
         assert code == 2 and "--overwrite" in err and fig.read_bytes() == b"precious"
+
+
+@pytest.mark.parametrize("dpi", ["0", "100000"])
+def test_map_dpi_is_refused_before_the_map_is_computed(dpi, tmp_path, capsys):
+    code, _, err = run(st_main, ["map", "--d-range", "12:20:3", *FAST, "--dpi", dpi,
+                                 "--out", str(tmp_path / "m.png")], capsys)
+    assert code == 2 and f"--dpi {dpi}" in err and "[10, 1200]" in err
+    assert not (tmp_path / "m.png").exists()

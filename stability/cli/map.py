@@ -22,7 +22,10 @@ from harness.options import EXIT_WRITE, computing, range_type
 
 from .options import add_solver_arguments, settings_from_args
 
-__all__ = ["add_parser", "run", "FORMATS"]
+__all__ = ["add_parser", "run", "FORMATS", "DPI"]
+
+#: the accepted --dpi range (checked before the map is computed)
+DPI = (10, 1200)
 
 FORMATS = (".png", ".pdf")
 
@@ -44,7 +47,8 @@ def add_parser(sub):
                    help="spacing of the d/h grid (default linear)")
     p.add_argument("--out", required=True,
                    help="figure file; the suffix (.png or .pdf) sets the format")
-    p.add_argument("--dpi", type=int, default=150, help="resolution of a PNG (default 150)")
+    p.add_argument("--dpi", type=int, default=150,
+                   help=f"resolution of a PNG, {DPI[0]} to {DPI[1]} (default 150)")
     p.add_argument("--data", metavar="NPZ",
                    help="also save deltas, modes and lam to this .npz file")
     p.add_argument("--overwrite", action="store_true",
@@ -69,6 +73,9 @@ def run(args) -> int:
     :class:`basestates.state.Unresolved` with the --N-base hint.
     """
     check_output(args.out, "--out", overwrite=args.overwrite, suffixes=FORMATS)
+    if not DPI[0] <= args.dpi <= DPI[1]:
+        raise ValueError(f"--dpi {args.dpi}: must lie in [{DPI[0]}, {DPI[1]}] (dots per inch "
+                         "of a PNG; a 6 x 4 inch figure at 1200 is 7200 x 4800 pixels)")
     if args.data:
         check_output(args.data, "--data", overwrite=args.overwrite, suffixes=(".npz",))
     problem, sheet = problem_from_args(args)

@@ -442,3 +442,30 @@ def test_map_dpi_is_refused_before_the_map_is_computed(dpi, tmp_path, capsys):
                                  "--out", str(tmp_path / "m.png")], capsys)
     assert code == 2 and f"--dpi {dpi}" in err and "[10, 1200]" in err
     assert not (tmp_path / "m.png").exists()
+
+
+def test_a_scan_whose_file_vanishes_keeps_every_row(tmp_path, capsys, monkeypatch):
+    """The output directory is removed while the scan runs: it computes on,
+    prints every row on stdout and exits 3 (it used to end in a traceback and
+    lose the rows)."""
+    import shutil
+    import stability.scans.drivers as drivers
+    where = tmp_path / "out"
+    where.mkdir()
+    real = drivers._Sink.add
+
+    def add_then_vanish(self, row):
+        real(self, row)
+        shutil.rmtree(where, ignore_errors=True)
+    monkeypatch.setattr(drivers._Sink, "add", add_then_vanish)
+    code, out, err = run(st_main, ["scan", "--tau", "0,0.5", *FAST, "--no-check",
+                                   "--no-progress", "--out", str(where / "s.csv")], capsys)
+    assert code == 3 and "does not hold the scan" in err
+    lines = [line for line in out.splitlines() if not line.startswith("#")]
+    assert lines[0].startswith("tau,") and len(lines) == 3     # header and both rows
+
+
+def test_a_scan_file_that_cannot_be_created_is_refused_before_computing(capsys):
+    code, _, err = run(st_main, ["scan", "--tau", "0,0.5", *FAST, "--no-check",
+                                 "--no-progress", "--out", "/proc/x.csv"], capsys)
+    assert code == 2 and "/proc/x.csv" in err and "nothing was computed" in err

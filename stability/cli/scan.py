@@ -16,7 +16,7 @@ from basestates import Problem
 from basestates.arguments import add_problem_arguments, problem_from_args
 from harness.jsonable import jsonable
 from harness.options import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK,
-                             fail, range_type)
+                             EXIT_WRITE, fail, range_type)
 
 from ..eigen import SlepcMissing
 from ..scans import DEFAULT_CHAIN, ScanTable, file_format, scan
@@ -170,6 +170,14 @@ def mpi_world():
     return comm if comm.Get_size() > 1 else None
 
 
+def _on_disk(path, table) -> bool:
+    """The file ``path`` holds ``table`` (every row, read back)."""
+    try:
+        return ScanTable.read(path).same_as(table)
+    except (ValueError, OSError):
+        return False
+
+
 def _print_table(table: ScanTable, out) -> None:
     keys = list(table.keys) or ["tau"]
     head = "".join(f"{k:>11}" for k in keys)
@@ -210,6 +218,13 @@ def run(args) -> int:
         return EXIT_INTERRUPTED
     if not root:
         return EXIT_OK
+    if args.out and not _on_disk(args.out, table):
+        print(f"error: --out {args.out!r} does not hold the scan (a write failed while "
+              "computing); the table follows on stdout", file=sys.stderr)
+        sys.stdout.write(json.dumps(dict(meta=table.meta(), rows=jsonable(table.records())))
+                         + "\n" if args.json else
+                         table.csv_header() + "".join(table.csv_line(r) for r in table.rows))
+        return EXIT_WRITE
     failed = sum(1 for r in table.records() if r["error"])
     if args.json:
         print(json.dumps(dict(meta=table.meta(), rows=jsonable(table.records()))))

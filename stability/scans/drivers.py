@@ -133,36 +133,65 @@ def solve_point(point: Point, previous_row: dict | None, points, settings: Setti
 # ---------------------------------------------------------------- output ----
 
 class _Sink:
-    """Where finished rows go: nowhere, appended to a CSV, or a rewritten HDF5."""
+    """Where finished rows go: nowhere, appended to a CSV, or a rewritten HDF5.
+
+    The file is created before the first point (an OSError then is a refusal:
+    OutputError, nothing computed).  A write that fails later loses nothing:
+    the rows stay in memory, the scan computes on (a warning on stderr, once)
+    and ``written`` is False; the command line then prints the table and
+    exits 3."""
 
     def __init__(self, path, template: ScanTable, rows: list):
         self.path = None if path is None else Path(path)
         self.template = template
         self.rows = list(rows)
         self.fh = None
+        self.written = True
         if self.path is None:
             return
-        if file_format(self.path) == "csv":
-            template.with_rows(self.rows).to_csv(self.path)
-            self.fh = open(self.path, "a")
-        else:
-            template.with_rows(self.rows).to_hdf5(self.path)
+        try:
+            if file_format(self.path) == "csv":
+                template.with_rows(self.rows).to_csv(self.path)
+                self.fh = open(self.path, "a")
+            else:
+                template.with_rows(self.rows).to_hdf5(self.path)
+        except OSError as exc:
+            raise OutputError(f"--out {str(self.path)!r} cannot be written ({exc}); nothing "
+                              "was computed") from None
+
+    def _lost(self, exc) -> None:
+        if self.written:
+            print(f"warning: --out {str(self.path)!r} could not be written ({exc}); computing "
+                  "on, the table will be printed", file=sys.stderr)
+        self.written = False
+        self.fh = None
 
     def add(self, row: dict) -> None:
         values = tuple(row[c] for c in self.template.columns)
         self.rows.append(values)
-        if self.fh is not None:
-            self.fh.write(self.template.csv_line(values))
-            self.fh.flush()
-        elif self.path is not None:
-            self.template.with_rows(self.rows).to_hdf5(self.path)
+        if not self.written:
+            return
+        try:
+            if self.fh is not None:
+                self.fh.write(self.template.csv_line(values))
+                self.fh.flush()
+            elif self.path is not None:
+                self.template.with_rows(self.rows).to_hdf5(self.path)
+        except OSError as exc:
+            self._lost(exc)
 
     def close(self, table: ScanTable | None = None) -> None:
         if self.fh is not None:
-            self.fh.close()
+            try:
+                self.fh.close()
+            except OSError as exc:
+                self._lost(exc)
             self.fh = None
-        if table is not None and self.path is not None:
-            table.write(self.path)      # canonical row order, atomically
+        if table is not None and self.path is not None and self.written:
+            try:
+                table.write(self.path)      # canonical row order, atomically
+            except OSError as exc:
+                self._lost(exc)
 
 
 def _show(value) -> str:

@@ -9,7 +9,7 @@ import pytest
 import basestates
 from basestates import Problem
 from postbuckling.axisymmetric import axisymmetric_branch, spread
-from postbuckling.fvk import Discretisation, jacobian, residual
+from postbuckling.fvk import Discretisation, harmonic_rows, jacobian, residual
 from postbuckling.observables import energy, force
 
 FIG2 = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0)
@@ -96,3 +96,46 @@ def test_axisymmetric_branch_below_its_start_is_the_state_there():
         axisymmetric_branch(one, [8.0, 17.0], start=start)
     two = axisymmetric_branch(one, [16.5, 17.0], start=start)
     assert [s.delta for s in two] == [16.5, 17.0]
+
+
+def test_punch_rows_annihilate_exactly_the_regular_michell_jets():
+    """The punch's in-plane condition per harmonic n: its two rows vanish on
+    the scaled jets x0^j d^j/dx^j (x/x0)^p at x0 (j = 0..3) of the regular
+    solutions p = n, n + 2, and on no other power (p = -n, n + 1: the
+    singular or foreign ones).  The jets are computed independently, by
+    differentiating the polynomial (x/x0)^p."""
+    from numpy.polynomial import Polynomial
+    x0 = 0.32
+    disc = Discretisation(Problem(nu=0.47, x0=x0, A=33.5, tau=0.0), 7, 24, 12, 4)
+
+    def jets(p):
+        if p < 0:       # (x/x0)^p, p < 0: derivatives by the power rule on x^p
+            return np.array([np.prod([p - i for i in range(j)]) for j in range(4)], float)
+        f = Polynomial([0] * p + [x0 ** -p])
+        return np.array([x0 ** j * f.deriv(j)(x0) for j in range(4)])
+    for rows, n in zip(disc.punch_rows, disc.basis.wavenumbers):
+        n = int(n)
+        for p in (n, n + 2):
+            assert np.max(np.abs(rows @ jets(p))) < 1e-10 * max(1.0, np.abs(jets(p)).max())
+        for p in ((-n, n + 1) if n else (1,)):
+            assert np.max(np.abs(rows @ jets(p))) > 1e-6 * np.linalg.norm(jets(p))
+
+
+def test_harmonic_rows_take_the_cosine_coefficient_of_value_rows_only():
+    """Rows whose values over theta mix harmonics 0, 1, 2: a value block gives
+    its cos(m theta) coefficient, a coefficient block its entry k = 1."""
+    disc = Discretisation(Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0), 7, 20, 10, 4)
+    t, phi = disc.n_theta, disc.basis.phi
+    rows = []
+    expect = []
+    for count, space in disc.row_spaces:
+        for r in range(count):
+            c = np.array([1.0 + r, 0.5 * (r + 1), -0.25, 0.0])    # coefficients k = 0..3
+            if space == "value":
+                rows.append(np.cos(np.outer(phi, np.arange(t))) @ c)
+            else:
+                rows.append(c)
+            expect.append(c[1])
+    matrix = np.concatenate(rows)[:, None]
+    got = harmonic_rows(disc, matrix)
+    assert np.allclose(got[:, 0], expect, atol=1e-12)

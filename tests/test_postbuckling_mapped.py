@@ -61,8 +61,9 @@ def test_operators_act_on_batches_as_on_single_fields():
         assert np.allclose(p.biharmonic(u)[..., j], p.biharmonic(u[..., j]))
 
 
+@pytest.mark.parametrize("inner", [0.0, 0.1])
 @pytest.mark.parametrize("m", [2, 3])
-def test_bracket_and_biharmonic_of_harmonic_polynomials(m):
+def test_bracket_and_biharmonic_of_harmonic_polynomials(m, inner):
     """A manufactured check of every term of the polar bracket (the twist term
     -2 (a_xt/x - a_t/x^2)(b_xt/x - b_t/x^2) included) and of the biharmonic on
     a patch whose outer curve depends on theta (the mapping's beta != 0),
@@ -71,9 +72,10 @@ def test_bracket_and_biharmonic_of_harmonic_polynomials(m):
     With f = z^m, g = z^(2m):
         [a, b] = -4 m^2 (m - 1)(2m - 1) x^(3m-4) cos(m theta),
         [a, a] = -2 m^2 (m - 1)^2 x^(2m-4),
-    and grad^4 (x^(m+4) cos(m theta)) = (8m + 16)(4m + 4) x^m cos(m theta)."""
+    and grad^4 (x^(m+4) cos(m theta)) = (8m + 16)(4m + 4) x^m cos(m theta).
+    ``inner``: the inner curve's waviness (both terms of the mapping's beta)."""
     b = Sector(m, 10)
-    p = Patch(16, b, np.full(10, 0.5), 3 + 0.3 * np.cos(m * b.points))
+    p = Patch(16, b, 0.5 + inner * np.cos(m * b.points), 3 + 0.3 * np.cos(m * b.points))
     x, th = p.x, b.points[None, :]
     a = x ** m * np.cos(m * th)
     g = x ** (2 * m) * np.cos(2 * m * th)

@@ -200,6 +200,13 @@ class Block:
         with open(path, "w") as f:
             f.write(text)
 
+    def save(self, path: str, table: str, option: str = "--write") -> bool:
+        """Write the block into ``path`` atomically (``harness.files.save``);
+        if that fails, say why, print ``table`` on stdout and return False."""
+        from .files import save
+        text = self.spliced(path, table)
+        return save(path, lambda tmp: tmp.write_text(text), table, option)
+
     def mismatches(self, path: str, table: str) -> list[Mismatch]:
         """How the block in ``path`` differs from ``table``, as numbers."""
         return compare(self.published(path), table, self.floor)

@@ -101,10 +101,8 @@ def _validate(args) -> int:
         validate.BLOCK.check(args.write)
     with computing():
         table = validate.render()
-    if args.write:                          # atomically; on failure the table on stdout
-        text = validate.BLOCK.spliced(args.write, table)
-        if not save(args.write, lambda tmp: tmp.write_text(text), table, "--write"):
-            return EXIT_WRITE
+    if args.write and not validate.BLOCK.save(args.write, table):
+        return EXIT_WRITE                   # the table was printed instead
     print(table)
     return EXIT_OK
 

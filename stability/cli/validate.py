@@ -28,10 +28,8 @@ def run(args) -> int:
         check_output(args.figure, "--figure", overwrite=args.overwrite, suffixes=(".png",))
     with computing():
         table = validate.render()
-    if args.write:                          # atomically; on failure the table on stdout
-        text = validate.BLOCK.spliced(args.write, table)
-        if not save(args.write, lambda tmp: tmp.write_text(text), table, "--write"):
-            return EXIT_WRITE
+    if args.write and not validate.BLOCK.save(args.write, table):
+        return EXIT_WRITE                   # the table was printed instead
     print(table)
     if args.figure:
         with computing():

@@ -65,8 +65,18 @@ def _unknowns(start, N: int) -> np.ndarray:
     return np.concatenate([E @ start.W, E @ start.Psi, [start.F, start.X]])
 
 
+def _needs_gravity(problem) -> None:
+    if problem.gravity == 0:
+        raise ValueError("gravity = 0: a weightless sheet has no free detachment radius (R "
+                         "grows without bound); give the radius with "
+                         "basestates.solve_fixed_radius(problem, delta, X)")
+
+
 def check_lift(delta) -> None:
     """Refuse a lift that is not positive and finite (ValueError naming delta)."""
+    if isinstance(delta, (bool, str)) or not isinstance(delta, (int, float, np.integer,
+                                                               np.floating)):
+        raise ValueError(f"delta = {delta!r}: the lift d/h must be a number (e.g. 8.0)")
     if not (math.isfinite(delta) and delta > 0):
         raise ValueError(f"delta = d/h = {delta}: the lift must be positive and finite")
 
@@ -83,9 +93,11 @@ def branch(problem: Problem, deltas, N: int = N_BASE_DEFAULT, start: BaseState |
     With ``X_fixed`` the radius is prescribed (see :func:`solve_fixed_radius`).
     """
     check_points(N)
+    if X_fixed is None:
+        _needs_gravity(problem)
+    for d in np.atleast_1d(deltas):
+        check_lift(d.item() if isinstance(d, np.generic) else d)
     deltas = [float(d) for d in np.atleast_1d(deltas)]
-    for d in deltas:
-        check_lift(d)
     if any(b <= a for a, b in zip(deltas, deltas[1:])):
         raise ValueError("deltas must increase strictly")
     solve_at = _corrector(problem, N, X_fixed)
@@ -113,6 +125,7 @@ def solve(problem: Problem, delta: float, N: int = N_BASE_DEFAULT, start=None) -
     """
     check_lift(delta)
     check_points(N)
+    _needs_gravity(problem)
     if start is None:
         return branch(problem, [delta], N)[-1]
     return _state(problem, N, _corrector(problem, N)(_unknowns(start, N), delta))

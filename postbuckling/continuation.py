@@ -73,7 +73,14 @@ def discretisation(problem, m, settings: Settings, n_theta=None) -> Discretisati
 
 def check_range(d_range) -> tuple:
     """The requested lifts as a tuple of floats: finite, > 0, increasing."""
-    d = np.atleast_1d(np.asarray(d_range, dtype=float))
+    try:
+        if isinstance(d_range, str):
+            raise ValueError
+        d = np.atleast_1d(np.asarray(d_range, dtype=float))
+    except (ValueError, TypeError):
+        raise ValueError(f"d_range = {d_range!r}: give the lifts d/h as numbers, e.g. "
+                         "numpy.linspace(15, 17, 5) (the command line's start:stop:count "
+                         "is --d-range)") from None
     if d.size < 1 or not np.all(np.isfinite(d)) or np.any(d <= 0):
         raise ValueError(f"d_range = {list(np.atleast_1d(d_range))!r}: lifts d/h must be "
                          "finite and > 0")
@@ -165,6 +172,12 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
     ``message`` saying why; bad input raises ValueError.
     """
     settings = DEFAULTS if settings is None else settings
+    if not isinstance(settings, Settings):
+        raise TypeError(f"settings = {settings!r}: give a postbuckling.Settings, e.g. "
+                        "Settings(n_in=40)")
+    if resume is not None and not isinstance(resume, Branch):
+        raise TypeError(f"resume = {resume!r}: give the Branch to continue, e.g. "
+                        "postbuckling.store.read(path)")
     check_problem(problem, m)
     d_range = check_range(d_range)
     if resume is not None:

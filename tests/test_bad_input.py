@@ -14,6 +14,7 @@ import os
 import numpy as np
 import pytest
 
+import basestates as bs
 from basestates import Problem
 from basestates.cli import main as bs_main
 from stability import Profile, Settings, find_threshold, load_multiplier
@@ -469,3 +470,25 @@ def test_a_scan_file_that_cannot_be_created_is_refused_before_computing(capsys):
     code, _, err = run(st_main, ["scan", "--tau", "0,0.5", *FAST, "--no-check",
                                  "--no-progress", "--out", "/proc/x.csv"], capsys)
     assert code == 2 and "/proc/x.csv" in err and "nothing was computed" in err
+
+
+@pytest.mark.parametrize("call, exc, words", [
+    (lambda: bs.solve(Problem(), "8"), ValueError, ["delta = '8'", "must be a number"]),
+    (lambda: bs.solve(Problem(), True), ValueError, ["delta = True"]),
+    (lambda: bs.solve(Problem(gravity=0.0), 8.0), ValueError,
+     ["gravity = 0", "solve_fixed_radius"]),
+    (lambda: _pb_follow("15:17:5"), ValueError, ["d_range = '15:17:5'", "numpy.linspace"]),
+    (lambda: _pb_follow([15.0], settings={"n_in": 40}), TypeError,
+     ["settings = {'n_in': 40}", "postbuckling.Settings"]),
+    (lambda: _pb_follow([15.0], resume="b.h5"), TypeError, ["resume = 'b.h5'", "store.read"]),
+])
+def test_the_api_names_its_parameters(call, exc, words):
+    with pytest.raises(exc) as err:
+        call()
+    for w in words:
+        assert w in str(err.value)
+
+
+def _pb_follow(d_range, **kw):
+    from postbuckling import follow
+    return follow(Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0), 7, d_range, **kw)

@@ -105,10 +105,11 @@ def _refuse_loose_si(args, mu=None) -> None:
     given = [f"--{k.replace('_', '-')} {getattr(args, k):g}" for k in SI_ONLY
              if getattr(args, k, None) is not None and not (k == "mu" and mu is not None)]
     if given:
-        one = len(given) == 1
-        raise ValueError(f"{', '.join(given)} {'is an SI sheet parameter: it needs' if one else 'are SI sheet parameters: they need'} a sheet "
-                         "(--material, or --E with --rho, --nu, --h, --a); the dimensionless "
-                         "problem takes --nu, --x0, --a-over-lg, --tau")
+        what = ("is an SI sheet parameter: it needs" if len(given) == 1
+                else "are SI sheet parameters: they need")
+        raise ValueError(f"{', '.join(given)} {what} a sheet (--material, or --E with --rho, "
+                         "--nu, --h, --a); the dimensionless problem takes --nu, --x0, "
+                         "--a-over-lg, --tau")
 
 
 def _refuse_clamped_with_contact(args) -> None:
@@ -120,9 +121,10 @@ def _refuse_clamped_with_contact(args) -> None:
                                      ("--slip", "slip"), ("--a", "a"), ("--mu", "mu"))
              if getattr(args, dest, None) is not None]
     if given:
+        them = "it" if len(given) == 1 else "them"
         raise ValueError(f"--outer clamped fixes u_r(R) = 0 and has no contact region: "
-                         f"{', '.join(given)} would not apply (drop {'it' if len(given) == 1 else 'them'}, "
-                         "or use --outer sliding)")
+                         f"{', '.join(given)} would not apply (drop {them}, or use --outer "
+                         "sliding)")
 
 
 def problem_from_args(args, mu=None) -> tuple[Problem, Sheet | None]:

@@ -19,8 +19,11 @@ A number changed by more than its printed precision therefore fails the check.
 """
 from __future__ import annotations
 
+import os
 import re
 from dataclasses import dataclass
+
+from .files import save
 
 __all__ = ["markdown_table", "splice", "current", "Mismatch", "compare", "error_cell", "Block"]
 
@@ -179,7 +182,6 @@ class Block:
         """Refuse, before computing, a file the block cannot be written into
         (ValueError naming the option): missing, without the markers, or not
         writable."""
-        import os
         if not os.path.isfile(path):
             raise ValueError(f"{option} {path!r}: no such file (the block is written into "
                              "an existing file between its markers)")
@@ -203,7 +205,6 @@ class Block:
     def save(self, path: str, table: str, option: str = "--write") -> bool:
         """Write the block into ``path`` atomically (``harness.files.save``);
         if that fails, say why, print ``table`` on stdout and return False."""
-        from .files import save
         text = self.spliced(path, table)
         return save(path, lambda tmp: tmp.write_text(text), table, option)
 

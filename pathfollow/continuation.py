@@ -176,11 +176,12 @@ class Projection:
 @dataclass(frozen=True)
 class Found:
     """An event found on a step: its name, the parameter, the point there
-    (None when it is a stop) and a description."""
+    (None when there is none), a description, and whether the path ends there."""
     name: str
     p: float
     point: Point | None
     message: str = ""
+    stop: bool = False
 
 
 class Crossings:
@@ -202,7 +203,7 @@ class Crossings:
                 point = self.solve(a.x + w * (b.x - a.x), v)
             except NewtonError as exc:
                 return Found("stop", v, None,
-                             f"no converged state at {self.label} = {v:g}: {exc}")
+                             f"no converged state at {self.label} = {v:g}: {exc}", True)
             self.emit(point)
             self.pending.remove(v)
         return None
@@ -222,7 +223,7 @@ class Stop:
 
     def __call__(self, a: Point, b: Point):
         why = self.check(b)
-        return Found("stop", b.p, None, why) if why else None
+        return Found("stop", b.p, None, why, True) if why else None
 
 
 class SignChange:
@@ -243,7 +244,7 @@ class SignChange:
         root = bracketed_root(lambda w: self._at(a, b, w), 0.0, 1.0, xtol=self.xtol,
                               value=lambda pt_t: pt_t[1])
         point = root.at_root[0]
-        return Found(self.name, point.p, point, "stop" if self.stop else "")
+        return Found(self.name, point.p, point, f"{self.name} at p = {point.p:.10g}", self.stop)
 
     def _at(self, a, b, w):
         point = a if w == 0 else b if w == 1 else self.between(a, b, w)
@@ -284,8 +285,8 @@ def arclength(correct, a: Point, b: Point, projection: Projection, *, step: floa
     easy : int
         A corrector that needed at most this many iterations grows the step by 3/2.
     events : sequence of callable(a, b) -> Found | None
-        Checked in order on every accepted step; a Found named 'stop' (or
-        from a SignChange with stop=True) ends the path.
+        Checked in order on every accepted step; a Found with ``stop`` True
+        ends the path.
     done : callable() -> bool
         True when the path has reached what it is for (e.g. every crossing).
     on_point : callable(Point), optional
@@ -341,7 +342,7 @@ def arclength(correct, a: Point, b: Point, projection: Projection, *, step: floa
                              f"snap near {label} = {b.p:.6g}: no continuous path on (the "
                              f"corrector jumps to a state at {label} = {new.p:.6g}, "
                              f"{off:.2g} step lengths off the predicted point); a fold or "
-                             "a loss of stability")
+                             "a loss of stability", True)
                 found.append(snap)
                 return Path(tuple(points), tuple(found), False, snap.message, n)
             continue
@@ -351,7 +352,7 @@ def arclength(correct, a: Point, b: Point, projection: Projection, *, step: floa
             if hit is None:
                 continue
             found.append(hit)
-            if hit.name == "stop" or hit.message == "stop":
+            if hit.stop:
                 return Path(tuple(points), tuple(found), False, hit.message, n)
         points.append(new)
         if on_point is not None:

@@ -160,4 +160,9 @@ class Branch:
                 "amplitude_coefficient": self.amplitude_coefficient,
                 "amplitude_exponent": self.amplitude_exponent,
                 "converged": self.converged, "complete": self.complete,
-                "message": self.message, "steps": [s.to_dict() for s in self.steps]}
+                "message": self.message,
+                # what "converged" of a step means: its indicators within these
+                "tolerances": {"energy_gap": self.settings.energy_tol,
+                               "radial_tail": self.settings.tail_tol,
+                               "angular_tail": self.settings.tail_tol},
+                "steps": [s.to_dict() for s in self.steps]}

@@ -124,6 +124,9 @@ def _text(branch: Branch) -> str:
                 f"exponent {branch.amplitude_exponent:.3f}")
         lines.append(f"m = {branch.m}: the wrinkled branch leaves the axisymmetric one at "
                      f"d_w/h = {branch.d_w_over_h:.6g} ({kind}{coef})")
+    t = branch.settings
+    lines.append(f"ok: energy identity (E gap) <= {t.energy_tol:g} and coefficient tails "
+                 f"<= {t.tail_tol:g} (--energy-tol, --tail-tol), contact conditions hold")
     lines.append(f"{'d/h':>8} {'F~':>10} {'F~ axisym':>10} {'a/h':>8} {'ptp/h':>8} "
                  f"{'R_min':>8} {'R_max':>8} {'its':>4} {'E gap':>8} {'tail':>8} {'ok':>3}")
     for s in branch.steps:
@@ -224,7 +227,9 @@ def _axisymmetric(args) -> int:
     out = {"d_over_h": args.d_over_h, "R_over_lg": R, "F_tilde": F,
            "energy": energy(one, s.q, s.delta), "iterations": s.iterations,
            "energy_gap": ind.energy_gap, "radial_tail": ind.radial_tail,
-           "converged": not failed, "n_in": settings.n_in, "n_out": settings.n_out}
+           "converged": not failed,
+           "tolerances": {"energy_gap": settings.energy_tol, "radial_tail": settings.tail_tol},
+           "n_in": settings.n_in, "n_out": settings.n_out}
     if sheet is not None:
         out["si"] = {"d_m": args.d_over_h * sheet.h, "R_m": R * sheet.l_g,
                      "F_N": out["F_tilde"] * sheet.force_unit}

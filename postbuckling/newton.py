@@ -102,8 +102,8 @@ def corrector(disc: Discretisation, tol: float = 1e-10, max_iter: int = 12):
     def correct(q, delta, row_q, row_delta, target) -> Point:
         p = raw(q, delta, row_q, row_delta, target)
         n = disc.size
-        sol = _accepted(disc, p.x, p.p, p.result.iterations,
-                        np.abs(residual(disc, p.x, p.p)).max(), p.result.jacobian[:n, :n])
+        sol = _accepted(disc, p.x, p.p, p.result.iterations, p.result.residual,
+                        p.result.jacobian[:n, :n])
         return Point(sol.delta, sol.q, sol)
     return correct
 

@@ -197,3 +197,13 @@ def test_follow_that_does_not_converge_returns_the_steps_done(capsys):
                Settings(n_in=16, n_out=16, n_theta=4))
     assert not b.complete and "did not converge" in b.message and "raise --n-in" in b.message
     assert [s.d_over_h for s in b.steps] == [8.0] and b.d_w_over_h is None
+
+
+def test_the_output_states_the_tolerances_of_converged(capsys):
+    code, out, _ = run(["follow", "--m", "7", "--d-range", "15", *FIG2, *COARSE,
+                        "--no-progress", "--json"], capsys)
+    assert code == 0
+    tol = json.loads(out)["tolerances"]
+    assert tol == {"energy_gap": 1e-2, "radial_tail": 0.1, "angular_tail": 0.1}
+    code, out, _ = run(["axisymmetric", "--d-over-h", "8", *FIG2, "--json"], capsys)
+    assert json.loads(out)["tolerances"] == {"energy_gap": 1e-4, "radial_tail": 1e-4}

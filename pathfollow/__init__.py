@@ -10,10 +10,12 @@ Imports nothing of the physics packages (tests/test_layout.py).
 """
 from .linalg import Factors, SingularMatrix
 from .nonlinear import NewtonError, NewtonResult, Tolerances, newton
-from .roots import Root, bracketed_root, narrow
+from .roots import (NoRoot, Root, ScalarRoot, bracketed_root, narrow, quadratic_enough,
+                    safeguard, safeguarded_newton)
 from .continuation import (Crossings, Found, Path, Point, Projection, SignChange, Stop,
-                           arclength, bordered, natural, secant, switch, tangent)
+                           arclength, bordered, natural, natural_path, secant, switch, tangent)
 
 __all__ = ["Factors", "SingularMatrix", "NewtonError", "NewtonResult", "Tolerances", "newton",
-           "Root", "bracketed_root", "narrow", "Point", "natural", "Projection", "Path",
+           "Root", "bracketed_root", "narrow", "safeguard", "quadratic_enough",
+           "safeguarded_newton", "ScalarRoot", "NoRoot", "Point", "natural", "natural_path", "Projection", "Path",
            "arclength", "bordered", "secant", "switch", "tangent", "Crossings", "Stop", "SignChange", "Found"]

@@ -5,10 +5,11 @@ Problem apart from path following (as BifurcationKit.jl keeps its
 gives its corrector, the continuation here gives predictors, step control,
 events and branch switching.
 
-* :func:`natural`: p is the continuation variable; steps in log p (p > 0)
-  of at most the factor ``max_ratio``, a secant predictor in log p (the
-  tangent dx/dp for the first step when the problem gives it), a step
-  whose corrector fails is shortened (its ratio square-rooted).
+* :func:`natural_path`: p is the continuation variable; steps in log p
+  (p > 0) of at most the factor ``max_ratio``, a secant predictor in log p
+  (the tangent dx/dp for the first step when the problem gives it), a step
+  whose corrector fails is shortened (its ratio square-rooted), events
+  checked on every accepted step; :func:`natural`: its points at the targets.
 * :func:`arclength`: pseudo-arclength in a projection of the solution,
   c(x, p) = C x + c p (e.g. (delta, amplitude)); predictor along the secant
   t of the last two points, corrector on G = 0 and t . (c(x, p) - c_pred) = 0,
@@ -33,7 +34,7 @@ from .linalg import Factors
 from .nonlinear import NewtonError, Tolerances, newton
 from .roots import bracketed_root
 
-__all__ = ["Point", "natural", "Projection", "Path", "arclength", "switch", "Crossings",
+__all__ = ["Point", "natural", "natural_path", "Projection", "Path", "arclength", "switch", "Crossings",
            "Stop", "SignChange", "Found", "bordered", "tangent", "secant"]
 
 
@@ -103,9 +104,9 @@ def secant(p: float, near: Point, far: Point, log: bool = True) -> np.ndarray:
     return near.x + w * (near.x - far.x)
 
 
-def natural(solve, start: Point, targets, *, max_ratio: float, tangent=None,
-            shortest: float = 1e-4) -> list:
-    """Points at each of the parameters ``targets`` (> 0), monotone away from start.p.
+def natural_path(solve, start: Point, targets, *, max_ratio: float, tangent=None,
+                 shortest: float = 1e-4, events=(), on_point=None) -> "Path":
+    """Natural continuation through the parameters ``targets`` (> 0), with events.
 
     Parameters
     ----------
@@ -117,17 +118,28 @@ def natural(solve, start: Point, targets, *, max_ratio: float, tangent=None,
         Strictly increasing from start.p upwards, or strictly decreasing from
         it downwards (the first target sets the direction).
     max_ratio : float
-        The largest factor between consecutive parameters (> 1).
+        The largest factor between consecutive parameters (> 1): the path
+        steps in log p, each step p_(k+1) = p_k * max_ratio (or to the next
+        target), intermediate points inserted as needed.
     tangent : callable(Point) -> ndarray, optional
         dx/dp at a solution: the predictor of the first step (else the
         start itself); later steps take the secant in log p.
     shortest : float
-        A step of ratio below 1 + shortest that still fails re-raises the
-        corrector's NewtonError.
+        A step whose corrector fails has its ratio square-rooted; a step of
+        ratio below 1 + shortest that still fails ends the path.
+    events : sequence of callable(a, b) -> Found | None
+        Checked in order on every accepted step (as in :func:`arclength`); a
+        Found with ``stop`` True ends the path before b is accepted.
+    on_point : callable(Point), optional
+        Called with every accepted point after its events.
 
     Returns
     -------
-    list of Point, one per target (the start itself for a target equal to start.p).
+    Path
+        ``points``: the start and every accepted point (targets and the
+        points inserted between them); ``complete`` when every target was
+        reached; else ``message`` says why not and ``error`` holds the
+        corrector's last NewtonError (None when an event stopped the path).
     """
     if not max_ratio > 1:
         raise ValueError(f"max_ratio = {max_ratio!r}: must be > 1")
@@ -139,8 +151,8 @@ def natural(solve, start: Point, targets, *, max_ratio: float, tangent=None,
         raise ValueError(f"targets must {'increase' if up else 'decrease'} strictly away from "
                          f"the start {start.p:g}")
     ratio = max_ratio if up else 1.0 / max_ratio
+    points, found = [start], []
     prev, cur = None, start
-    out = []
     for target in targets:
         while (cur.p < target) if up else (cur.p > target):
             p = min(target, cur.p * ratio) if up else max(target, cur.p * ratio)
@@ -154,13 +166,44 @@ def natural(solve, start: Point, targets, *, max_ratio: float, tangent=None,
                 try:
                     new = solve(guess, p)
                     break
-                except NewtonError:
+                except NewtonError as exc:
                     if abs(math.log(p / cur.p)) < math.log1p(shortest):
-                        raise
+                        return Path(tuple(points), tuple(found), False,
+                                    f"no converged state at p = {p:.6g} (the step from "
+                                    f"{cur.p:.6g} shortened to the ratio 1 + {shortest:g}): "
+                                    f"{exc}", len(points) - 1, exc)
                     p = cur.p * math.sqrt(p / cur.p)
+            for event in events:
+                hit = event(cur, new)
+                if hit is None:
+                    continue
+                found.append(hit)
+                if hit.stop:
+                    return Path(tuple(points), tuple(found), False, hit.message,
+                                len(points) - 1)
+            points.append(new)
+            if on_point is not None:
+                on_point(new)
             prev, cur = cur, new
-        out.append(cur)
-    return out
+    return Path(tuple(points), tuple(found), True, "", len(points) - 1)
+
+
+def natural(solve, start: Point, targets, *, max_ratio: float, tangent=None,
+            shortest: float = 1e-4) -> list:
+    """The points at each of ``targets`` by :func:`natural_path` (no events).
+
+    Returns a list of Point, one per target (the start itself for a target
+    equal to start.p); re-raises the corrector's NewtonError when a step
+    cannot be shortened further.
+    """
+    path = natural_path(solve, start, targets, max_ratio=max_ratio, tangent=tangent,
+                        shortest=shortest)
+    if path.error is not None:
+        raise path.error
+    by_p = {}
+    for point in path.points:
+        by_p.setdefault(point.p, point)
+    return [by_p[float(t)] for t in np.atleast_1d(targets)]
 
 
 @dataclass(frozen=True)
@@ -176,12 +219,14 @@ class Projection:
 @dataclass(frozen=True)
 class Found:
     """An event found on a step: its name, the parameter, the point there
-    (None when there is none), a description, and whether the path ends there."""
+    (None when there is none), a description, whether the path ends there, and
+    the step (a, b) on which it was found."""
     name: str
     p: float
     point: Point | None
     message: str = ""
     stop: bool = False
+    bracket: tuple = ()
 
 
 class Crossings:
@@ -230,8 +275,11 @@ class SignChange:
     """A test function ``test(point)`` changing sign between two points of the
     path, located by Brent's method on the segment: the points in between are
     corrected at fixed fractions ``w`` of the step by ``between(a, b, w)``
-    (e.g. the pseudo-arclength corrector on the interpolated hyperplane).
-    ``stop``: the path ends there (else it goes on and the event is recorded)."""
+    (e.g. the pseudo-arclength corrector on the interpolated hyperplane);
+    ``between=None``: not located, the Found reports the step (``bracket``,
+    ``point`` None, p the step's far end), e.g. for a root solve of the
+    caller's own.  ``stop``: the path ends there (else it goes on and the
+    event is recorded)."""
 
     def __init__(self, name, test, between, *, stop: bool = False, xtol: float = 1e-10):
         self.name, self.test, self.between = name, test, between
@@ -241,10 +289,14 @@ class SignChange:
         ta, tb = self.test(a), self.test(b)
         if ta == 0 or tb == 0 or (ta > 0) == (tb > 0):
             return None
+        if self.between is None:
+            return Found(self.name, b.p, None, f"{self.name} between p = {a.p:.10g} and "
+                         f"{b.p:.10g}", self.stop, (a, b))
         root = bracketed_root(lambda w: self._at(a, b, w), 0.0, 1.0, xtol=self.xtol,
                               value=lambda pt_t: pt_t[1])
         point = root.at_root[0]
-        return Found(self.name, point.p, point, f"{self.name} at p = {point.p:.10g}", self.stop)
+        return Found(self.name, point.p, point, f"{self.name} at p = {point.p:.10g}", self.stop,
+                     (a, b))
 
     def _at(self, a, b, w):
         point = a if w == 0 else b if w == 1 else self.between(a, b, w)
@@ -253,14 +305,16 @@ class SignChange:
 
 @dataclass(frozen=True)
 class Path:
-    """The result of :func:`arclength`: the points, the events found (in
-    order), whether it ended because every event was satisfied (``complete``)
-    and otherwise why it stopped (``message``)."""
+    """The result of :func:`arclength` and :func:`natural_path`: the points,
+    the events found (in order), whether it ended because it reached what it
+    was for (``complete``) and otherwise why it stopped (``message``), the
+    accepted steps, and the corrector's NewtonError that ended it (if one did)."""
     points: tuple
     found: tuple
     complete: bool
     message: str
     steps: int
+    error: Exception | None = None
 
 
 def arclength(correct, a: Point, b: Point, projection: Projection, *, step: float,
@@ -329,7 +383,7 @@ def arclength(correct, a: Point, b: Point, projection: Projection, *, step: floa
             if ds < min_step:
                 return Path(tuple(points), tuple(found), False,
                             f"the arclength step fell below min_step = {min_step:g} near "
-                            f"{label} = {b.p:.4g} (last corrector: {exc})", n)
+                            f"{label} = {b.p:.4g} (last corrector: {exc})", n, exc)
             continue
         off = float(np.linalg.norm(projection(new.x, new.p) - target_c)) / ds
         scale = max(1.0, float(np.abs(guess).max()))

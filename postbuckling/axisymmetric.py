@@ -13,12 +13,12 @@ import numpy as np
 
 from basestates import plate
 from harness.blas import single_threaded
-from pathfollow import Point, natural
+from pathfollow import Point, natural_path
 
 from .fvk import Discretisation, Fields
 from .newton import Solution, solve, tangent
 
-__all__ = ["plate_guess", "axisymmetric_branch", "spread", "DELTA_PLATE"]
+__all__ = ["plate_guess", "axisymmetric_path", "axisymmetric_branch", "spread", "DELTA_PLATE"]
 
 #: the lift of the plate start
 DELTA_PLATE = 0.05
@@ -46,15 +46,20 @@ def spread(disc: Discretisation, q_axi) -> np.ndarray:
 
 
 @single_threaded
-def axisymmetric_branch(disc: Discretisation, deltas, start: Solution | None = None):
-    """Axisymmetric states at increasing ``deltas`` (n_theta of ``disc`` must be 1).
+def axisymmetric_path(disc: Discretisation, deltas, start: Solution | None = None, *,
+                      events=(), on_point=None):
+    """The axisymmetric path through increasing ``deltas`` (``pathfollow.natural_path``).
 
-    Intermediate lifts are inserted so that consecutive lifts differ by at
-    most the factor GROWTH; a lift below the start is refused (ValueError).
-    Returns the Solutions at ``deltas``, one per lift.
+    ``disc`` must have n_theta = 1; consecutive lifts differ by at most the
+    factor GROWTH (intermediate lifts inserted), the first step predicted by
+    the exact tangent.  ``start``: a Solution below deltas[0] (default: the
+    plate at min(DELTA_PLATE, deltas[0])).  ``events``, ``on_point``: as in
+    ``natural_path`` (their points' ``result`` is the Solution).  A
+    :class:`LiftOff` of the corrector propagates (the states accepted before
+    it reached ``on_point``).  Returns the ``pathfollow.Path``.
     """
     if disc.n_theta != 1:
-        raise ValueError("axisymmetric_branch needs n_theta = 1 (use spread())")
+        raise ValueError("the axisymmetric path needs n_theta = 1 (use spread())")
     deltas = [float(d) for d in np.atleast_1d(deltas)]
     if start is None:
         d0 = min(DELTA_PLATE, deltas[0])
@@ -64,6 +69,24 @@ def axisymmetric_branch(disc: Discretisation, deltas, start: Solution | None = N
         sol = solve(disc, guess, delta)
         return Point(sol.delta, sol.q, sol)
 
-    points = natural(at, Point(start.delta, start.q, start), deltas, max_ratio=GROWTH,
-                     tangent=lambda p: tangent(disc, p.result))
-    return [p.result for p in points]
+    return natural_path(at, Point(start.delta, start.q, start), deltas, max_ratio=GROWTH,
+                        tangent=lambda p: tangent(disc, p.result), events=events,
+                        on_point=on_point)
+
+
+def axisymmetric_branch(disc: Discretisation, deltas, start: Solution | None = None):
+    """Axisymmetric states at increasing ``deltas`` (n_theta of ``disc`` must be 1).
+
+    Intermediate lifts are inserted so that consecutive lifts differ by at
+    most the factor GROWTH; a lift below the start is refused (ValueError).
+    Returns the Solutions at ``deltas``, one per lift; re-raises the
+    corrector's NewtonError (or LiftOff) where the path ends early.
+    """
+    deltas = [float(d) for d in np.atleast_1d(deltas)]
+    path = axisymmetric_path(disc, deltas, start)
+    if path.error is not None:
+        raise path.error
+    by_delta = {}
+    for p in path.points:
+        by_delta.setdefault(p.p, p.result)
+    return [by_delta[d] for d in deltas]

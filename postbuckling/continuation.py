@@ -25,9 +25,9 @@ import numpy as np
 
 from basestates import Problem
 from harness.blas import single_threaded
-from pathfollow import Crossings, Point, Projection, Stop, arclength, switch
+from pathfollow import Crossings, Point, Projection, SignChange, Stop, arclength, switch
 
-from .axisymmetric import GROWTH, axisymmetric_branch, spread
+from .axisymmetric import GROWTH, axisymmetric_branch, axisymmetric_path, spread
 from .bifurcation import harmonic_columns, locate, restricted_jacobian
 from .branch import Branch, PathPoint, Step
 from .contact import violations
@@ -93,8 +93,9 @@ def _step(disc, sol, wrinkled, settings, F_axi) -> Step:
     """The reported Step of a converged Solution of ``disc`` (for an
     axisymmetric state: of the one-point discretisation, spread to disc's)."""
     delta = sol.delta
-    F = force(disc if wrinkled else disc.with_theta(1), sol.q)
-    ind = indicators(disc if wrinkled else disc.with_theta(1), sol.q, delta, F, sol.jacobian)
+    own = disc if wrinkled else disc.with_theta(1)
+    F = force(own, sol.q)
+    ind = indicators(own, sol.q, delta, F)
     q = sol.q if wrinkled else spread(disc, sol.q)
     a, p2p = amplitude(disc, q, settings.circle) if wrinkled else (0.0, 0.0)
     v = violations(disc, q, delta)
@@ -107,26 +108,42 @@ def _step(disc, sol, wrinkled, settings, F_axi) -> Step:
 
 def _scan_axisymmetric(disc, d_range):
     """Axisymmetric states at the requested lifts and on a geometric grid from
-    SCAN_START, the first bracket where det J_1 changes sign (or None), and
-    why the scan stopped early ('' when it did not: the edge lifting off)."""
+    SCAN_START, the first step where det J_1 changes sign (or None), and
+    why the scan stopped early ('' when it did not: the edge lifting off).
+
+    One ``natural_path`` from the first lift, the sign of det J_1 a
+    ``SignChange`` event (not located here: :func:`locate` converges it)."""
     one, two = disc.with_theta(1), disc.with_theta(2)
     lifts = sorted(set(d_range) | set(_geometric(SCAN_START, d_range[-1])))
-    states, signs, why = [], [], ""
-    for d in lifts:
-        try:
-            s = axisymmetric_branch(one, [d], start=states[-1] if states else None)[0]
-        except LiftOff as exc:
-            why = str(exc)
-            break
-        except NewtonError as exc:
-            why = (f"the axisymmetric state did not converge at d/h <= {d:g} ({exc}); raise "
-                   "--n-in / --n-out")
-            break
-        states.append(s)
-        signs.append(np.linalg.slogdet(restricted_jacobian(two, spread(two, s.q), d))[0])
-        if len(signs) > 1 and signs[-1] != signs[-2]:
-            return states, (states[-2], states[-1]), ""
-    return states, None, why
+    signs = {}
+
+    def sign(point):
+        if point.p not in signs:
+            J = restricted_jacobian(two, spread(two, point.x), point.p)
+            signs[point.p] = float(np.linalg.slogdet(J)[0])
+        return signs[point.p]
+
+    change = SignChange("det J_1 changes sign", sign, None, stop=True)
+    states = []
+    try:
+        states.append(axisymmetric_branch(one, lifts[:1])[0])
+        path = axisymmetric_path(one, lifts[1:], states[0], events=[change],
+                                 on_point=lambda p: states.append(p.result))
+    except LiftOff as exc:
+        return states, None, str(exc)
+    except NewtonError as exc:
+        return states, None, _unconverged(lifts[0], exc)
+    if path.found:
+        a, b = path.found[-1].bracket
+        return states + [b.result], (a.result, b.result), ""
+    if not path.complete:
+        return states, None, _unconverged(path.points[-1].p, path.error)
+    return states, None, ""
+
+
+def _unconverged(delta, exc):
+    return (f"the axisymmetric state did not converge beyond d/h = {delta:g} ({exc}); raise "
+            "--n-in / --n-out")
 
 
 def _geometric(lo, hi):
@@ -227,14 +244,20 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
 
     # the lifts beyond the scan need the axisymmetric force too; where the
     # axisymmetric sheet's edge lifts off, stage 1 does not follow the branch
-    beyond, last = "", bracket[1]
-    for d in [d for d in d_range if d >= d_w and d not in F_axi]:
-        try:
-            last = axisymmetric_branch(one, [d], start=last)[0]
-        except (LiftOff, NewtonError) as exc:
-            beyond = f"{exc} (the lifts from d/h = {d:g} on are not followed)"
-            break
-        F_axi[d] = force(one, last.q)
+    beyond = ""
+    rest = [d for d in d_range if d >= d_w and d not in F_axi]
+
+    def record(point):
+        if point.p in rest:
+            F_axi[point.p] = force(one, point.result.q)
+    try:
+        if rest:
+            tail = axisymmetric_path(one, rest, bracket[1], on_point=record)
+            if tail.error is not None:
+                raise tail.error
+    except (LiftOff, NewtonError) as exc:
+        first = min(d for d in rest if d not in F_axi)
+        beyond = f"{exc} (the lifts from d/h = {first:g} on are not followed)"
     V = harmonic_columns(disc) @ bif.mode
     n_w = disc.sizes[0]
     row = np.zeros(disc.size)             # eps: W's projection on the mode (in h)

@@ -26,7 +26,7 @@ import numpy as np
 from basestates import chebyshev
 from pathfollow import tangent
 
-from .fvk import Discretisation
+from .fvk import Discretisation, jacobian
 from .observables import energy
 
 __all__ = ["Indicators", "indicators", "energy_slope"]
@@ -61,11 +61,14 @@ class Indicators:
         return asdict(self)
 
 
-def energy_slope(disc: Discretisation, q, delta: float, jacobian, rel: float = 1e-4) -> float:
-    """dE/d delta along the branch's tangent (see the module docstring)."""
+def energy_slope(disc: Discretisation, q, delta: float, rel: float = 1e-4) -> float:
+    """dE/d delta along the branch's tangent (see the module docstring), the
+    tangent solved with the Jacobian at (q, delta) itself: a Jacobian from
+    elsewhere (Newton's last, at the iterate before q) would make the value
+    depend on the path that reached q."""
     g = np.zeros(disc.size)
     g[disc.delta_rows] = -1.0                     # G_delta: the rows W(x0) - delta
-    t = tangent(jacobian, g)
+    t = tangent(jacobian(disc, q, delta), g)
     h = rel * delta
     return (energy(disc, q + h * t, delta + h) - energy(disc, q - h * t, delta - h)) / (2 * h)
 
@@ -84,10 +87,9 @@ def _tails(disc, values) -> tuple:
     return radial, angular
 
 
-def indicators(disc: Discretisation, q, delta: float, F: float, jacobian) -> Indicators:
-    """The :class:`Indicators` of the converged state q at ``delta`` (force F,
-    Jacobian ``jacobian`` there)."""
+def indicators(disc: Discretisation, q, delta: float, F: float) -> Indicators:
+    """The :class:`Indicators` of the converged state q at ``delta`` (force F)."""
     f = disc.unpack(q)
     tails = [_tails(disc, v) for v in (f.W, f.phi_in, f.phi_out)]
-    gap = abs(F - energy_slope(disc, q, delta, jacobian)) / abs(F)
+    gap = abs(F - energy_slope(disc, q, delta)) / abs(F)
     return Indicators(float(gap), max(t[0] for t in tails), max(t[1] for t in tails))

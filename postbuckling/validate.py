@@ -45,6 +45,14 @@ def _e(value):
     return error_cell(value, FLOOR, digits=2)
 
 
+def _indicator(value):
+    """An indicator to one digit: the energy identity of the same state reached
+    along other continuation paths differs by a few per cent (at 0.80 d_w:
+    4.6e-6 to 5.0e-6; the state itself by ~1e-8, amplified by the punch
+    force's third derivative), so a second digit is not reproducible."""
+    return error_cell(value, FLOOR, digits=1)
+
+
 def _pct(value, ref):
     p = 100 * (value / ref - 1)
     return f"{0.0 if abs(p) < 5e-3 else p:+.2f} %"
@@ -114,7 +122,8 @@ def branch_rows(linear):
                               f"{s.F_axisymmetric:.2f}", _pct(s.F_tilde, s.F_axisymmetric),
                               f"{s.amplitude_over_h:.4f}", f"{s.peak_to_peak_over_h:.4f}",
                               f"{s.R_min_over_lg:.3f} - {s.R_max_over_lg:.3f}",
-                              _e(s.energy_gap), _e(max(s.radial_tail, s.angular_tail)),
+                              _indicator(s.energy_gap),
+                              _indicator(max(s.radial_tail, s.angular_tail)),
                               "yes" if s.converged else "no"])
     return rows, table
 

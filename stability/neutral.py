@@ -22,8 +22,9 @@ that would go unstable earlier restarts the search from it.
 
 A cold search starts on the small-lift plate at ``delta_lo`` with the middle
 of the searched modes and steps towards its neutral point by safeguarded
-Newton steps in delta (at most the factor ``max_step`` at a time, bisection
-once a sign change is bracketed), up to ``delta_max``.  Base states are
+Newton steps in delta (``pathfollow.safeguarded_newton``: at most the
+factor ``max_step`` at a time, bisection once a sign change is bracketed),
+up to ``delta_max``.  Base states are
 continued along delta with the exact tangent as predictor.  When the base
 state is no longer resolved at N_base (tail above basestates.BASE_TAIL_TOL)
 the search is repeated with N_base raised by 3/2, up to ``N_base_max``.
@@ -40,7 +41,8 @@ from basestates import BaseState, Problem
 from basestates.contact import LiftOff
 from basestates.continuation import PLATE_RATIO
 from basestates.state import Unresolved
-from pathfollow import Point, natural
+from pathfollow import (NewtonError, NoRoot, Point, natural, quadratic_enough, safeguard,
+                        safeguarded_newton)
 
 from .operator import assemble
 from .sensitivity import eigenvalue_derivative, left_vector, pencil_derivative, tangent
@@ -110,13 +112,11 @@ class Family:
                                    max_ratio=PLATE_RATIO)[0])
 
     def reach(self, delta: float) -> BaseState:
-        """The state at delta, stepping up from the largest state below it by at
-        most the factor max_step (tangent predictions)."""
+        """The state at delta by continuation up from the largest known state
+        below it (from the small-lift plate, as the sweep, when there is none)."""
         below = [d for d in self.states if d <= delta]
-        cur = max(below) if below else self.first(min(self.s.delta_lo, delta)).delta
-        while cur * self.s.max_step < delta:
-            cur = self.at(cur * self.s.max_step).delta
-        return self.at(delta)
+        start = max(below) if below else self.first(min(self.s.delta_lo, delta)).delta
+        return self._continue(self.states[start], delta)
 
     def tangent(self, st: BaseState) -> np.ndarray:
         if st.delta not in self.tangents:
@@ -124,11 +124,17 @@ class Family:
         return self.tangents[st.delta]
 
     def at(self, delta: float) -> BaseState:
-        """The state at delta by ``pathfollow.natural`` from the nearest known
-        state (up or down), its exact tangent predicting the first step."""
+        """The state at delta, continued from the nearest known state (up or down)."""
         if delta in self.states:
             return self.states[delta]
         near = min(self.states.values(), key=lambda t: abs(math.log(t.delta / delta)))
+        return self._continue(near, delta)
+
+    def _continue(self, near: BaseState, delta: float) -> BaseState:
+        """``pathfollow.natural`` from ``near`` to delta: steps of at most the
+        factor max_step, the exact tangent predicting the first."""
+        if delta == near.delta:
+            return near
 
         def solve(guess, d):
             st = bs.solve(self.problem, d, N=self.N_base, start=guess)
@@ -162,19 +168,6 @@ def derivatives_of(fam: Family, e: Evaluation, which=("delta", "m")) -> Evaluati
     return Evaluation(e.delta, e.m, e.state, e.lam, e.pair, ld, lm, P, e.y, w)
 
 
-def _bounded(delta, new, lo, hi, max_step):
-    """Safeguards of a Newton step in delta: at most the factor max_step, and
-    inside a known bracket (lo stable, hi unstable) else its geometric middle."""
-    if not math.isfinite(new) or new <= 0:
-        new = delta * max_step
-    new = min(max(new, delta / max_step), delta * max_step)
-    if lo is not None and hi is not None and not lo < new < hi:
-        new = math.sqrt(lo * hi)
-    elif hi is not None and new >= hi:
-        new = math.sqrt(delta * hi) if delta < hi else 0.5 * (delta + hi)
-    return new
-
-
 @dataclass(frozen=True, eq=False)
 class Neutral:
     """A converged neutral point d_w(m): ``delta`` and the last evaluation ``e``
@@ -190,13 +183,6 @@ class Neutral:
     @property
     def slope(self) -> float:
         return self.e.slope
-
-
-def _accepted(step, delta, xtol):
-    """A Newton correction small enough that the corrected point is converged:
-    the error after it is ~ (step / delta)^2 relative (quadratic convergence),
-    below xtol / 100 when |step| <= delta sqrt(xtol) / 10."""
-    return abs(step) <= 0.1 * math.sqrt(xtol) * delta
 
 
 def _model_step(e, prev):
@@ -225,50 +211,37 @@ def neutral_delta(fam: Family, m: float, delta0: float, bound: float | None = No
                   slope: bool = True, low: float | None = None) -> Neutral:
     """d_w(m): the root of lambda_min(delta, m) = 0 by safeguarded Newton in delta.
 
-    Starts at delta0; each step is Newton's (exact lambda_delta) with a
-    curvature correction, limited to the factor max_step and kept inside a
-    bracket once one is known.  Converged when the correction is below
-    xtol * delta, or small enough that the corrected point is
-    (:func:`_accepted`).  ``slope``: also the exact lambda_m at the last
-    evaluation (d_w'(m) = -lambda_m / lambda_delta).  Raises
+    ``pathfollow.safeguarded_newton`` from delta0: each step is Newton's
+    (exact lambda_delta) with a curvature correction (:func:`_model_step`),
+    limited to the factor max_step and kept inside a bracket once one is
+    known; converged when the correction is below xtol * delta, or small
+    enough that the corrected point is.  ``slope``: also the exact lambda_m
+    at the last evaluation (d_w'(m) = -lambda_m / lambda_delta).  Raises
     :class:`NoInstability` if the mode is still stable at ``bound`` (default
     delta_max), ValueError if it is unstable at ``low`` (the start of a cold
-    search, delta_lo).
+    search, delta_lo), RuntimeError (a NewtonError) if it does not converge.
     """
     s = fam.s
-    bound = s.delta_max if bound is None else bound
-    lo = hi = None
-    prev = None
-    delta = delta0
-    for _ in range(60):
+
+    def g(delta, prev):
         e = evaluate(fam, delta, m, ("delta",))
-        if e.lam > 0:
-            lo = delta if lo is None else max(lo, delta)
-        else:
-            hi = delta if hi is None else min(hi, delta)
-            if low is not None and delta <= low:
-                raise ValueError(f"mode m = {m:g} is already unstable at d/h = {low:g}: "
-                                 "lower delta_lo")
         if e.lam_delta < 0:
             step = _model_step(e, prev)
         else:                                  # not decreasing here: march on / back
             step = math.inf if e.lam > 0 else -0.5 * delta
-        if abs(step) <= s.xtol * delta or (_accepted(step, delta, s.xtol)
-                                           and prev is not None):
-            if slope:
-                e = _with_slope(fam, e)
-            return Neutral(delta + (step if abs(step) > s.xtol * delta else 0.0), e)
-        if e.lam > 0 and delta >= bound:
-            raise NoInstability(f"m = {m:g} stable up to d/h = {delta:g}")
-        new = _bounded(delta, delta + step, lo, hi, s.max_step)
-        if e.lam > 0:
-            new = min(new, bound)
-        if low is not None:
-            new = max(new, low)
-        if new == delta:
-            return Neutral(delta, _with_slope(fam, e) if slope else e)
-        prev, delta = e, new
-    raise RuntimeError(f"Newton in d/h did not converge for m = {m:g} (last d/h = {delta:g})")
+        return e.lam, step, e
+
+    try:
+        root = safeguarded_newton(g, delta0, xtol=s.xtol, max_ratio=s.max_step,
+                                  upper=s.delta_max if bound is None else bound, lower=low)
+    except NoRoot as exc:
+        if exc.side == "upper":
+            raise NoInstability(f"m = {m:g} stable up to d/h = {exc.x:g}") from None
+        raise ValueError(f"mode m = {m:g} is already unstable at d/h = {low:g}: "
+                         "lower delta_lo") from None
+    except NewtonError as exc:
+        raise NewtonError(f"Newton in d/h did not converge for m = {m:g}: {exc}") from None
+    return Neutral(root.x, _with_slope(fam, root.data) if slope else root.data)
 
 
 def _with_slope(fam: Family, e: Evaluation) -> Evaluation:
@@ -317,9 +290,9 @@ def neutral_minimum(fam: Family, e: Evaluation, m_range: tuple) -> tuple:
                 return e.m, e.delta, curvature, False
             return n.m, n.delta, curvature, False
         small_m = abs(new_m - e.m) <= 0.1 * math.sqrt(s.m_tol)
-        if curvature > 0 and small_m and _accepted(d_delta, e.delta, s.xtol):
+        if curvature > 0 and small_m and quadratic_enough(d_delta, e.delta, s.xtol):
             return e.m + d_m, e.delta + d_delta, curvature, True
-        new_delta = _bounded(e.delta, e.delta + d_delta, None, None, s.max_step)
+        new_delta = safeguard(e.delta, e.delta + d_delta, None, None, s.max_step)
         last, e = e, evaluate(fam, new_delta, new_m)
     raise RuntimeError(f"Newton on the neutral curve's minimum did not converge "
                        f"(last m = {e.m:g}, d/h = {e.delta:g})")
@@ -352,7 +325,7 @@ def _integer_minimum(fam: Family, mc: float, d_c: float, curvature: float, modes
 
     def compute(k):
         if k not in known and k not in stable:
-            d0 = _bounded(d_c, guess(k), None, None, fam.s.max_step)
+            d0 = safeguard(d_c, guess(k), None, None, fam.s.max_step)
             try:
                 known[k] = neutral_delta(fam, k, d0)
             except NoInstability:

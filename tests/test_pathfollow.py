@@ -151,6 +151,36 @@ def test_natural_continuation_goes_down_as_well_as_up():
         pf.natural(solve, start, [3.0, 2.5], max_ratio=1.5)
 
 
+def test_natural_path_checks_events_on_every_step_and_stops_before_the_step():
+    """x^3 + x - p changes sign of x - 1 at p = 2: a SignChange without
+    location reports the step that brackets it and ends the path there."""
+    solve = _cubic_solver()
+    start = solve(np.array([0.1]), 0.1)
+    seen = []
+    change = pf.SignChange("x = 1", lambda pt: pt.x[0] - 1.0, None, stop=True)
+    path = pf.natural_path(solve, start, [0.5, 10.0], max_ratio=1.5, events=[change],
+                           on_point=seen.append)
+    assert not path.complete and path.error is None and path.found[-1].name == "x = 1"
+    a, b = path.found[-1].bracket
+    assert a.p < 2.0 < b.p and b.p / a.p <= 1.5 + 1e-12
+    assert path.points[-1] is a and seen[-1] is a           # b refused, a the last accepted
+    assert [pt.p for pt in path.points][:2] == [0.1, 0.15000000000000002]
+    assert all(q.p / p.p <= 1.5 + 1e-12 for p, q in zip(path.points, path.points[1:]))
+
+
+def test_natural_path_reports_a_corrector_that_fails_with_its_error():
+    def solve(guess, p):
+        if p > 1.0:
+            raise pf.NewtonError("no state beyond p = 1 (mocked)")
+        return pf.Point(p, guess)
+    path = pf.natural_path(solve, pf.Point(0.5, np.zeros(1)), [2.0], max_ratio=1.5)
+    assert not path.complete and isinstance(path.error, pf.NewtonError)
+    assert "no converged state" in path.message
+    assert 1.0 / (1 + 2e-4) < path.points[-1].p <= 1.0     # shortened up to the last step
+    with pytest.raises(pf.NewtonError, match="mocked"):
+        pf.natural(solve, pf.Point(0.5, np.zeros(1)), [2.0], max_ratio=1.5)
+
+
 def test_secant_predictor_is_exact_on_a_line():
     a, b = pf.Point(1.0, np.array([2.0])), pf.Point(2.0, np.array([4.0]))
     assert pf.secant(3.0, b, a, log=False)[0] == pytest.approx(6.0)
@@ -268,3 +298,43 @@ def _real_root(p, near):
     roots = np.roots([1, 0, -1, -p])
     roots = roots[np.abs(roots.imag) < 1e-12].real
     return float(roots[np.argmin(np.abs(roots - near))])
+
+
+# safeguarded Newton on g(x) = 1 - x^2 / 4 (root 2, decreasing for x > 0)
+
+def _parabola(calls):
+    def g(x, previous):
+        calls.append(x)
+        value, slope = 1 - x * x / 4, -x / 2
+        return value, -value / slope, x
+    return g
+
+
+def test_safeguarded_newton_converges_from_far_below_in_limited_steps():
+    calls = []
+    root = pf.safeguarded_newton(_parabola(calls), 0.01, xtol=1e-12, max_ratio=3.0, upper=100.0)
+    assert abs(root.x - 2.0) < 1e-12 and root.data == root.at
+    assert all(b / a <= 3.0 + 1e-12 for a, b in zip(calls, calls[1:]) if b > a)
+    assert root.iterations == len(calls)
+
+
+def test_safeguarded_newton_keeps_the_bracket():
+    """A step that would leave the bracket lands in its geometric middle."""
+    assert pf.safeguard(1.0, 10.0, 1.0, 2.0, 5.0) == pytest.approx(math.sqrt(2.0))
+    assert pf.safeguard(1.0, 10.0, None, None, 5.0) == 5.0
+    assert pf.safeguard(1.0, -1.0, None, None, 5.0) == 5.0          # refused: x * max_ratio
+    assert pf.safeguard(1.0, 0.01, None, None, 5.0) == 0.2
+    assert pf.safeguard(1.0, 3.0, None, 2.0, 5.0) == pytest.approx(math.sqrt(2.0))
+
+
+def test_safeguarded_newton_says_which_bound_holds_no_root():
+    with pytest.raises(pf.NoRoot) as up:
+        pf.safeguarded_newton(_parabola([]), 0.1, xtol=1e-12, max_ratio=2.0, upper=1.5)
+    assert up.value.side == "upper" and up.value.x == 1.5
+    with pytest.raises(pf.NoRoot) as low:
+        pf.safeguarded_newton(_parabola([]), 3.0, xtol=1e-12, max_ratio=2.0, upper=10.0,
+                              lower=3.0)
+    assert low.value.side == "lower"
+    with pytest.raises(pf.NewtonError, match="did not converge"):
+        pf.safeguarded_newton(lambda x, prev: (1.0, 1e-3 * x, None), 1.0, xtol=1e-12,
+                              max_ratio=2.0, upper=10.0, max_iter=5)

@@ -213,6 +213,21 @@ def test_energy_identity_falls_with_the_radial_resolution():
     for n in (40, 48, 56, 64):
         one = discretisation(FIG2, 7, Settings(n_in=n), 1)
         s = axisymmetric_branch(one, [12.0])[0]
-        gaps.append(indicators(one, s.q, 12.0, force(one, s.q), s.jacobian).energy_gap)
+        gaps.append(indicators(one, s.q, 12.0, force(one, s.q)).energy_gap)
     assert all(b < a for a, b in zip(gaps, gaps[1:])), gaps
     assert gaps[0] > 1e-3 and gaps[-1] < 2e-5
+
+
+def test_energy_identity_is_a_property_of_the_state_not_of_its_path():
+    """The same state reached along three continuation paths: the energy
+    identity (its tangent from the Jacobian at the state) agrees to a few per
+    cent, the one digit the README prints (the Newton-last Jacobian gave
+    4.6e-6 to 5.0e-6 at d/h = 12.29)."""
+    from postbuckling.indicators import indicators
+    one = discretisation(FIG2, 7, Settings(), 1)
+    gaps = []
+    for targets in ([12.29], [6.0, 12.29], [0.3, 1.0, 3.0, 12.29]):
+        s = axisymmetric_branch(one, targets)[-1]
+        gaps.append(indicators(one, s.q, 12.29, force(one, s.q)).energy_gap)
+    assert max(gaps) - min(gaps) < 0.1 * min(gaps), gaps
+    assert 1e-6 < min(gaps) < 1e-5, gaps          # the discretisation error, not noise

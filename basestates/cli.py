@@ -14,7 +14,8 @@ import sys
 from harness.files import check_output, save
 from harness.jsonable import jsonable
 from harness.options import (EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK, EXIT_WRITE,
-                             ComputationFailed, computing, fail, parse_args, parse_float)
+                             ComputationFailed, computing, fail, parse_args, parse_float,
+                             printing_guarded)
 
 from .arguments import add_problem_arguments, problem_from_args
 from .continuation import check_lift, solve
@@ -62,6 +63,7 @@ def _csv_text(state, sheet) -> str:
     return buf.getvalue()
 
 
+@printing_guarded
 def main(argv=None) -> int:
     args = parse_args(_parser(), argv)
     try:

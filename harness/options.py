@@ -11,12 +11,15 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import errno
+import functools
 import math
+import os
 import sys
 
 import numpy as np
 
-__all__ = ["EXIT_OK", "EXIT_NOT_CONVERGED", "EXIT_BAD_INPUT", "EXIT_WRITE",
+__all__ = ["printing_guarded", "EXIT_OK", "EXIT_NOT_CONVERGED", "EXIT_BAD_INPUT", "EXIT_WRITE",
            "EXIT_INTERRUPTED", "parse_float", "fail", "parse_args", "parse_range",
            "range_type", "ComputationFailed", "computing"]
 
@@ -151,6 +154,31 @@ def range_type(option: str, kind: str = "values"):
 class ComputationFailed(RuntimeError):
     """The input was accepted and the computation ran, but gave no result
     (exit 1, EXIT_NOT_CONVERGED): a ValueError raised while computing."""
+
+
+#: the errors of a write to a full or failing device
+_FULL = (errno.ENOSPC, errno.EDQUOT, errno.EIO, errno.EFBIG)
+
+
+def printing_guarded(main):
+    """A command line's ``main`` whose standard output may fail: a closed pipe
+    (``... | head``) ends it quietly with its own exit code 0, any other
+    OSError on stdout (a full disk) with exit 3 and the reason on stderr."""
+    @functools.wraps(main)
+    def guarded(argv=None):
+        try:
+            code = main(argv)
+            sys.stdout.flush()                  # a buffered write fails here, not at exit
+            return code
+        except BrokenPipeError:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            return EXIT_OK
+        except OSError as exc:
+            if exc.filename is not None or exc.errno not in _FULL:   # not stdout failing
+                raise
+            print(f"error: the output could not be written ({exc})", file=sys.stderr)
+            return EXIT_WRITE
+    return guarded
 
 
 @contextlib.contextmanager

@@ -20,11 +20,11 @@ from harness.files import OutputError, check_output, save
 from harness.jsonable import jsonable
 from harness.options import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK,
                              EXIT_WRITE, ComputationFailed, computing, fail, parse_args,
-                             parse_float, range_type)
+                             parse_float, printing_guarded, range_type)
 
 from .axisymmetric import axisymmetric_branch
 from .branch import Branch
-from .continuation import check_problem, check_range, discretisation, follow
+from .continuation import check_problem, check_range, check_settings, discretisation, follow
 from .newton import LiftOff, NewtonError
 from .indicators import indicators
 from .observables import energy, force
@@ -44,16 +44,17 @@ RESOLUTION = ("n_in", "n_out", "n_theta")
 TOLERANCES = ("energy_tol", "tail_tol")
 
 
-def _resolution(p) -> None:
+def _resolution(p, names=RESOLUTION + TOLERANCES) -> None:
     g = p.add_argument_group("resolution and its tolerances (docs/postbuckling.md section 5)")
-    for name in RESOLUTION + TOLERANCES:
+    for name in names:
         g.add_argument("--" + name.replace("_", "-"), type=int if name in RESOLUTION else
                        parse_float, default=getattr(DEFAULTS, name),
                        help=f"{HELP[name]} (default {getattr(DEFAULTS, name)})")
 
 
 def _settings(args) -> Settings:
-    return Settings(**{name: getattr(args, name) for name in RESOLUTION + TOLERANCES})
+    return Settings(**{name: getattr(args, name) for name in RESOLUTION + TOLERANCES
+                       if hasattr(args, name)})
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -85,7 +86,7 @@ def _parser() -> argparse.ArgumentParser:
     a = sub.add_parser("axisymmetric", help="one axisymmetric state of the 2-D discretisation")
     a.add_argument("--d-over-h", type=parse_float, required=True, help="the lift d/h (> 0)")
     add_problem_arguments(a, outer=False, slip=False)
-    _resolution(a)
+    _resolution(a, ("n_in", "n_out") + TOLERANCES)      # one angular point: no --n-theta
     a.add_argument("--json", action="store_true", help="print the state as JSON")
     a.set_defaults(run=_axisymmetric)
     v = sub.add_parser("validate", help="the README's postbuckling table, recomputed (~1 min)")
@@ -152,11 +153,14 @@ def _follow(args) -> int:
     problem, sheet = problem_from_args(args)
     settings = _settings(args)
     check_problem(problem, args.m)
+    check_settings(settings)
     check_range(args.d_range)
     resume = None
     if args.resume:
         if not args.out:
             raise ValueError("--resume needs --out FILE.h5 (the file to continue)")
+        if args.overwrite:
+            raise ValueError("--resume continues FILE, --overwrite replaces it: give one")
         path = check_output(args.out, overwrite=True, suffixes=store.SUFFIXES)
         if not path.exists():
             raise OutputError(f"--resume: {args.out!r} does not exist (drop --resume to "
@@ -222,7 +226,7 @@ def _axisymmetric(args) -> int:
         s = axisymmetric_branch(one, [args.d_over_h])[0]
     R = float(one.unpack(s.q).R[0])
     F = force(one, s.q)
-    ind = indicators(one, s.q, s.delta, F, s.jacobian)
+    ind = indicators(one, s.q, s.delta, F)
     failed = ind.failed(settings)
     out = {"d_over_h": args.d_over_h, "R_over_lg": R, "F_tilde": F,
            "energy": energy(one, s.q, s.delta), "iterations": s.iterations,
@@ -247,6 +251,7 @@ def _axisymmetric(args) -> int:
     return EXIT_OK
 
 
+@printing_guarded
 def main(argv=None) -> int:
     args = parse_args(_parser(), argv)
     try:

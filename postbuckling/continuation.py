@@ -37,7 +37,7 @@ from .indicators import indicators
 from .observables import amplitude, contact_extremes, energy, force
 from .settings import DEFAULTS, Settings
 
-__all__ = ["follow", "check_problem", "check_range", "discretisation"]
+__all__ = ["follow", "check_problem", "check_settings", "check_range", "discretisation"]
 
 #: easy corrector: grow the step after this many Newton iterations or fewer
 EASY = 4
@@ -63,6 +63,17 @@ def check_problem(problem: Problem, m) -> None:
                          "sheet (gravity = 1)")
     if isinstance(m, bool) or int(m) != m or m < 2:
         raise ValueError(f"m = {m!r}: the number of folds must be an integer >= 2")
+
+
+def check_settings(settings) -> None:
+    """Refuse, by name, settings that cannot follow a wrinkled branch."""
+    if not isinstance(settings, Settings):
+        raise TypeError(f"settings = {settings!r}: give a postbuckling.Settings, e.g. "
+                        "Settings(n_in=40)")
+    if settings.n_theta < 2:
+        raise ValueError(f"n_theta = {settings.n_theta}: a wrinkled state needs n_theta >= 2 "
+                         "angular points (harmonics 0 and m); n_theta = 1 is the axisymmetric "
+                         "state (python -m postbuckling axisymmetric)")
 
 
 def discretisation(problem, m, settings: Settings, n_theta=None) -> Discretisation:
@@ -189,9 +200,7 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
     ``message`` saying why; bad input raises ValueError.
     """
     settings = DEFAULTS if settings is None else settings
-    if not isinstance(settings, Settings):
-        raise TypeError(f"settings = {settings!r}: give a postbuckling.Settings, e.g. "
-                        "Settings(n_in=40)")
+    check_settings(settings)
     if resume is not None and not isinstance(resume, Branch):
         raise TypeError(f"resume = {resume!r}: give the Branch to continue, e.g. "
                         "postbuckling.store.read(path)")

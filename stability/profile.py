@@ -113,6 +113,21 @@ class Profile:
                     or not -1.0 < self.nu <= 0.5:
                 raise ValueError(f"Profile.nu = {self.nu!r}: Poisson's ratio must lie in "
                                  "(-1, 0.5]")
+        x_out = float(x[-1])
+        for name in ("A", "slip_front"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)) \
+                    or math.isnan(v):
+                raise ValueError(f"Profile.{name} = {v!r}: give a number (inf for none)")
+            object.__setattr__(self, name, float(v))
+        if not self.A > x_out:
+            raise ValueError(f"Profile.A = {self.A!r}: the sheet radius must exceed the "
+                             f"profile's end x[-1] = {x_out:g} (the flat annulus x[-1] < x < A "
+                             "lies beyond it); inf for an unbounded sheet")
+        if not math.isinf(self.slip_front) and not x_out < self.slip_front < self.A:
+            raise ValueError(f"Profile.slip_front = {self.slip_front!r}: the stick front lies "
+                             f"in the contact region x[-1] = {x_out:g} < x* < A = {self.A:g}; "
+                             "inf when the whole contact region slides")
         object.__setattr__(self, "_interp", {})
 
     @property

@@ -11,6 +11,8 @@ from __future__ import annotations
 import json
 import os
 
+import math
+
 import numpy as np
 import pytest
 
@@ -98,6 +100,8 @@ def test_physics_refused_by_name(main, argv, words, capsys):
     (["scan", "--tau", "0:2:1", *FAST], ["--tau", "count 1 must be >= 2"]),
     (["scan", "--tau", "0,nan", *FAST], ["--tau", "NaN"]),
     (["scan", "--tau", "0,1", "--retry-failed", *FAST], ["--retry-failed", "--resume"]),
+    (["scan", "--tau", "0,1", "--resume", "--overwrite", "--out", "s.csv", *FAST],
+     ["--resume continues FILE, --overwrite replaces it"]),
     (["map", "--d-range", "5:2:4", "--out", "x.png"], ["--d-range", "0 < start < stop"]),
 ])
 def test_options_refused_by_name(argv, words, capsys):
@@ -131,6 +135,16 @@ def test_api_settings_refused_by_name(kw, exc, words):
     (lambda: Profile([0.3, 0.5, 1.0, 2.0], [1.0, 2.0, 3.0], -1.0), ValueError,
      ["Profile.sigma_rr", "3 values for 4 points"]),
     (lambda: Profile([0.3, 1.0], -1.0, -1.0, nu=0.7), ValueError, ["Profile.nu = 0.7"]),
+    (lambda: Profile([0.3, 1.0, 3.0], -1.0, -1.0, A=2.0), ValueError,
+     ["Profile.A = 2.0", "exceed the profile's end x[-1] = 3"]),
+    (lambda: Profile([0.3, 1.0, 3.0], -1.0, -1.0, A=-3), ValueError, ["Profile.A = -3"]),
+    (lambda: Profile([0.3, 1.0, 3.0], -1.0, -1.0, A="5"), ValueError, ["Profile.A = '5'"]),
+    (lambda: Profile([0.3, 1.0, 3.0], -1.0, -1.0, A=9.0, slip_front=2.0), ValueError,
+     ["Profile.slip_front = 2.0", "x[-1] = 3 < x* < A = 9"]),
+    (lambda: Profile([0.3, 1.0, 3.0], -1.0, -1.0, A=9.0, slip_front=12.0), ValueError,
+     ["Profile.slip_front = 12.0"]),
+    (lambda: Profile([0.3, 1.0, 3.0], -1.0, -1.0, slip_front=math.nan), ValueError,
+     ["Profile.slip_front = nan"]),
 ])
 def test_api_input_refused_by_name(call, exc, words):
     with pytest.raises(exc) as err:

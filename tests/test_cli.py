@@ -139,3 +139,28 @@ def test_help_shows_the_settings_defaults(capsys):
     text = " ".join(capsys.readouterr().out.split())
     assert f"(default {DEFAULTS.N})" in text and f"(default {DEFAULTS.N_base})" in text
     assert "(default 2:14)" in text
+
+
+@pytest.mark.parametrize("mod, args", [
+    ("basestates", ["--d-over-h", "4"]),
+    ("stability", ["threshold", "--modes", "6:8"]),
+    ("postbuckling", ["axisymmetric", "--d-over-h", "4", "--nu", "0.47", "--x0", "0.32",
+                      "--a-over-lg", "33.5", "--tau", "0", "--n-in", "32"]),
+])
+def test_stdout_that_fails_is_handled_in_every_command_line(mod, args):
+    """stdout on a full device (/dev/full: ENOSPC) exits 3 with the reason; a
+    pipe closed by its reader (``| head``) ends quietly; never a traceback."""
+    from scan_helpers import ROOT, env
+    cmd = [sys.executable, "-m", mod, *args]
+    with open("/dev/full", "w") as full:
+        p = subprocess.run(cmd, stdout=full, stderr=subprocess.PIPE, text=True, timeout=600,
+                           cwd=ROOT, env=env())
+    assert p.returncode == 3 and "could not be written" in p.stderr, p.stderr
+    assert "Traceback" not in p.stderr
+    q = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT,
+                         env=env())
+    q.stdout.close()                                 # the reader goes away at once
+    err = q.stderr.read().decode()
+    q.wait(timeout=600)
+    assert q.returncode in (0, 1), err            # 1: this coarse state is not resolved
+    assert "Traceback" not in err and "BrokenPipe" not in err, err

@@ -51,6 +51,12 @@ def run(argv, capsys):
     (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--mu", "0.5"], ["--mu 0.5"]),
     (["axisymmetric", "--d-over-h", "8", "--x0", "40", "--a-over-lg", "33.5"],
      ["wider than the sheet"]),
+    (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--n-theta", "1"],
+     ["n_theta = 1", "n_theta >= 2", "postbuckling axisymmetric"]),
+    (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--resume", "--overwrite",
+      "--out", "b.h5"], ["--resume continues FILE, --overwrite replaces it"]),
+    (["axisymmetric", "--d-over-h", "8", *FIG2, "--n-theta", "4"],
+     ["unrecognized arguments: --n-theta"]),
 ])
 def test_bad_input_is_refused_by_name(argv, words, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)

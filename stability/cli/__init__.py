@@ -9,13 +9,12 @@ figure) and ``validate`` (the README's validation table); shared options in
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 
 from basestates.lifted import NewtonError
 from basestates.state import Unresolved
-from harness.options import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK,
-                             fail, parse_args)
+from harness.options import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, fail,
+                             parse_args, printing_guarded)
 
 from ..eigen import SlepcMissing
 from . import fit, map, scan, threshold, validate
@@ -39,6 +38,7 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+@printing_guarded
 def main(argv=None) -> int:
     args = parse_args(_parser(), argv)
     try:
@@ -54,6 +54,3 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
-    except BrokenPipeError:             # output piped into head & co.: stop quietly
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return EXIT_OK

@@ -152,6 +152,8 @@ def scan_arguments(args) -> dict:
                              "--a-over-lg, --nu or --x0 for the dimensionless problem")
     if args.resume and not args.out:
         raise ValueError("--resume needs --out FILE (the scan to continue)")
+    if args.resume and args.overwrite:
+        raise ValueError("--resume continues FILE, --overwrite replaces it: give one")
     if args.out:
         file_format(args.out)
     return dict(base=problem, grid={SCANNED[d][0]: v for d, v in grid.items()},

@@ -15,7 +15,7 @@ import numpy as np
 from . import chebyshev as cheb
 from . import slipfront
 from harness.blas import single_threaded
-from pathfollow import Point, bracketed_root, natural
+from pathfollow import Point, SignChange, bracketed_root, natural, natural_path
 
 from .contact import LiftOff
 from .lifted import N_BASE_DEFAULT, NewtonError, check_points, newton, plate_guess
@@ -23,10 +23,12 @@ from .sheet import Problem
 from .state import BaseState
 
 __all__ = ["solve", "branch", "solve_fixed_radius", "slip_onset", "check_lift", "DELTA_START",
-           "PLATE_RATIO"]
+           "MAX_RATIO", "PLATE_RATIO"]
 
 #: First lift of a continuation: nearly linear plate, so the plate guess converges.
 DELTA_START = 0.05
+#: largest continuation step (factor in d/h) of :func:`branch`
+MAX_RATIO = 1.3
 #: largest continuation step (factor in d/h) in the nearly linear plate regime d/h <~ 2
 PLATE_RATIO = 3.0
 
@@ -83,7 +85,7 @@ def check_lift(delta) -> None:
 
 @single_threaded
 def branch(problem: Problem, deltas, N: int = N_BASE_DEFAULT, start: BaseState | None = None,
-           max_ratio: float = 1.3, X_fixed: float | None = None) -> list:
+           max_ratio: float = MAX_RATIO, X_fixed: float | None = None) -> list:
     """States at each delta of the increasing sequence ``deltas``.
 
     Starts from the plate solution at min(DELTA_START, deltas[0]) (or from
@@ -152,6 +154,37 @@ def _front_gap(state: BaseState) -> float:
     return float(slipfront.front_ratio(p, state.X, state.sigma_rr_X) * state.X - p.A)
 
 
+def _march_to_slip(p: Problem, N: int, prev: BaseState, delta_max: float, ratio: float):
+    """The step (a, b) of the partial-slip branch where x* - A changes sign:
+    ``pathfollow.natural_path`` up from ``prev`` in steps of at most ``ratio``
+    (one Newton each; a failed or unresolved state shortens the step, down to
+    the ratio 1.05), the sign a ``SignChange`` event."""
+    corrector = _corrector(p, N)
+
+    def solve_at(guess, d):
+        try:
+            st = _state(p, N, corrector(guess, d))
+        except LiftOff as exc:
+            raise ValueError(f"no d*: the sheet lifts off (R reaches a) at d/h <= {d:g} "
+                             f"before the whole contact region slides ({exc})") from None
+        if not st.converged:
+            raise NewtonError(f"the base state at d/h = {d:g} is not resolved with N = {N} "
+                              "(raise N)")
+        return Point(d, st.vector, st)
+
+    change = SignChange("the whole sheet slides", lambda pt: _front_gap(pt.result), None,
+                        stop=True)
+    path = natural_path(solve_at, Point(prev.delta, _unknowns(prev, N), prev), [delta_max],
+                        max_ratio=ratio, shortest=0.05, events=[change])
+    if path.found:
+        a, b = path.found[-1].bracket
+        return a.result, b.result
+    if path.error is not None:
+        raise ValueError(f"no d*: {path.message}")
+    raise ValueError(f"the slip front r* stays inside the sheet up to d/h = {delta_max:g} "
+                     "(raise delta_max)")
+
+
 @single_threaded
 def slip_onset(problem: Problem, N: int = N_BASE_DEFAULT, delta_max: float = 1e3,
                ratio: float = 2.0, states=()) -> float:
@@ -162,9 +195,10 @@ def slip_onset(problem: Problem, N: int = N_BASE_DEFAULT, delta_max: float = 1e3
     of r*(d) = a, bracketed on continued states and refined by Brent's method.
     ``states``: resolved base states of the partial-slip problem at N already
     at hand (e.g. those of a threshold search); the bracket is taken from them
-    where they straddle d*, else the march continues from the largest one
-    below it (steps of ``ratio``, shortened where they overshoot into
-    unresolved states), else from the small-lift plate.
+    where they straddle d*, else the march (``pathfollow.natural_path``, the
+    sign of x* - A an event) continues from the largest one below it (steps
+    of ``ratio``, shortened where they overshoot into unresolved states),
+    else from the small-lift plate.
     Returns 0.0 when the sheet slides everywhere from the start (tau = 0, or
     A = inf at fixed tau).  Raises ValueError (with the reason) when the
     sheet lifts off first, the front stays inside up to ``delta_max``, a base
@@ -200,23 +234,8 @@ def slip_onset(problem: Problem, N: int = N_BASE_DEFAULT, delta_max: float = 1e3
         raise ValueError(f"the whole sheet slides already at d/h = {DELTA_START:g}: d* is "
                          "below it (a very small sheet or little friction)")
     nxt = min((s for s in above if s.delta > prev.delta), key=lambda s: s.delta, default=None)
-    step = ratio
-    while nxt is None:
-        d = prev.delta * step
-        if d > delta_max:
-            raise ValueError(f"the slip front r* stays inside the sheet up to d/h = "
-                             f"{delta_max:g} (raise delta_max)")
-        try:
-            st = state(d, prev)
-        except ValueError:
-            if step < 1.05:
-                raise
-            step = math.sqrt(step)          # overshot into unresolved states: shorter steps
-            continue
-        if _front_gap(st) >= 0:
-            nxt = st
-        else:
-            prev = st
+    if nxt is None:
+        prev, nxt = _march_to_slip(p, N, prev, delta_max, ratio)
     pool = {prev.delta: prev, nxt.delta: nxt}
 
     def gap(delta):

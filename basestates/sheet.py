@@ -13,6 +13,7 @@ The numerical core only ever sees a :class:`Problem` (dimensionless); a
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, replace
 
 __all__ = ["Sheet", "Problem", "MATERIALS", "OUTER_CONDITIONS", "SLIP_MODES"]
@@ -37,6 +38,9 @@ MATERIALS = {
 def _number(name: str, value) -> None:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or math.isnan(value):
         raise ValueError(f"{name} = {value!r}: must be a number")
+    if value != 0 and abs(value) < sys.float_info.min:
+        raise ValueError(f"{name} = {value!r} is subnormal (below {sys.float_info.min:.3g}), "
+                         "where arithmetic loses its digits: give 0 or a normal number")
 
 
 def _check_nu(nu: float) -> None:

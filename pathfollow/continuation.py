@@ -104,6 +104,25 @@ def secant(p: float, near: Point, far: Point, log: bool = True) -> np.ndarray:
     return near.x + w * (near.x - far.x)
 
 
+def _events(events, a: Point, b: Point, found: list):
+    """Check the events in order on the step (a, b), appending what they find
+    to ``found``; the first Found that stops the path, or None."""
+    for event in events:
+        hit = event(a, b)
+        if hit is None:
+            continue
+        found.append(hit)
+        if hit.stop:
+            return hit
+    return None
+
+
+def _accept(points: list, new: Point, on_point) -> None:
+    points.append(new)
+    if on_point is not None:
+        on_point(new)
+
+
 def natural_path(solve, start: Point, targets, *, max_ratio: float, tangent=None,
                  shortest: float = 1e-4, events=(), on_point=None) -> "Path":
     """Natural continuation through the parameters ``targets`` (> 0), with events.
@@ -173,17 +192,10 @@ def natural_path(solve, start: Point, targets, *, max_ratio: float, tangent=None
                                     f"{cur.p:.6g} shortened to the ratio 1 + {shortest:g}): "
                                     f"{exc}", len(points) - 1, exc)
                     p = cur.p * math.sqrt(p / cur.p)
-            for event in events:
-                hit = event(cur, new)
-                if hit is None:
-                    continue
-                found.append(hit)
-                if hit.stop:
-                    return Path(tuple(points), tuple(found), False, hit.message,
-                                len(points) - 1)
-            points.append(new)
-            if on_point is not None:
-                on_point(new)
+            stop = _events(events, cur, new, found)
+            if stop is not None:
+                return Path(tuple(points), tuple(found), False, stop.message, len(points) - 1)
+            _accept(points, new, on_point)
             prev, cur = cur, new
     return Path(tuple(points), tuple(found), True, "", len(points) - 1)
 
@@ -401,16 +413,10 @@ def arclength(correct, a: Point, b: Point, projection: Projection, *, step: floa
                 return Path(tuple(points), tuple(found), False, snap.message, n)
             continue
         n += 1
-        for event in events:
-            hit = event(b, new)
-            if hit is None:
-                continue
-            found.append(hit)
-            if hit.stop:
-                return Path(tuple(points), tuple(found), False, hit.message, n)
-        points.append(new)
-        if on_point is not None:
-            on_point(new)
+        stop = _events(events, b, new, found)
+        if stop is not None:
+            return Path(tuple(points), tuple(found), False, stop.message, n)
+        _accept(points, new, on_point)
         if new.iterations <= easy:
             ds = min(1.5 * ds, step)
     return Path(tuple(points), tuple(found), True, "", n)

@@ -235,6 +235,16 @@ def _data(source, where=None) -> dict:
     if all(hasattr(source, a) for a in ("column", "columns", "keys", "where")):
         idx = _rows(source, where)
         labels = [source.where(i) for i in idx]
+        cols = {k: source.column(k) for k in source.keys}
+        seen = {}
+        for i in idx:
+            point = tuple(float(cols[k][i]) for k in source.keys)
+            if point in seen:
+                at = ", ".join(f"{k} = {v:g}" for k, v in zip(source.keys, point))
+                raise ValueError(f"{source.where(seen[point])} and {source.where(i)} are the "
+                                 f"same point ({at}): a point fitted twice would weigh "
+                                 "double; remove the duplicate")
+            seen[point] = i
         d = {k: source.column(k)[idx] for k in ("tau", "m", "d_w_over_h")}
         d["m_continuous"] = (source.column("m_continuous")[idx]
                              if "m_continuous" in source.columns else None)

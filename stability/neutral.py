@@ -276,12 +276,17 @@ def neutral_minimum(fam: Family, e: Evaluation, m_range: tuple) -> tuple:
         J = np.array([[e.lam_delta, e.lam_m], [l_md, l_mm]])
         F = np.array([e.lam, e.lam_m])
         curvature = -l_mm / e.lam_delta                 # d_w'' where d_w' = 0
-        if curvature > 0:
-            d_delta, d_m = np.linalg.solve(J, -F)
-        else:                                           # not convex here: go downhill
-            d_m = -math.copysign(1.0, e.slope)
-            d_delta = e.slope * d_m - e.lam / e.lam_delta
-        d_m = max(-1.5, min(1.5, d_m))
+        d_delta, d_m = np.linalg.solve(J, -F) if curvature > 0 else (0.0, math.inf)
+        if not abs(d_m) <= 1.5:
+            # not convex here, or far from the minimum: a step of one mode downhill
+            # along the curve, corrected onto it (neutral_delta), not Newton's
+            new_m = min(max(e.m - math.copysign(1.0, e.slope), m_lo), m_hi)
+            if new_m != e.m:
+                d0 = min(safeguard(e.delta, e.delta + e.slope * (new_m - e.m), None, None,
+                                   s.max_step), s.delta_max)
+                e, row = neutral_delta(fam, new_m, d0).e, None
+                continue
+            d_m = new_m - e.m + math.copysign(2 * s.m_tol, -e.slope)   # at the bound
         new_m = min(max(e.m + d_m, m_lo), m_hi)
         if new_m == e.m and new_m in (m_lo, m_hi) and abs(d_m) > s.m_tol:
             try:                                        # the minimum lies beyond the bound
@@ -292,7 +297,11 @@ def neutral_minimum(fam: Family, e: Evaluation, m_range: tuple) -> tuple:
         small_m = abs(new_m - e.m) <= 0.1 * math.sqrt(s.m_tol)
         if curvature > 0 and small_m and quadratic_enough(d_delta, e.delta, s.xtol):
             return e.m + d_m, e.delta + d_delta, curvature, True
-        new_delta = safeguard(e.delta, e.delta + d_delta, None, None, s.max_step)
+        new_delta = min(safeguard(e.delta, e.delta + d_delta, None, None, s.max_step),
+                        s.delta_max)                    # the search's bound holds here too
+        if new_delta == e.delta == s.delta_max and e.lam > 0:
+            raise NoInstability(f"the neutral curve near m = {e.m:.3g} lies above d/h = "
+                                f"{s.delta_max:g}")
         last, e = e, evaluate(fam, new_delta, new_m)
     raise RuntimeError(f"Newton on the neutral curve's minimum did not converge "
                        f"(last m = {e.m:g}, d/h = {e.delta:g})")
@@ -325,7 +334,7 @@ def _integer_minimum(fam: Family, mc: float, d_c: float, curvature: float, modes
 
     def compute(k):
         if k not in known and k not in stable:
-            d0 = safeguard(d_c, guess(k), None, None, fam.s.max_step)
+            d0 = min(safeguard(d_c, guess(k), None, None, fam.s.max_step), fam.s.delta_max)
             try:
                 known[k] = neutral_delta(fam, k, d0)
             except NoInstability:
@@ -409,9 +418,19 @@ def search(problem: Problem, settings: Settings, *, start: BaseState | None = No
             e = neutral_delta(fam, middle, s.delta_lo, low=s.delta_lo).e
         except NoInstability:               # the middle mode stays stable: another may not
             top = fam.states[fam.largest]
-            lams = {k: lambda_min(top, k, s) for k in modes}
-            k = min(lams, key=lams.get)
-            if lams[k] > 0:
+            lams, unresolved = {}, []
+            for k in modes:                 # a mode unresolved up there is no evidence
+                try:
+                    lams[k] = lambda_min(top, k, s)
+                except RuntimeError:
+                    unresolved.append(k)
+            k = min(lams, key=lams.get) if lams else None
+            if k is None or lams[k] > 0:
+                if unresolved:
+                    raise NoInstability(
+                        f"the modes {sorted(lams)} stay stable up to d/h = {top.delta:g}, "
+                        f"and {unresolved} are not resolved there at N = {s.N} (raise N, "
+                        "or lower delta_max)") from None
                 raise
             e = neutral_delta(fam, k, s.delta_lo, low=s.delta_lo).e
     tried = set()

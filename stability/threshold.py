@@ -15,6 +15,11 @@ point for both algorithms (``Settings.method``):
   nearest grid neighbour; m_c is the vertex of the parabola through the
   three modes around m*.
 
+Newton's iterates in delta may step beyond the lift where the sheet lifts
+off (the detachment radius reaching the edge) although a mode goes unstable
+below it; the search then hands over to the sweep, which marches up from
+the plate and says which comes first (``ThresholdResult.fallback``).
+
 A minimum at an end of the searched modes is flagged (``edge``) and never
 ``converged``: the true m* may lie beyond.
 
@@ -26,16 +31,16 @@ change.  A check not run is None, never a passing number.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 import basestates as bs
 from basestates import BaseState, Problem
 from harness.blas import single_threaded
-from pathfollow import bracketed_root
+from pathfollow import Found, Point, bracketed_root, natural_path
 from basestates.contact import LiftOff
-from basestates.continuation import PLATE_RATIO
+from basestates.continuation import MAX_RATIO, PLATE_RATIO
 from harness.jsonable import jsonable
 from basestates.state import Unresolved
 from . import eigen
@@ -93,6 +98,8 @@ class ThresholdResult(SettingsView):
                             branch reaches the edge (0: slides from the start;
                             None: not found, see ``d_star_note``)
     d_star_note : str       why d* was not found ('' when it was)
+    fallback : str          why method 'newton' handed over to the sweep ('' when
+                            it did not; ``settings.method`` is then 'sweep')
     """
 
     problem: Problem
@@ -111,6 +118,7 @@ class ThresholdResult(SettingsView):
     d_w_continuous: float | None = None
     d_star_over_h: float | None = None
     d_star_note: str = ""
+    fallback: str = ""
 
     @property
     def checked(self) -> bool:
@@ -146,7 +154,7 @@ class ThresholdResult(SettingsView):
             checked=self.checked, converged=self.converged, N_base=self.N_base,
             N_base_used=self.base_state.N, method=self.method, edge=self.edge,
             d_w_continuous=self.d_w_continuous, d_star_over_h=self.d_star_over_h,
-            m_continuous=self.m_continuous, model=self.model, backend=self.backend,
+            fallback=self.fallback or None, m_continuous=self.m_continuous, model=self.model, backend=self.backend,
             N=self.N, m=self.m, d_w_over_h=self.d_w_over_h))
 
 
@@ -277,44 +285,76 @@ def find_threshold(problem: Problem, settings: Settings | None = None, *,
     s = Settings.make(settings, **overrides)
     eigen.require_backend(s.backend)
     if s.method == "newton":
-        return _newton(problem, s, start, guess)
+        try:
+            return _newton(problem, s, start, guess)
+        except NewtonPastLiftOff as exc:     # the sweep says whether the sheet wrinkles first
+            res = _sweep(problem, s.with_(method="sweep"), None, progress)
+            return replace(res, fallback=f"method 'newton' stepped past lift-off ({exc}); "
+                                         "the sweep found the threshold below it")
     return _sweep(problem, s, start, progress)
+
+
+def _sweep_grid(problem, s, first, deltas, first_lam, progress):
+    """The sweep's march up the grid ``deltas`` from ``first``: one
+    ``pathfollow.natural_path`` (steps of at most MAX_RATIO, a failed Newton
+    shortening the step), lambda_min of every pending mode watched at each
+    grid point by an event that records the brackets (stable below, unstable
+    above) and ends the march when every mode is bracketed or the grid
+    passes ``span`` times the lowest bracket.  Returns (the grid states, the
+    brackets {m: ((state, lambda), (state, lambda))}, why the march stopped
+    if it stopped short)."""
+    grid = set(deltas[1:])
+    after = dict(zip(deltas, deltas[1:]))
+    pending, brackets, grid_states = set(s.modes), {}, [first]
+    last = {"lam": first_lam, "stopped": f"the bound delta_max = {s.delta_max:g} (--d-max)"}
+
+    def solve(guess, d):
+        st = bs.solve(problem, d, N=s.N_base, start=guess)
+        return Point(d, st.vector, st)
+
+    def watch(a, b):
+        if b.p not in grid:                 # a shortened step: not a grid point
+            return None
+        st, prev = b.result, grid_states[-1]
+        if not st.converged:                # N_base no longer resolves the base state
+            last["stopped"] = (f"the base state, unresolved at d/h = {b.p:g} with N_base = "
+                               f"{s.N_base} (raise --N-base, or use method='newton', which "
+                               "raises it itself)")
+            return Found("unresolved", b.p, None, last["stopped"], True)
+        lam = {m: lambda_min(st, m, s) for m in pending}
+        for m in list(pending):
+            if lam[m] <= 0:
+                brackets[m] = ((prev, last["lam"][m]), (st, lam[m]))
+                pending.discard(m)
+        last["lam"] = lam
+        grid_states.append(st)
+        if progress:
+            progress(b.p)
+        d_next = after.get(b.p)
+        if not pending or d_next is None or (
+                brackets and d_next > s.span * min(b[1][0].delta for b in brackets.values())):
+            return Found("bracketed", b.p, None, "", True)
+        return None
+
+    try:
+        path = natural_path(solve, Point(first.delta, first.vector, first), deltas[1:],
+                            max_ratio=MAX_RATIO, events=[watch])
+        if path.error is not None:
+            d = after.get(grid_states[-1].delta, grid_states[-1].delta)
+            last["stopped"] = f"a base-state Newton failure at d/h = {d:g}"
+    except LiftOff:                         # the search ends here (result.delta_searched)
+        d = after.get(grid_states[-1].delta, grid_states[-1].delta)
+        last["stopped"] = _lift_off(problem, f" between d/h = {grid_states[-1].delta:.4g} "
+                                             f"and {d:.4g}")
+    return grid_states, brackets, last["stopped"]
 
 
 def _sweep(problem, s, start, progress) -> ThresholdResult:
     """Today's algorithm: bracket every mode on the grid, Brent's roots."""
     first, deltas, continued, prev_lam = _first_state(problem, s, start)
-    pending = set(s.modes)
-    prev_state = first
-    grid_states = [first]
-    brackets = {}
-    stopped = f"the bound delta_max = {s.delta_max:g} (--d-max)"
-    for d in deltas[1:]:
-        if not pending or (brackets and d > s.span * min(b[1][0].delta
-                                                         for b in brackets.values())):
-            break
-        try:
-            st = bs.branch(problem, [d], N=s.N_base, start=prev_state)[-1]
-        except LiftOff:                     # the search ends here (result.delta_searched)
-            stopped = _lift_off(problem, f" between d/h = {prev_state.delta:.4g} and {d:.4g}")
-            break
-        except bs.NewtonError:
-            stopped = f"a base-state Newton failure at d/h = {d:g}"
-            break
-        if not st.converged:                # N_base no longer resolves the base state
-            stopped = (f"the base state, unresolved at d/h = {d:g} with N_base = "
-                       f"{s.N_base} (raise --N-base, or use method='newton', which raises "
-                       "it itself)")
-            break
-        lam = {m: lambda_min(st, m, s) for m in pending}
-        for m in list(pending):
-            if lam[m] <= 0:
-                brackets[m] = ((prev_state, prev_lam[m]), (st, lam[m]))
-                pending.discard(m)
-        prev_state, prev_lam = st, lam
-        grid_states.append(st)
-        if progress:
-            progress(d)
+    grid_states, brackets, stopped = _sweep_grid(problem, s, first, deltas, prev_lam,
+                                                 progress)
+    prev_state = grid_states[-1]
     roots, states = {}, {}
     for m, bracket in sorted(brackets.items()):
         roots[m] = _root(problem, m, bracket, s, states)
@@ -365,6 +405,10 @@ def _lift_off(problem, where: str = "") -> str:
             "buckles globally first, the paper's Type II, Eq. 38)")
 
 
+class NewtonPastLiftOff(RuntimeError):
+    """A base state of the Newton search reached the sheet edge (see find_threshold)."""
+
+
 def _newton_search(problem, s, start, guess):
     """neutral.search, with N_base raised by 3/2 while the base state is unresolved."""
     N = s.N_base
@@ -378,14 +422,15 @@ def _newton_search(problem, s, start, guess):
                     f"N_base = {N} (N_base_max = {s.N_base_max}): raise N_base_max, or "
                     f"lower delta_max (--d-max, now {s.delta_max:g})") from None
             N = min(s.N_base_max, (3 * N) // 2)
-        except neutral.NoInstability:
+        except neutral.NoInstability as exc:
             raise RuntimeError(
                 f"no mode of {s.modes[0]}..{s.modes[-1]} goes unstable below d/h = "
                 f"{s.delta_max:g}: the bound delta_max (--d-max on the command line); "
-                "raise it") from None
+                f"raise it ({exc})") from None
         except LiftOff as exc:
-            raise RuntimeError(f"no mode of {s.modes[0]}..{s.modes[-1]} goes unstable; "
-                               f"the search ended at {_lift_off(problem)} ({exc})") from None
+            # Newton's iterates may step beyond the lift where the sheet lifts off
+            # although a mode goes unstable below it: the sweep decides
+            raise NewtonPastLiftOff(str(exc)) from None
 
 
 def _newton_check(problem, s, found):

@@ -100,6 +100,8 @@ def test_physics_refused_by_name(main, argv, words, capsys):
     (["scan", "--tau", "0:2:1", *FAST], ["--tau", "count 1 must be >= 2"]),
     (["scan", "--tau", "0,nan", *FAST], ["--tau", "NaN"]),
     (["scan", "--tau", "0,1", "--retry-failed", *FAST], ["--retry-failed", "--resume"]),
+    (["threshold", "--tau", "1e-310", "--a-over-lg", "33.5"], ["tau = 1e-310", "subnormal"]),
+    (["threshold", "--x0", "4e-320"], ["x0 (r_ind / l_g) = 4e-320", "subnormal"]),
     (["scan", "--tau", "0,1", "--resume", "--overwrite", "--out", "s.csv", *FAST],
      ["--resume continues FILE, --overwrite replaces it"]),
     (["map", "--d-range", "5:2:4", "--out", "x.png"], ["--d-range", "0 < start < stop"]),
@@ -285,6 +287,10 @@ def test_resume_refuses_the_same_grid_in_another_order(tmp_path, capsys, name):
                                  "--no-check", "--no-progress", "--out", str(path),
                                  "--resume", "--modes", "6:9"], capsys)
     assert code == 2 and "its modes is 6..8, this scan's is 6..9" in err
+    code, _, err = run(st_main, ["scan", "--tau", "0,0.5", "--a-over-lg", "33.5", *FAST,
+                                 "--no-check", "--no-progress", "--out", str(path),
+                                 "--resume", "--x0", "0.25"], capsys)
+    assert code == 2 and "its fixed is {'x0': " in err and "'x0': 0.25}" in err, err
 
 
 @pytest.mark.parametrize("name, content", [
@@ -334,6 +340,20 @@ def test_fit_refuses_a_damaged_table_by_line(tmp_path, capsys):
         code, _, err = run(st_main, ["fit", str(broken)], capsys)
         assert code == 2 and f"line {header + 3}" in err and "d_w_over_h" in err
         assert word in err
+
+
+def test_fit_refuses_a_duplicated_row_and_a_repeated_filter(tmp_path, capsys):
+    path = _scan_file(tmp_path, taus="0,0.25,0.5,0.75")
+    lines = path.read_text().splitlines(keepends=True)
+    header = next(i for i, x in enumerate(lines) if not x.startswith("#"))
+    twice = tmp_path / "twice.csv"
+    twice.write_text("".join(lines + [lines[header + 2]]))
+    code, _, err = run(st_main, ["fit", str(twice)], capsys)
+    assert code == 2 and f"line {header + 3} and line {len(lines) + 1}" in err, err
+    assert "same point" in err and "tau = 0.25" in err
+    code, _, err = run(st_main, ["fit", str(path), "--where", "A=33.5", "--where", "A=100"],
+                       capsys)
+    assert code == 2 and "--where A given twice" in err, err
 
 
 def test_two_series_fit_is_refused_with_a_hint_that_works(tmp_path, capsys):

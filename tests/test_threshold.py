@@ -137,3 +137,45 @@ def test_modes_not_computed_are_absent_not_stable():
     done = t.computed()[0]
     assert [m for m, c in zip(t.modes, done) if c] == computed
     assert not t.stable()[0].any()                    # nothing was proved stable here
+
+
+def test_newton_past_lift_off_hands_over_to_the_sweep():
+    """a/l_g = 9 (Fig. 2's nu, x0): the cold Newton search steps beyond the
+    lift where the sheet lifts off (X = 9.15 > 9), yet m = 4 wrinkles first
+    at d/h = 9.254 with R = 8.33 < 9; the sweep decides and says so."""
+    p = Problem(nu=0.47, x0=0.32, A=9.0, tau=0.0)
+    res = find_threshold(p, check=False)
+    sweep = find_threshold(p, check=False, method="sweep")
+    assert res.method == "sweep" and "past lift-off" in res.fallback
+    assert res.m == sweep.m == 4 and res.d_w_over_h == pytest.approx(sweep.d_w_over_h, rel=1e-9)
+    assert res.base_state.X < p.A
+    assert res.to_dict()["fallback"] == res.fallback
+    newton = find_threshold(p, check=False, modes=range(3, 7))   # no lift-off on its way
+    assert newton.method == "newton" and newton.fallback == ""
+    assert newton.d_w_over_h == pytest.approx(sweep.d_w_over_h, rel=1e-7)
+
+
+def test_a_sheet_that_lifts_off_first_is_type_ii_by_either_method():
+    p = Problem(nu=0.47, x0=0.32, A=5.0, tau=0.0)
+    for method in ("newton", "sweep"):
+        with pytest.raises(RuntimeError, match="lift-off.*Type II"):
+            find_threshold(p, check=False, method=method)
+
+
+@pytest.mark.parametrize("modes, d_max, m_star, edge", [
+    (range(5, 31), 200.0, 7, False),        # the cold start far above m_c: downhill on the curve
+    (range(5, 41), 100.0, 7, False),
+    (range(20, 27), 200.0, 20, True),       # the minimum below the range: an edge, not d/h ~ 480
+    (range(2, 6), 200.0, 5, True),          # above it: an edge, not 'raise N' for m = 2
+])
+def test_the_newton_search_stays_within_its_bounds_and_says_the_cause(modes, d_max, m_star,
+                                                                      edge):
+    p = Problem(nu=0.5, x0=0.3)
+    res = find_threshold(p, modes=modes, delta_max=d_max, check=False)
+    assert res.m == m_star and res.edge == edge
+    assert res.fallback == "" and res.delta_searched <= d_max     # no state beyond the bound
+    if not edge:
+        default = find_threshold(p, check=False)
+        assert res.d_w_over_h == pytest.approx(default.d_w_over_h, rel=1e-7)
+    else:
+        assert res.converged is False

@@ -44,7 +44,12 @@ def run(args) -> int:
             key, sep, value = item.partition("=")
             if not sep:
                 raise ValueError(f"--where {item!r}: give KEY=VALUE, e.g. A=33.5")
-            where[key.strip()] = parse_float(value)
+            key = key.strip()
+            if key in where:
+                raise ValueError(f"--where {key} given twice ({key}={where[key]:g} and "
+                                 f"{item}): a row has one value of each key; fit one "
+                                 "selection at a time")
+            where[key] = parse_float(value)
         from ..fit import fit                  # on use: scipy.stats is slow to import
         from ..scans import ScanTable
         table = ScanTable.read(args.file, strict=True)

@@ -91,6 +91,8 @@ def run(args) -> int:
     cont = f"   d_w(m_c) / h = {res.d_w_continuous:.6f}" if res.d_w_continuous is not None else \
         "   (parabola through three modes)"
     print(f"  m_c = {res.m_continuous:.4f}{cont}")
+    if res.fallback:
+        print(f"  note: {res.fallback}")
     if sheet is not None:
         print(f"  d_w = {out['d_w'] * 1e3:.4f} mm  (h = {sheet.h * 1e3:g} mm, "
               f"l_g = {sheet.l_g * 1e3:.4g} mm, mu = {sheet.mu:g})")
@@ -103,7 +105,7 @@ def run(args) -> int:
     warning = _edge_warning(res)
     if warning:
         print(warning)
-    full = settings.table or settings.method == "sweep"
+    full = res.settings.table or res.method == "sweep"
     print("     m   d_w/h" + ("" if full else "   (the integers around m_c; --table for all "
                                              "modes)"))
     for t in res.modes:

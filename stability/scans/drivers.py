@@ -205,6 +205,16 @@ def _show(value) -> str:
     return text if len(text) <= 80 else text[:77] + "..."
 
 
+def _entries(value):
+    """A dict, or a tuple of (name, value) pairs, as a dict; else None."""
+    if isinstance(value, dict):
+        return dict(value)
+    if isinstance(value, (list, tuple)) and all(
+            isinstance(v, (list, tuple)) and len(v) == 2 and isinstance(v[0], str) for v in value):
+        return dict(value)
+    return None
+
+
 def _in_order(old, new) -> bool:
     """The old values appear in ``new`` in the same order (new may add values)."""
     it = iter(new)
@@ -233,6 +243,10 @@ def _existing(path, template: ScanTable, points, resume: bool, overwrite: bool,
     old = ScanTable.read(path)
     for name, a, b in template._meta_pairs(old):
         if name != "grid" and a != b:
+            da, db = _entries(a), _entries(b)
+            if da is not None and db is not None:   # name only the entries that differ
+                diff = [k for k in da | db if da.get(k) != db.get(k)]
+                a, b = ({k: d.get(k) for k in diff} for d in (da, db))
             raise ValueError(f"cannot resume {path}: its {name} is {_show(b)}, this scan's "
                              f"is {_show(a)} (use the same settings, or another file)")
     if old.keys != template.keys or old.columns != template.columns:

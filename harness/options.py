@@ -19,7 +19,7 @@ import sys
 
 import numpy as np
 
-__all__ = ["printing_guarded", "EXIT_OK", "EXIT_NOT_CONVERGED", "EXIT_BAD_INPUT", "EXIT_WRITE",
+__all__ = ["printing_guarded", "MAX_VALUES", "EXIT_OK", "EXIT_NOT_CONVERGED", "EXIT_BAD_INPUT", "EXIT_WRITE",
            "EXIT_INTERRUPTED", "parse_float", "fail", "parse_args", "parse_range",
            "range_type", "ComputationFailed", "computing"]
 
@@ -89,12 +89,23 @@ def _is_number(text: str) -> bool:
         return False
 
 
+#: the most values one range option may hold (a request's cost is refused
+#: before anything is allocated or computed)
+MAX_VALUES = 10_000
+
 _HOW = {
     "values": "give a number, start:stop:count (count >= 2 values, both ends included) "
               "or a comma list",
     "modes": "give first:last (inclusive) or a comma list of integers",
     "span": "give start:stop:count, e.g. 8:26:19 (from 8 to 26, 19 points)",
 }
+
+
+def _items(text: str, bad):
+    items = text.split(",")
+    if len(items) > MAX_VALUES:
+        raise bad(f"{len(items)} values: at most {MAX_VALUES}")
+    return items
 
 
 def parse_range(text: str, option: str, kind: str = "values"):
@@ -117,14 +128,16 @@ def parse_range(text: str, option: str, kind: str = "values"):
                 a, b = int(parts[0]), int(parts[1])
                 if b < a:
                     raise bad(f"the last mode {b} is below the first {a}")
+                if b - a + 1 > MAX_VALUES:
+                    raise bad(f"{b - a + 1} modes: at most {MAX_VALUES}")
                 return tuple(range(a, b + 1))
             if len(parts) != 1:
                 raise bad()
-            return tuple(int(t) for t in text.split(","))
+            return tuple(int(t) for t in _items(text, bad))
         if len(parts) == 3:
             start, stop, count = parse_float(parts[0]), parse_float(parts[1]), int(parts[2])
         elif len(parts) == 1 and kind == "values":
-            values = tuple(parse_float(t) for t in text.split(","))
+            values = tuple(parse_float(t) for t in _items(text, bad))
             if any(math.isnan(v) for v in values):
                 raise bad("NaN is not a value")
             return values
@@ -136,6 +149,8 @@ def parse_range(text: str, option: str, kind: str = "values"):
         raise bad("a range needs finite ends")
     if count < 2:
         raise bad(f"the count {count} must be >= 2 (give one number for a single value)")
+    if count > MAX_VALUES:
+        raise bad(f"the count {count} exceeds {MAX_VALUES} values")
     if kind == "span":
         if not 0 < start < stop:
             raise bad("need 0 < start < stop")

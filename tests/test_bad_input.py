@@ -101,6 +101,11 @@ def test_physics_refused_by_name(main, argv, words, capsys):
     (["scan", "--tau", "0,nan", *FAST], ["--tau", "NaN"]),
     (["scan", "--tau", "0,1", "--retry-failed", *FAST], ["--retry-failed", "--resume"]),
     (["threshold", "--tau", "1e-310", "--a-over-lg", "33.5"], ["tau = 1e-310", "subnormal"]),
+    (["scan", "--tau", "0:1:100000000", *FAST], ["--tau", "count 100000000 exceeds 10000"]),
+    (["threshold", "--modes", "2:100000000"], ["--modes", "at most 10000"]),
+    (["scan", "--tau", ",".join(["0.5"] * 10001), *FAST], ["--tau", "10001 values"]),
+    (["scan", "--tau", "0:1:1000", "--a-over-lg", "1:100:1000", *FAST],
+     ["1000000 points (1000 x 1000)", "at most 100000", "split the scan"]),
     (["threshold", "--x0", "4e-320"], ["x0 (r_ind / l_g) = 4e-320", "subnormal"]),
     (["scan", "--tau", "0,1", "--resume", "--overwrite", "--out", "s.csv", *FAST],
      ["--resume continues FILE, --overwrite replaces it"]),
@@ -526,3 +531,13 @@ def test_the_api_names_its_parameters(call, exc, words):
 def _pb_follow(d_range, **kw):
     from postbuckling import follow
     return follow(Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0), 7, d_range, **kw)
+
+
+def test_a_scan_with_m_star_at_an_edge_says_so(capsys):
+    """m* = 8 at the lower end of --modes 8:10: 'widen --modes', not a
+    resolution failure."""
+    code, _, err = run(st_main, ["scan", "--tau", "0,0.5", "--a-over-lg", "33.5", "--modes",
+                                 "8:10", "--N", "24", "--N-base", "64", "--no-progress"],
+                       capsys)
+    assert code == 1 and "2 have m* at an end of the searched modes (widen --modes)" in err, err
+    assert "resolution check" not in err

@@ -88,7 +88,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
                "An interrupted scan (Ctrl-C) leaves a valid partial file; --resume "
                "continues it.\nResults do not depend on interruptions or the number of "
                "ranks (except the seconds column)\nif every run uses the same BLAS "
-               "thread count (OPENBLAS_NUM_THREADS=1 recommended under MPI).")
+               "thread count (OPENBLAS_NUM_THREADS=1 recommended under MPI).\n"
+               "Limits: at most 10000 values in one range option, 100000 points in one "
+               "scan.")
     add_problem_arguments(p, outer=False)
     add_solver_arguments(p)
     _add_scanned(p)
@@ -235,10 +237,15 @@ def run(args) -> int:
         if args.out:
             print(f"{len(table)} points written to {args.out}"
                   + (f" ({comm.Get_size()} MPI ranks)" if comm is not None else ""))
-    unconverged = sum(1 for r in table.records() if not r["error"] and r["converged"] is False)
-    if failed or unconverged:
+    computed = [r for r in table.records() if not r["error"]]
+    edge = sum(1 for r in computed if r["edge"])
+    unresolved = sum(1 for r in computed if not r["edge"] and r["converged"] is False)
+    if failed or edge or unresolved:
         what = [f"{failed} failed (see the column error)"] if failed else []
-        what += [f"{unconverged} did not pass the resolution check"] if unconverged else []
+        what += [f"{edge} have m* at an end of the searched modes (widen --modes)"] \
+            if edge else []
+        what += [f"{unresolved} did not pass the resolution check (raise --N and --N-base)"] \
+            if unresolved else []
         hint = (f"; continue with --resume --retry-failed --out {args.out} to compute the "
                 "failed points again" if failed and args.out else "")
         print(f"error: of {len(table)} points, {' and '.join(what)}{hint}", file=sys.stderr)

@@ -18,7 +18,7 @@ import numpy as np
 
 from basestates import Problem, Sheet
 
-__all__ = ["Point", "grid_points", "grid_values", "PROBLEM_KEYS", "SHEET_KEYS",
+__all__ = ["Point", "grid_points", "grid_values", "MAX_POINTS", "PROBLEM_KEYS", "SHEET_KEYS",
            "DEFAULT_CHAIN"]
 
 #: dimensionless groups a Problem scan may vary
@@ -27,6 +27,8 @@ PROBLEM_KEYS = ("tau", "A", "nu", "x0")
 SHEET_KEYS = tuple(f.name for f in fields(Sheet))
 #: the longest continuation run
 DEFAULT_CHAIN = 4
+#: the most points of one scan (a request's cost is refused before computing)
+MAX_POINTS = 100_000
 
 
 @dataclass(frozen=True)
@@ -114,6 +116,11 @@ def grid_points(base: Problem | None, grid: dict, sheet: Sheet | None = None,
                          "integer >= 1 (1 = no continuation)")
     base = Problem() if base is None else base
     items = grid_values(grid, sheet)
+    size = math.prod(len(v) for _, v in items)
+    if size > MAX_POINTS:
+        raise ValueError(f"the grid has {size} points ({' x '.join(str(len(v)) for _, v in items)}"
+                         f"): at most {MAX_POINTS} in one scan (at ~0.2 s a point, "
+                         f"{MAX_POINTS * 0.2 / 3600:.0f} h on one core); split the scan")
     keys = [k for k, _ in items]
     line = len(items[-1][1]) if items else 1
     runs = np.array_split(np.arange(line), math.ceil(line / chain))

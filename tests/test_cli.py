@@ -164,3 +164,35 @@ def test_stdout_that_fails_is_handled_in_every_command_line(mod, args):
     q.wait(timeout=600)
     assert q.returncode in (0, 1), err            # 1: this coarse state is not resolved
     assert "Traceback" not in err and "BrokenPipe" not in err, err
+
+
+@pytest.mark.parametrize("mod, args, out", [
+    ("stability", ["scan", "--tau", "0:1:60", "--a-over-lg", "33.5", "--modes", "6:8",
+                   "--N", "24", "--N-base", "64", "--no-progress"], "s.csv"),
+    ("postbuckling", ["follow", "--m", "7", "--d-range", "12:30:40", "--nu", "0.47", "--x0",
+                      "0.32", "--a-over-lg", "33.5", "--tau", "0", "--n-in", "40",
+                      "--no-progress"], "b.h5"),
+])
+def test_sigint_while_computing_exits_130_and_keeps_the_file(mod, args, out, tmp_path):
+    """Ctrl-C in the middle of a scan or a branch: exit 130, 'interrupted' on
+    stderr, the file readable (the latency is measured in benchmarks, not here)."""
+    import signal
+    import time
+    from scan_helpers import ROOT, env
+    path = tmp_path / out
+    q = subprocess.Popen([sys.executable, "-m", mod, *args, "--out", str(path)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT, env=env())
+    deadline = time.monotonic() + 120
+    while not path.exists() and time.monotonic() < deadline and q.poll() is None:
+        time.sleep(0.1)
+    time.sleep(1.0)                                  # in the middle of a point
+    assert q.poll() is None, q.stderr.read().decode()
+    q.send_signal(signal.SIGINT)
+    _, err = q.communicate(timeout=60)
+    assert q.returncode == 130 and b"interrupted" in err and b"Traceback" not in err, err
+    if out.endswith(".csv"):
+        from stability.scans import ScanTable
+        assert ScanTable.read(path) is not None
+    else:
+        from postbuckling import store
+        assert store.read(path) is not None

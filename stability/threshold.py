@@ -284,6 +284,7 @@ def find_threshold(problem: Problem, settings: Settings | None = None, *,
                         f"x0=0.3)), got {type(problem).__name__}")
     s = Settings.make(settings, **overrides)
     eigen.require_backend(s.backend)
+    guess = _checked_guess(guess)
     if s.method == "newton":
         try:
             return _newton(problem, s, start, guess)
@@ -292,6 +293,25 @@ def find_threshold(problem: Problem, settings: Settings | None = None, *,
             return replace(res, fallback=f"method 'newton' stepped past lift-off ({exc}); "
                                          "the sweep found the threshold below it")
     return _sweep(problem, s, start, progress)
+
+
+def _checked_guess(guess):
+    """``guess`` as (d/h, m or None), refused by name unless d/h is a finite
+    number > 0 and m a finite number or None (a guess that is only far off
+    is no error: the search then starts cold, ``result.continued`` False)."""
+    if guess is None:
+        return None
+    how = ("give (d/h, m): a predicted neutral point, d/h finite and > 0, m a number or "
+           "None, e.g. guess=(16.8, 7.2)")
+    try:
+        d, m = guess
+        d = float(d)
+        m = None if m is None else float(m)
+    except (TypeError, ValueError):
+        raise ValueError(f"guess = {guess!r}: {how}") from None
+    if not (math.isfinite(d) and d > 0) or (m is not None and not math.isfinite(m)):
+        raise ValueError(f"guess = {guess!r}: {how}")
+    return d, m
 
 
 def _sweep_grid(problem, s, first, deltas, first_lam, progress):

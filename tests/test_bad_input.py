@@ -142,6 +142,10 @@ def test_api_settings_refused_by_name(kw, exc, words):
     (lambda: Profile([0.3, 0.5, 1.0, 2.0], [1.0, 2.0, 3.0], -1.0), ValueError,
      ["Profile.sigma_rr", "3 values for 4 points"]),
     (lambda: Profile([0.3, 1.0], -1.0, -1.0, nu=0.7), ValueError, ["Profile.nu = 0.7"]),
+    (lambda: find_threshold(Problem(), guess=5), ValueError, ["guess = 5", "give (d/h, m)"]),
+    (lambda: find_threshold(Problem(), guess=(-3, 7)), ValueError, ["guess = (-3, 7)"]),
+    (lambda: find_threshold(Problem(), guess=("a", 7)), ValueError, ["guess = ('a', 7)"]),
+    (lambda: find_threshold(Problem(), guess=(16.8, math.inf)), ValueError, ["guess = (16.8"]),
     (lambda: Profile([0.3, 1.0, 3.0], -1.0, -1.0, A=2.0), ValueError,
      ["Profile.A = 2.0", "exceed the profile's end x[-1] = 3"]),
     (lambda: Profile([0.3, 1.0, 3.0], -1.0, -1.0, A=-3), ValueError, ["Profile.A = -3"]),
@@ -541,3 +545,11 @@ def test_a_scan_with_m_star_at_an_edge_says_so(capsys):
                        capsys)
     assert code == 1 and "2 have m* at an end of the searched modes (widen --modes)" in err, err
     assert "resolution check" not in err
+
+
+def test_a_far_guess_is_dropped_for_a_cold_start():
+    p = Problem(nu=0.47, x0=0.32, A=33.5)
+    far = find_threshold(p, guess=(1e6, 7), check=False)
+    cold = find_threshold(p, check=False)
+    assert not far.continued and far.m == cold.m
+    assert far.d_w_over_h == pytest.approx(cold.d_w_over_h, rel=1e-9)

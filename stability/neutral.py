@@ -303,8 +303,8 @@ def neutral_minimum(fam: Family, e: Evaluation, m_range: tuple) -> tuple:
             raise NoInstability(f"the neutral curve near m = {e.m:.3g} lies above d/h = "
                                 f"{s.delta_max:g}")
         last, e = e, evaluate(fam, new_delta, new_m)
-    raise RuntimeError(f"Newton on the neutral curve's minimum did not converge "
-                       f"(last m = {e.m:g}, d/h = {e.delta:g})")
+    raise NewtonError(f"Newton on the neutral curve's minimum did not converge "
+                      f"(last m = {e.m:g}, d/h = {e.delta:g})")
 
 
 def _integer_minimum(fam: Family, mc: float, d_c: float, curvature: float, modes: tuple,

@@ -17,8 +17,9 @@ point for both algorithms (``Settings.method``):
 
 Newton's iterates in delta may step beyond the lift where the sheet lifts
 off (the detachment radius reaching the edge) although a mode goes unstable
-below it; the search then hands over to the sweep, which marches up from
-the plate and says which comes first (``ThresholdResult.fallback``).
+below it, and a Newton solve of the search may fail where the sweep's march
+would not; the search then hands over to the sweep, which marches up from
+the plate and says which comes first (``ThresholdResult.fallback`` says why).
 
 A minimum at an end of the searched modes is flagged (``edge``) and never
 ``converged``: the true m* may lie beyond.
@@ -38,7 +39,7 @@ import numpy as np
 import basestates as bs
 from basestates import BaseState, Problem
 from harness.blas import single_threaded
-from pathfollow import Found, Point, bracketed_root, natural_path
+from pathfollow import Found, NewtonError, Point, bracketed_root, natural_path
 from basestates.contact import LiftOff
 from basestates.continuation import MAX_RATIO, PLATE_RATIO
 from harness.jsonable import jsonable
@@ -288,10 +289,10 @@ def find_threshold(problem: Problem, settings: Settings | None = None, *,
     if s.method == "newton":
         try:
             return _newton(problem, s, start, guess)
-        except NewtonPastLiftOff as exc:     # the sweep says whether the sheet wrinkles first
+        except HandOver as exc:              # the sweep decides (module docstring)
             res = _sweep(problem, s.with_(method="sweep"), None, progress)
-            return replace(res, fallback=f"method 'newton' stepped past lift-off ({exc}); "
-                                         "the sweep found the threshold below it")
+            return replace(res, fallback=f"method 'newton' {exc}; the sweep found the "
+                                         "threshold")
     return _sweep(problem, s, start, progress)
 
 
@@ -425,8 +426,9 @@ def _lift_off(problem, where: str = "") -> str:
             "buckles globally first, the paper's Type II, Eq. 38)")
 
 
-class NewtonPastLiftOff(RuntimeError):
-    """A base state of the Newton search reached the sheet edge (see find_threshold)."""
+class HandOver(RuntimeError):
+    """The Newton search cannot go on where the sweep may (see find_threshold):
+    an iterate past lift-off, or a Newton solve that did not converge."""
 
 
 def _newton_search(problem, s, start, guess):
@@ -450,7 +452,9 @@ def _newton_search(problem, s, start, guess):
         except LiftOff as exc:
             # Newton's iterates may step beyond the lift where the sheet lifts off
             # although a mode goes unstable below it: the sweep decides
-            raise NewtonPastLiftOff(str(exc)) from None
+            raise HandOver(f"stepped past lift-off ({exc})") from None
+        except NewtonError as exc:
+            raise HandOver(f"did not converge ({exc})") from None
 
 
 def _newton_check(problem, s, found):

@@ -553,3 +553,11 @@ def test_a_far_guess_is_dropped_for_a_cold_start():
     cold = find_threshold(p, check=False)
     assert not far.continued and far.m == cold.m
     assert far.d_w_over_h == pytest.approx(cold.d_w_over_h, rel=1e-9)
+
+
+def test_a_resolution_check_failed_by_rounding_says_lower_n(capsys):
+    """N = 170 (3N/2 = 255): the drift is rounding (1e-4, against 1e-8 at
+    N = 96), so the remedy is a lower N, not a higher one; exit 1."""
+    code, _, err = run(st_main, ["threshold", "--N", "170"], capsys)
+    assert code == 1 and "lower --N" in err and "raise --N and" not in err, err
+    assert "drift ratio 1" in err and "tolerance 1e-05" in err

@@ -146,7 +146,7 @@ def test_newton_past_lift_off_hands_over_to_the_sweep():
     p = Problem(nu=0.47, x0=0.32, A=9.0, tau=0.0)
     res = find_threshold(p, check=False)
     sweep = find_threshold(p, check=False, method="sweep")
-    assert res.method == "sweep" and "past lift-off" in res.fallback
+    assert res.method == "sweep" and "stepped past lift-off" in res.fallback
     assert res.m == sweep.m == 4 and res.d_w_over_h == pytest.approx(sweep.d_w_over_h, rel=1e-9)
     assert res.base_state.X < p.A
     assert res.to_dict()["fallback"] == res.fallback
@@ -179,3 +179,16 @@ def test_the_newton_search_stays_within_its_bounds_and_says_the_cause(modes, d_m
         assert res.d_w_over_h == pytest.approx(default.d_w_over_h, rel=1e-7)
     else:
         assert res.converged is False
+
+
+def test_a_newton_search_that_fails_hands_over_to_the_sweep(monkeypatch):
+    from pathfollow import NewtonError
+    from stability import neutral
+
+    def fails(*args, **kwargs):
+        raise NewtonError("mocked: the neutral Newton did not converge")
+    monkeypatch.setattr(neutral, "search", fails)
+    p = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0)
+    res = find_threshold(p, check=False, modes=range(6, 9))
+    assert res.method == "sweep" and "did not converge (mocked" in res.fallback
+    assert res.m == 7

@@ -10,6 +10,7 @@ from harness.files import check_output, save
 from harness.jsonable import jsonable
 from harness.options import EXIT_NOT_CONVERGED, EXIT_OK, EXIT_WRITE, computing
 
+from ..settings import DEFAULTS
 from ..threshold import find_threshold
 from .options import add_solver_arguments, settings_from_args
 
@@ -126,7 +127,15 @@ def _verdict(res) -> int:
     elif not res.base_state.converged:
         why = "the base state at threshold is not resolved: raise --N-base"
     else:
-        why = ("the resolution check failed (drift ratio or N -> 3N/2 change of d_w above "
-               "tolerance): raise --N and --N-base")
+        s = res.settings
+        why = (f"the resolution check failed (drift ratio {res.drift:.1e}, tolerance "
+               f"{s.drift_tol:g}; N -> 3N/2 change of d_w {res.resolution_change:.1e}, "
+               f"tolerance {s.resolution_tol:g}): ")
+        if s.N > 2 * DEFAULTS.N:     # beyond 2 x the default: rounding, not resolution
+            why += (f"at N = {s.N} the rounding error of the fourth-order collocation "
+                    f"grows with N (drift 1e-8 at N = 96, 1e-4 at N = 170 on the default "
+                    f"problem): lower --N (48-96), raise --N-base if the base state needs it")
+        else:
+            why += "raise --N and --N-base"
     print(f"error: the threshold is not converged: {why}", file=sys.stderr)
     return EXIT_NOT_CONVERGED

@@ -16,7 +16,7 @@ __all__ = ["Step", "PathPoint", "Branch", "STEP_KEYS", "STORED_KEYS"]
 STEP_KEYS = ("d_over_h", "F_tilde", "F_axisymmetric", "amplitude_over_h",
              "peak_to_peak_over_h", "R_mean_over_lg", "R_min_over_lg", "R_max_over_lg",
              "energy", "iterations", "energy_gap", "radial_tail", "angular_tail",
-             "converged", "wrinkled", "feasible")
+             "converged", "wrinkled", "feasible", "stable")
 #: the scalar fields of a Step as stored (the mean of R is derived from R_over_lg)
 STORED_KEYS = tuple(k for k in STEP_KEYS if k != "R_mean_over_lg")
 
@@ -49,6 +49,9 @@ class Step:
         the path stopped)
     wrinkled : on the wrinkled branch (False: axisymmetric)
     feasible : the contact conditions hold (postbuckling.contact)
+    stable : the parity test of postbuckling.sector: det J (every harmonic of
+        the sector, fixed lift) has the sign of the stable small-lift state
+        (an even number of unstable directions; False: odd, unstable)
     q : the discrete unknowns (postbuckling.fvk.Discretisation.unpack)
     """
 
@@ -69,6 +72,7 @@ class Step:
     converged: bool
     wrinkled: bool
     feasible: bool
+    stable: bool
     q: np.ndarray = field(repr=False)
 
     def __post_init__(self):
@@ -119,6 +123,8 @@ class Branch:
     path : the arclength points of the wrinkled branch (for resume)
     complete : every requested lift was reached
     message : why the path stopped early ('' when complete)
+    events : the folds and secondary bifurcations found on the wrinkled path
+        (postbuckling.sector.Event, in path order); a fold ends the path
     """
 
     problem: Problem
@@ -134,6 +140,7 @@ class Branch:
     path: tuple = ()
     complete: bool = True
     message: str = ""
+    events: tuple = ()
 
     @property
     def converged(self) -> bool:
@@ -161,6 +168,7 @@ class Branch:
                 "amplitude_exponent": self.amplitude_exponent,
                 "converged": self.converged, "complete": self.complete,
                 "message": self.message,
+                "events": [e.to_dict() for e in self.events],
                 # what "converged" of a step means: its indicators within these
                 "tolerances": {"energy_gap": self.settings.energy_tol,
                                "radial_tail": self.settings.tail_tol,

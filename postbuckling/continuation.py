@@ -25,14 +25,17 @@ import numpy as np
 
 from basestates import Problem
 from harness.blas import single_threaded
-from pathfollow import Crossings, Point, Projection, SignChange, Stop, arclength, switch
+from pathfollow import (Crossings, Found, Point, Projection, SignChange, Stop, arclength,
+                        bracketed_root, switch)
 
 from .axisymmetric import GROWTH, axisymmetric_branch, axisymmetric_path, spread
 from .bifurcation import harmonic_columns, locate, restricted_jacobian
+from .fvk import harmonic_rows
 from .branch import Branch, PathPoint, Step
 from .contact import violations
-from .fvk import Discretisation
-from .newton import LiftOff, NewtonError, corrector, solve
+from .fvk import Discretisation, jacobian
+from .newton import LiftOff, NewtonError, corrector, delta_column, solve
+from .sector import Event, bordered_sign, det_test, null_wavenumber
 from .indicators import indicators
 from .observables import amplitude, contact_extremes, energy, force
 from .settings import DEFAULTS, Settings
@@ -100,30 +103,83 @@ def check_range(d_range) -> tuple:
     return tuple(float(x) for x in d)
 
 
-def _step(disc, sol, wrinkled, settings, F_axi) -> Step:
+def _step(disc, sol, wrinkled, settings, F_axi, reference) -> Step:
     """The reported Step of a converged Solution of ``disc`` (for an
-    axisymmetric state: of the one-point discretisation, spread to disc's)."""
+    axisymmetric state: of the one-point discretisation, spread to disc's);
+    ``reference``: the sign of det J on the stable start (postbuckling.sector)."""
     delta = sol.delta
     own = disc if wrinkled else disc.with_theta(1)
     F = force(own, sol.q)
     ind = indicators(own, sol.q, delta, F)
     q = sol.q if wrinkled else spread(disc, sol.q)
+    stable = bool(np.sign(det_test(jacobian(disc, q, delta))) == reference)
     a, p2p = amplitude(disc, q, settings.circle) if wrinkled else (0.0, 0.0)
     v = violations(disc, q, delta)
     R = disc.unpack(q).R
     return Step(float(delta), F, float(F_axi), a, p2p, R.copy(),
                 disc.basis.points.copy(), *contact_extremes(disc, q), energy(disc, q, delta),
                 int(sol.iterations), ind.energy_gap, ind.radial_tail, ind.angular_tail,
-                not ind.failed(settings), bool(wrinkled), v.ok, q)
+                not ind.failed(settings), bool(wrinkled), v.ok, stable, q)
 
 
-def _scan_axisymmetric(disc, d_range):
+class _SectorWatch:
+    """The arclength event of det J's sign (postbuckling.sector): located on
+    the step by Brent's method between corrected points on the chord's
+    hyperplanes, told a fold (the path ends: a snap) or a secondary
+    bifurcation (recorded, the path goes on) by the bordered Jacobian's sign,
+    and its harmonic from the null vector.  Appends an Event to ``events``."""
+
+    def __init__(self, disc, correct, projection, row, events, settings):
+        self.disc, self.correct, self.projection, self.row = disc, correct, projection, row
+        self.events, self.settings = events, settings
+        self.change = SignChange("det J", self._test, self._between, xtol=1e-8)
+
+    def _J(self, point):
+        J = getattr(point.result, "jacobian", None)     # Newton's last: at the iterate
+        return J if J is not None else jacobian(self.disc, point.x, point.p)  # before x
+
+    def _test(self, point):
+        return det_test(self._J(point))
+
+    def _chord(self, a, b):
+        ca, cb = (self.projection(p.x, p.p) for p in (a, b))
+        t = (cb - ca) / np.linalg.norm(cb - ca)
+        return ca, cb, t
+
+    def _between(self, a, b, w):
+        ca, cb, t = self._chord(a, b)
+        return self.correct(a.x + w * (b.x - a.x), a.p + w * (b.p - a.p),
+                            t @ self.projection.C, float(t @ self.projection.c),
+                            float(t @ (ca + w * (cb - ca))))
+
+    def __call__(self, a, b):
+        hit = self.change(a, b)
+        if hit is None:
+            return None
+        _, _, t = self._chord(a, b)
+        row_q, row_p = t @ self.projection.C, float(t @ self.projection.c)
+        g = delta_column(self.disc)
+        same = (bordered_sign(self._J(a), g, row_q, row_p)
+                == bordered_sign(self._J(b), g, row_q, row_p))
+        x = hit.point
+        ind = indicators(self.disc, x.x, x.p, force(self.disc, x.x))
+        event = Event("fold" if same else "bifurcation", float(x.p), float(self.row @ x.x),
+                      null_wavenumber(self.disc, x.x, x.p), not ind.failed(self.settings))
+        self.events.append(event)
+        return Found(event.kind, x.p, x, event.describe(self.disc.m), event.kind == "fold",
+                     (a, b))
+
+
+def _scan_axisymmetric(disc, d_range, events, settings):
     """Axisymmetric states at the requested lifts and on a geometric grid from
     SCAN_START, the first step where det J_1 changes sign (or None), and
     why the scan stopped early ('' when it did not: the edge lifting off).
 
     One ``natural_path`` from the first lift, the sign of det J_1 a
-    ``SignChange`` event (not located here: :func:`locate` converges it)."""
+    ``SignChange`` event (not located here: :func:`locate` converges it).
+    The other harmonics of the sector (2m, 3m, ...) are watched too: one that
+    goes unstable first (before m) is an Event appended to ``events``, its
+    lift located by Brent's method (postbuckling.sector)."""
     one, two = disc.with_theta(1), disc.with_theta(2)
     lifts = sorted(set(d_range) | set(_geometric(SCAN_START, d_range[-1])))
     signs = {}
@@ -135,21 +191,61 @@ def _scan_axisymmetric(disc, d_range):
         return signs[point.p]
 
     change = SignChange("det J_1 changes sign", sign, None, stop=True)
+    watch = _HarmonicWatch(disc, events, settings)
     states = []
     try:
         states.append(axisymmetric_branch(one, lifts[:1])[0])
-        path = axisymmetric_path(one, lifts[1:], states[0], events=[change],
+        path = axisymmetric_path(one, lifts[1:], states[0], events=[watch, change],
                                  on_point=lambda p: states.append(p.result))
     except LiftOff as exc:
         return states, None, str(exc)
     except NewtonError as exc:
         return states, None, _unconverged(lifts[0], exc)
-    if path.found:
+    if path.found and path.found[-1].name == change.name:
         a, b = path.found[-1].bracket
         return states + [b.result], (a.result, b.result), ""
     if not path.complete:
         return states, None, _unconverged(path.points[-1].p, path.error)
     return states, None, ""
+
+
+class _HarmonicWatch:
+    """On the axisymmetric path: the signs of det J_k (the sector Jacobian
+    restricted to harmonic k m, k = 2 .. n_theta - 1); a change is located by
+    Brent's method on det J_k along the path and recorded as an Event (never
+    stops the path)."""
+
+    def __init__(self, disc, events, settings):
+        self.disc, self.events, self.settings = disc, events, settings
+        self.one = disc.with_theta(1)
+        self.ks = range(2, disc.n_theta)
+        self.seen = {}
+
+    def _tests(self, point) -> dict:
+        if point.p not in self.seen:
+            J = jacobian(self.disc, spread(self.disc, point.x), point.p)
+            self.seen[point.p] = {k: det_test(harmonic_rows(
+                self.disc, J @ harmonic_columns(self.disc, k), k)) for k in self.ks}
+        return self.seen[point.p]
+
+    def __call__(self, a, b):
+        if not self.ks:
+            return None
+        ta, tb = self._tests(a), self._tests(b)
+        for k in self.ks:
+            if (ta[k] > 0) == (tb[k] > 0):
+                continue
+
+            def g(d, k=k):
+                st = solve(self.one, a.x + (d - a.p) / (b.p - a.p) * (b.x - a.x), d)
+                J = jacobian(self.disc, spread(self.disc, st.q), d)
+                return det_test(harmonic_rows(self.disc, J @ harmonic_columns(self.disc, k), k))
+            d_k = bracketed_root(g, a.p, b.p, xtol=1e-6 * b.p).x
+            st = solve(self.one, a.x + (d_k - a.p) / (b.p - a.p) * (b.x - a.x), d_k)
+            ind = indicators(self.one, st.q, d_k, force(self.one, st.q))
+            self.events.append(Event("bifurcation", float(d_k), 0.0, int(k * self.disc.m),
+                                     not ind.failed(self.settings)))
+        return None
 
 
 def _unconverged(delta, exc):
@@ -221,9 +317,12 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
     d_w = supercritical = pitchfork = None
     onset = (None, None)
 
+    events = []              # the scan's events again, then the stored path's (resume)
+
     def _branch(complete, message=""):
         return Branch(problem, m, settings, d_range, d_w, supercritical, pitchfork,
-                      onset[0], onset[1], tuple(steps), tuple(path), complete, message)
+                      onset[0], onset[1], tuple(steps), tuple(path), complete, message,
+                      tuple(events))
 
     def emit(step):
         steps.append(step)
@@ -232,8 +331,12 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
         if on_step is not None:
             on_step(_branch(complete=False))
 
-    states, bracket, why = _scan_axisymmetric(disc, d_range)
+    states, bracket, why = _scan_axisymmetric(disc, d_range, events, settings)
+    events += [e for e in (resume.events if resume is not None else ()) if e not in events]
     by_delta = {s.delta: s for s in states}
+    # det J's sign on the stable start (the first axisymmetric state, in the sector)
+    reference = (float(np.sign(det_test(jacobian(disc, spread(disc, states[0].q),
+                                                 states[0].delta)))) if states else None)
     cut = None                              # the axisymmetric path is reported below it
     F_axi = {d: force(one, by_delta[d].q) for d in d_range if d in by_delta}
     if bracket is not None:
@@ -247,7 +350,7 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
     for d in d_range:                       # the axisymmetric part of the path
         if d in done or d not in by_delta or (cut is not None and d >= cut):
             continue
-        emit(_step(disc, by_delta[d], False, settings, F_axi[d]))
+        emit(_step(disc, by_delta[d], False, settings, F_axi[d], reference))
     if bracket is None:
         return _branch(not why and len(done) == len(d_range), why)
 
@@ -279,7 +382,8 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
         return Point(sol.delta, sol.q, sol)
 
     crossings = Crossings(targets, at, lambda p: emit(_step(disc, p.result, True, settings,
-                                                            F_axi[p.p])), label="d/h")
+                                                            F_axi[p.p], reference)),
+                          label="d/h")
     raw = corrector(disc, settings.tol, settings.max_iter)
     lift_off = []
 
@@ -315,10 +419,11 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
         return "" if v.ok else f"contact conditions fail near d/h = {p.p:.4g}: {v.describe()}"
 
     projection = Projection(np.vstack([np.zeros(disc.size), row]), np.array([1.0, 0.0]))
+    watch = _SectorWatch(disc, correct, projection, row, events, settings)
     found = arclength(correct, Point(path[-2].delta, path[-2].q),
                       Point(path[-1].delta, path[-1].q), projection, step=settings.step,
                       min_step=settings.min_step, max_steps=settings.max_steps, easy=EASY,
-                      events=[Stop(contact_ok), crossings], done=lambda: crossings.done,
+                      events=[Stop(contact_ok), watch, crossings], done=lambda: crossings.done,
                       on_point=lambda p: path.append(PathPoint(p.p, float(row @ p.x), p.x)),
                       label="d/h")
     message = found.message

@@ -27,6 +27,7 @@ from basestates import chebyshev
 from pathfollow import tangent
 
 from .fvk import Discretisation, jacobian
+from .newton import delta_column
 from .observables import energy
 
 __all__ = ["Indicators", "indicators", "energy_slope"]
@@ -66,9 +67,7 @@ def energy_slope(disc: Discretisation, q, delta: float, rel: float = 1e-4) -> fl
     tangent solved with the Jacobian at (q, delta) itself: a Jacobian from
     elsewhere (Newton's last, at the iterate before q) would make the value
     depend on the path that reached q."""
-    g = np.zeros(disc.size)
-    g[disc.delta_rows] = -1.0                     # G_delta: the rows W(x0) - delta
-    t = tangent(jacobian(disc, q, delta), g)
+    t = tangent(jacobian(disc, q, delta), delta_column(disc))
     h = rel * delta
     return (energy(disc, q + h * t, delta + h) - energy(disc, q - h * t, delta - h)) / (2 * h)
 

@@ -57,7 +57,7 @@ def _scale(disc, q):
     return out
 
 
-def _delta_column(disc) -> np.ndarray:
+def delta_column(disc) -> np.ndarray:
     """dG/d delta: G depends on delta only through the rows W(x0) - delta."""
     g = np.zeros(disc.size)
     g[disc.delta_rows] = -1.0
@@ -95,7 +95,7 @@ def corrector(disc: Discretisation, tol: float = 1e-10, max_iter: int = 12):
     ``correct(q, delta, row_q, row_delta, target) -> pathfollow.Point`` whose
     ``result`` is the :class:`Solution`."""
     raw = bordered(lambda q, d: residual(disc, q, d), lambda q, d: jacobian(disc, q, d),
-                   lambda q, d: _delta_column(disc), _tolerances(tol, max_iter),
+                   lambda q, d: delta_column(disc), _tolerances(tol, max_iter),
                    scale=lambda q: _scale(disc, q), what="(continuation step)",
                    remedy=_REMEDY)
 
@@ -118,4 +118,4 @@ def solve_bordered(disc: Discretisation, q0, delta0: float, row, row_delta: floa
 def tangent(disc: Discretisation, sol: Solution) -> np.ndarray:
     """dq/d delta at a converged solution: J dq = -dG/d delta = e (the rows
     W(x0) - delta)."""
-    return pathfollow_tangent(sol.jacobian, _delta_column(disc))
+    return pathfollow_tangent(sol.jacobian, delta_column(disc))

@@ -2,7 +2,8 @@
 
 Layout: file attributes ``format`` (FORMAT), ``problem``, ``settings``,
 ``d_range`` (JSON), ``m``, ``d_w_over_h``, ``supercritical``, ``pitchfork``,
-``amplitude_coefficient``, ``amplitude_exponent``, ``complete``, ``message``; datasets ``steps/<key>``
+``amplitude_coefficient``, ``amplitude_exponent``, ``complete``, ``message``,
+``events`` (JSON: kind, d_over_h, epsilon, wavenumber); datasets ``steps/<key>``
 (one value per step, STEP_KEYS), ``steps/R_over_lg`` and ``steps/q`` (one
 row per step), ``theta`` and ``path/{delta, epsilon, q}``.  An optional
 attribute that is None (no bifurcation in the range) is not written; no NaN
@@ -19,11 +20,13 @@ from harness import store
 from harness.jsonable import unjson_float
 
 from .branch import STORED_KEYS, Branch, PathPoint, Step
+from .sector import Event
 from .settings import Settings
 
 __all__ = ["create", "write", "read", "FORMAT", "SUFFIXES"]
 
-FORMAT = "postbuckling-branch-3"     # 2: "pitchfork"; 3: the error indicators per step
+#: 2: "pitchfork"; 3: the error indicators per step; 4: "stable" per step, "events"
+FORMAT = "postbuckling-branch-4"
 SUFFIXES = (".h5", ".hdf5")
 _OPTIONAL = ("d_w_over_h", "supercritical", "pitchfork", "amplitude_coefficient",
              "amplitude_exponent")
@@ -41,6 +44,7 @@ def _fill(f, branch: Branch) -> None:
             f.attrs[key] = float(value)
     f.attrs["complete"] = branch.complete
     f.attrs["message"] = branch.message
+    store.set_json(f.attrs, "events", [e.to_dict() for e in branch.events])
     g = f.create_group("steps")
     for key in STORED_KEYS:
         g[key] = np.array([getattr(s, key) for s in branch.steps])
@@ -89,5 +93,7 @@ def read(path) -> Branch:
         return Branch(problem, int(f.attrs["m"]), settings,
                       tuple(store.get_json(f.attrs, "d_range")), opt["d_w_over_h"],
                       opt["supercritical"], opt["pitchfork"], opt["amplitude_coefficient"],
-                      opt["amplitude_exponent"], tuple(steps), path, bool(f.attrs["complete"]), str(f.attrs["message"]))
+                      opt["amplitude_exponent"], tuple(steps), path, bool(f.attrs["complete"]),
+                      str(f.attrs["message"]),
+                      tuple(Event(**e) for e in store.get_json(f.attrs, "events")))
 

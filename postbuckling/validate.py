@@ -110,13 +110,15 @@ def branch_rows(linear):
         kind = {True: "yes", False: "no (subcritical)", None: "no bifurcation"}[b.supercritical]
         rows.append([str(m), _num(b.d_w_over_h, ".4f"), kind, _num(b.pitchfork, ".2f"),
                      _num(b.amplitude_exponent, ".4f"), _num(b.amplitude_coefficient, ".4f"),
-                     "yes" if b.converged else f"no: {_why(b)}"])
+                     "yes" if b.converged else f"no: {_why(b)}",
+                     "; ".join(f"{e.kind} of {e.wavenumber} at {e.d_over_h:.4f}"
+                               for e in b.events) or "none"])
         if m == linear.m:
             by_lift = {s.d_over_h: s for s in b.steps}
             for f in lifts:
                 s = by_lift.get(f * d_w)
                 if s is None:
-                    table.append([f"{f:.2f}", f"{f * d_w:.3f}"] + ["not reached"] * 8)
+                    table.append([f"{f:.2f}", f"{f * d_w:.3f}"] + ["not reached"] * 9)
                     continue
                 table.append([f"{f:.2f}", f"{s.d_over_h:.3f}", f"{s.F_tilde:.2f}",
                               f"{s.F_axisymmetric:.2f}", _pct(s.F_tilde, s.F_axisymmetric),
@@ -124,7 +126,8 @@ def branch_rows(linear):
                               f"{s.R_min_over_lg:.3f} - {s.R_max_over_lg:.3f}",
                               _indicator(s.energy_gap),
                               _indicator(max(s.radial_tail, s.angular_tail)),
-                              "yes" if s.converged else "no"])
+                              "yes" if s.converged else "no",
+                              "yes" if s.stable else "no"])
     return rows, table
 
 
@@ -157,19 +160,22 @@ def render() -> str:
         "(eps: amplitude of the bifurcating mode, in h; kappa > 0: supercritical) and "
         "a ~ C (d/h - d_w/h)^p (a: |cos(m theta) coefficient| of w/h on r = 0.9 <R>): p "
         "between the two states off the bifurcation (eps = 0.05, 0.1 h), C the limit of "
-        "a / (d/h - d_w/h)^(1/2) at onset.",
+        "a / (d/h - d_w/h)^(1/2) at onset; sector events: the folds and bifurcations of "
+        "the sector Jacobian (`postbuckling.sector`) up to the last lift (the harmonic "
+        "k m of each, and its d/h).",
         "",
-        markdown_table(("m", "d_w/h", "supercritical", "kappa", "p", "C", "converged"),
-                       br_rows),
+        markdown_table(("m", "d_w/h", "supercritical", "kappa", "p", "C", "converged",
+                        "sector events"), br_rows),
         "",
         f"Check 4: F(d) on the m* = {linear.m} branch against the axisymmetric state at "
         "the same lift (d in units of the linear d_w), with each state's error indicators "
         "(`postbuckling.indicators`): the energy identity |F~ - dE/d delta| / F~ and the "
         "largest coefficient tail of W and Phi; converged: both within the default "
-        f"tolerances (energy_tol = {d.energy_tol:g}, tail_tol = {d.tail_tol:g}).",
+        f"tolerances (energy_tol = {d.energy_tol:g}, tail_tol = {d.tail_tol:g}); stable: "
+        "the parity of the sector Jacobian's determinant (`postbuckling.sector`).",
         "",
         markdown_table(("d/d_w", "d/h", "F~ wrinkled", "F~ axisymmetric", "difference",
                         "a/h", "max - min of w/h", "R/l_g", "energy identity", "tail",
-                        "converged"), f_rows),
+                        "converged", "stable"), f_rows),
         END]
     return "\n".join(parts)

@@ -28,6 +28,7 @@ from .continuation import check_problem, check_range, check_settings, discretisa
 from .newton import LiftOff, NewtonError
 from .indicators import indicators
 from .observables import energy, force
+from .refine import TOLERANCES as RESOLUTION_TOLERANCES, resolution_check
 from .settings import DEFAULTS, HELP, Settings
 from . import store
 
@@ -82,6 +83,11 @@ def _parser() -> argparse.ArgumentParser:
     o.add_argument("--overwrite", action="store_true", help="replace an existing FILE")
     o.add_argument("--json", action="store_true", help="print the branch as JSON")
     o.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    o.add_argument("--check-resolution", action="store_true",
+                   help="re-solve the last reported state on a finer grid (3/2 n_in and "
+                        "n_out, n_theta + 4) and compare F~, a, R_max (tolerances "
+                        + ", ".join(f"{k} {v:g}" for k, v in RESOLUTION_TOLERANCES.items())
+                        + "); exit 1 if one misses")
     f.set_defaults(run=_follow)
     a = sub.add_parser("axisymmetric", help="one axisymmetric state of the 2-D discretisation")
     a.add_argument("--d-over-h", type=parse_float, required=True, help="the lift d/h (> 0)")
@@ -113,7 +119,7 @@ def _si(sheet, step: dict) -> dict:
             "R_mean_m": step["R_mean_over_lg"] * sheet.l_g}
 
 
-def _text(branch: Branch) -> str:
+def _text(branch: Branch, check=None) -> str:
     lines = []
     if branch.d_w_over_h is None:
         lines.append(f"m = {branch.m}: no bifurcation in d/h = {branch.d_range[0]:g} .. "
@@ -142,13 +148,22 @@ def _text(branch: Branch) -> str:
                      f"{'yes' if s.stable else 'no':>6}")
     for e in branch.events:
         lines.append(f"event: {e.describe(branch.m)}")
+    if check is not None:
+        lines.append(f"resolution check at d/h = {branch.steps[-1].d_over_h:g} against n_in = "
+                     f"{check.n_in}, n_out = {check.n_out}, n_theta = {check.n_theta}: " + (
+                         f"F~ {check.force_change:.1e}, a {check.amplitude_change:.1e}, R_max "
+                         f"{check.R_max_change:.1e}" if check.solved else
+                         "Newton did not converge on the finer grid"))
     if branch.message:
         lines.append(f"stopped: {branch.message}")
     return "\n".join(lines)
 
 
-def _json(branch: Branch, sheet) -> str:
+def _json(branch: Branch, sheet, check=None) -> str:
     d = branch.to_dict()
+    if check is not None:
+        d["resolution_check"] = dict(check.to_dict(), d_over_h=branch.steps[-1].d_over_h,
+                                     tolerances=RESOLUTION_TOLERANCES)
     if sheet is not None:
         for step in d["steps"]:
             step["si"] = _si(sheet, step)
@@ -202,11 +217,23 @@ def _follow(args) -> int:
     finally:
         if bar is not None:
             bar.close()
-    text = _json(branch, sheet) if args.json else _text(branch)
+    check = None
+    if args.check_resolution and branch.steps:
+        last = branch.steps[-1]
+        with computing():
+            check = resolution_check(discretisation(problem, args.m, settings), last.q,
+                                     last.d_over_h, settings)
+    text = _json(branch, sheet, check) if args.json else _text(branch, check)
     if args.out and not save(args.out, lambda tmp: store.create(tmp, branch), text):
         return EXIT_WRITE
     print(text)
-    if branch.converged:
+    missed = check.failed() if check is not None else []
+    for name, value, tol in missed:
+        print(f"error: the resolution check at d/h = {branch.steps[-1].d_over_h:g} failed: "
+              + (f"{name} {value:.1e} > {tol:g}" if value is not None else
+                 "Newton did not converge on the finer grid")
+              + " (raise --n-theta and --n-in)", file=sys.stderr)
+    if branch.converged and not missed:
         return EXIT_OK
     if not branch.complete:
         print(f"error: the branch is not complete: {branch.message}", file=sys.stderr)

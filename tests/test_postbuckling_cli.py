@@ -213,3 +213,20 @@ def test_the_output_states_the_tolerances_of_converged(capsys):
     assert tol == {"energy_gap": 1e-2, "radial_tail": 0.1, "angular_tail": 0.1}
     code, out, _ = run(["axisymmetric", "--d-over-h", "8", *FIG2, "--json"], capsys)
     assert json.loads(out)["tolerances"] == {"energy_gap": 1e-4, "radial_tail": 1e-4}
+
+
+def test_check_resolution_reports_and_exits_1_when_it_misses(capsys):
+    """At the coarse grid (n_in = 40, n_theta = 4) the last state changes by
+    more than the check's tolerances on the finer grid: exit 1 naming the
+    measure; the JSON holds the check with its tolerances."""
+    argv = ["follow", "--m", "7", "--d-range", "15,16.5", *FIG2, *COARSE, "--json",
+            "--no-progress", "--check-resolution"]
+    code, out, err = run(argv, capsys)
+    c = json.loads(out)["resolution_check"]
+    assert (c["n_in"], c["n_theta"], c["d_over_h"]) == (60, 8, 16.5) and c["solved"]
+    assert c["tolerances"] == {"force_change": 1e-4, "amplitude_change": 1e-3,
+                               "R_max_change": 1e-4}
+    missed = [k for k, tol in c["tolerances"].items() if c[k] > tol]
+    assert missed and code == 1
+    for k in missed:
+        assert f"resolution check at d/h = 16.5 failed: {k}" in err

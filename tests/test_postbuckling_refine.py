@@ -1,0 +1,59 @@
+"""postbuckling.refine: the transfer between grids and the resolution check."""
+import numpy as np
+import pytest
+
+from basestates import Problem
+from postbuckling import Settings, follow
+from postbuckling.continuation import discretisation
+from postbuckling.fvk import Discretisation, Fields
+from postbuckling.refine import ResolutionCheck, finer, resolution_check, transfer
+
+FIG2 = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0)
+
+
+def test_transfer_is_exact_for_the_grid_interpolant():
+    """A field that is a polynomial of degree < n in s times cosines of the
+    sector's harmonics goes to the finer grid and back unchanged, and lands
+    on the finer grid at its exact values."""
+    coarse, fine = Discretisation(FIG2, 7, 12, 8, 3), Discretisation(FIG2, 7, 20, 11, 6)
+
+    def field(disc, n):
+        s = np.cos(np.pi * np.arange(n)[::-1] / (n - 1))[:, None]   # second-kind points
+        phi = disc.basis.phi[None, :]
+        return (1 + s - 2 * s ** 3) * (1 + 0.3 * np.cos(phi) - 0.2 * np.cos(2 * phi))
+
+    def state(disc):
+        R = 10 + 0.5 * np.cos(disc.basis.phi)
+        return disc.pack(Fields(field(disc, disc.n_in), 2 * field(disc, disc.n_in),
+                                field(disc, disc.n_out), R))
+    up = transfer(coarse, state(coarse), fine)
+    assert np.allclose(up, state(fine), atol=1e-12)
+    assert np.allclose(transfer(fine, up, coarse), state(coarse), atol=1e-12)
+    with pytest.raises(ValueError, match="same problem and m"):
+        transfer(coarse, state(coarse), Discretisation(FIG2, 8, 20, 11, 6))
+
+
+def test_the_resolution_check_falls_with_the_radial_resolution():
+    """The same wrinkled state (m = 7, d/h = 15.8) checked at n_in = 40 and
+    56: F~'s change against the finer grid falls (spectral convergence)."""
+    changes = []
+    for n in (40, 56):
+        s = Settings(n_in=n, n_theta=3)
+        b = follow(FIG2, 7, [15.8], s)
+        c = resolution_check(discretisation(FIG2, 7, s), b.steps[-1].q, 15.8, s)
+        assert c.solved and (c.n_in, c.n_theta) == (3 * n // 2, 7)
+        changes.append(c.force_change)
+    assert changes[1] < 0.3 * changes[0], changes
+
+
+def test_a_check_that_cannot_re_solve_fails_every_measure():
+    c = ResolutionCheck(96, 36, 10, False)
+    assert [name for name, *_ in c.failed()] == ["force_change", "amplitude_change",
+                                                 "R_max_change"]
+    ok = ResolutionCheck(96, 36, 10, True, 5e-5, 5e-4, 5e-5)
+    assert ok.failed() == [] and ResolutionCheck(96, 36, 10, True, 2e-4, 0, 0).failed()
+
+
+def test_finer_stays_within_the_settings_limits():
+    f = finer(Discretisation(FIG2, 7, 150, 90, 30))
+    assert (f.n_in, f.n_out, f.n_theta) == (160, 96, 32)

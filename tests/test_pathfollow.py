@@ -338,3 +338,44 @@ def test_safeguarded_newton_says_which_bound_holds_no_root():
     with pytest.raises(pf.NewtonError, match="did not converge"):
         pf.safeguarded_newton(lambda x, prev: (1.0, 1e-3 * x, None), 1.0, xtol=1e-12,
                               max_ratio=2.0, upper=10.0, max_iter=5)
+
+
+def test_safeguard_keeps_a_step_inside_the_bracket_and_refuses_nonpositive():
+    assert pf.safeguard(1.5, 1.8, 1.0, 2.0, 5.0) == 1.8            # inside: kept
+    assert pf.safeguard(1.5, 10.0, 1.0, 2.0, 5.0) == pytest.approx(math.sqrt(2.0))
+    assert pf.safeguard(1.0, 0.0, None, None, 5.0) == 5.0           # 0 is no iterate
+    assert pf.safeguard(1.0, 2.0, None, 2.0, 5.0) == pytest.approx(math.sqrt(2.0))  # at hi
+    assert pf.safeguard(3.0, 4.0, None, 2.0, 5.0) == 2.5            # above hi: halfway down
+    assert pf.safeguard(2.0, 4.0, None, 2.0, 5.0) == 2.0
+
+
+def test_safeguarded_newton_hands_each_evaluation_the_previous_data_and_counts():
+    seen = []
+
+    def g(x, previous):
+        seen.append(previous)
+        return 1.0, 1e-3 * x, ("data", x)
+    with pytest.raises(pf.NewtonError):
+        pf.safeguarded_newton(g, 1.0, xtol=1e-12, max_ratio=2.0, upper=10.0, max_iter=5)
+    assert len(seen) == 5 and seen[0] is None
+    assert all(p == ("data", pytest.approx(x)) for p, x in
+               zip(seen[1:], [1.0, 1.001, 1.001 ** 2, 1.001 ** 3]))
+
+
+def test_bracketed_root_returns_an_end_where_g_vanishes():
+    assert pf.bracketed_root(lambda x: x - 1.0, 1.0, 3.0, xtol=1e-12).x == 1.0
+    assert pf.bracketed_root(lambda x: x - 3.0, 1.0, 3.0, xtol=1e-12).x == 3.0
+
+
+def test_safeguarded_newton_converges_by_its_bracket_where_newton_cycles():
+    """g = cbrt(2 - x): Newton's step x -> x + 3 (2 - x) jumps to the mirror
+    point twice as far each time; once the signs bracket the root the
+    safeguard's geometric middles converge (without the bracket: no root)."""
+    def g(x, previous):
+        v = math.copysign(abs(2 - x) ** (1 / 3), 2 - x)
+        return v, 3 * (2 - x), x
+    root = pf.safeguarded_newton(g, 1.5, xtol=1e-10, max_ratio=10.0, upper=100.0)
+    # accepted by the quadratic rule, which overstates the accuracy at this
+    # singular root (the step is 3 |x - 2|, not |x - 2|^2): 1e-6, not 1e-12
+    assert abs(root.x - 2.0) < 1e-5 and 10 < root.iterations <= 60
+    assert root.data == root.at and abs(root.at - 2.0) < 1e-5

@@ -199,11 +199,13 @@ def _model_step(e, prev):
     p = math.log(prev.lam_delta / e.lam_delta) / math.log(e.delta / prev.delta) - 1.0
     if not p > 0:
         return step
-    a = -e.lam_delta * e.delta ** (p + 1.0) / p
-    b = a * e.delta ** (-p) - e.lam
+    # scaled by delta^p (no overflow for a large p from noisy eigenvalues):
+    # a delta^(-p) = -lambda_delta delta / p, the root (a / b)^(1/p)
+    scaled = -e.lam_delta * e.delta / p
+    b = scaled - e.lam
     if not b > 0:
         return step
-    root = (a / b) ** (1.0 / p)
+    root = e.delta * (scaled / b) ** (1.0 / p)
     return root - e.delta if math.isfinite(root) and (root - e.delta) * step > 0 else step
 
 

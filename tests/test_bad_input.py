@@ -561,3 +561,5 @@ def test_a_resolution_check_failed_by_rounding_says_lower_n(capsys):
     code, _, err = run(st_main, ["threshold", "--N", "170"], capsys)
     assert code == 1 and "lower --N" in err and "raise --N and" not in err, err
     assert "drift ratio 1" in err and "tolerance 1e-05" in err
+    code, _, err = run(st_main, ["threshold", "--N", "171"], capsys)   # was an OverflowError
+    assert code == 1 and "lower --N" in err and "Traceback" not in err, err

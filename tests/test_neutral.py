@@ -173,3 +173,19 @@ def test_table_gives_every_mode():
         assert (a.d_w_over_h is None) == (b.d_w_over_h is None)
         if a.d_w_over_h is not None:
             assert abs(a.d_w_over_h / b.d_w_over_h - 1) < 1e-6
+
+
+def test_the_model_step_survives_a_huge_exponent_from_noisy_eigenvalues():
+    """lambda_delta falling 1e6-fold between two close lifts (noise at large
+    N) gives p ~ 1e4: the model's root is taken in scaled form (no
+    OverflowError), and lies on the Newton side."""
+    from types import SimpleNamespace
+    from stability.neutral import _model_step
+    prev = SimpleNamespace(delta=16.0, lam=5.0, lam_delta=-1e6)
+    e = SimpleNamespace(delta=16.02, lam=1.0, lam_delta=-1.0)
+    step = _model_step(e, prev)
+    assert math.isfinite(step) and step > 0
+    ref = SimpleNamespace(delta=10.0, lam=2.0, lam_delta=-2.0)     # p = 1: a / delta - b
+    e2 = SimpleNamespace(delta=20.0, lam=0.5, lam_delta=-0.5)
+    # lambda = a/delta - b through e2 with slope -0.5: a = 200, b = 9.5; root 200/9.5
+    assert _model_step(e2, ref) == pytest.approx(200 / 9.5 - 20.0)

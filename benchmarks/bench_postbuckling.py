@@ -4,8 +4,10 @@
 1.5 d_w (28 lifts) at the default resolution: wall time against the target
 of 10 minutes, Newton iterations, arclength points; (b) the convergence of
 F, the amplitude and R_max at d = 1.3 d_w in n_in and n_theta (the study of
-docs/postbuckling.md section 5).  Nothing is asserted: a missed target is
-printed MISSED.
+docs/postbuckling.md section 5); (c) the same branch at n_theta = 10, the
+resolution whose state at 1.5 d_w nearly passes the resolution check
+(postbuckling.refine), against issue 17's target of 2 minutes, and that check
+at 1.5 d_w.  Nothing is asserted: a missed target is printed MISSED.
 
 Run: ``.venv/bin/python benchmarks/bench_postbuckling.py [--quick]``; writes
 ``benchmarks/results/bench_postbuckling.json``.
@@ -19,11 +21,15 @@ import time
 import numpy as np
 
 from postbuckling import DEFAULTS, follow
+from postbuckling.continuation import discretisation
+from postbuckling.refine import resolution_check
 from postbuckling.validate import FIG2
 from stability import find_threshold
 
 NAME = "bench_postbuckling"
 TARGET_SECONDS = 600.0
+#: issue 17: the branch 0.8-1.5 d_w at a resolution that resolves it
+TARGET_RESOLVED_SECONDS = 120.0
 RESOLUTIONS = [(48, 6), (56, 6), (64, 6), (80, 6), (64, 4), (64, 8), (64, 10)]
 
 
@@ -59,6 +65,27 @@ def main():
     print(f"(b) convergence at d = 1.3 d_w = {1.3 * d_w:.4f} h (n_out = {DEFAULTS.n_out})")
     print(C.table(rows, ["n_in", "n_theta", "F~", "a/h", "R_max/l_g", "s"]))
     out["convergence"] = conv
+    if not args.quick:
+        s = DEFAULTS.with_(n_theta=10)
+        t0 = time.perf_counter()
+        b10 = follow(FIG2, 7, lifts, s)
+        wall10 = time.perf_counter() - t0
+        last = b10.steps[-1]
+        t0 = time.perf_counter()
+        check = resolution_check(discretisation(FIG2, 7, s), last.q, last.d_over_h, s)
+        t_check = time.perf_counter() - t0
+        print(f"(c) the branch at n_theta = 10: {wall10:.1f} s "
+              f"({C.verdict(wall10, TARGET_RESOLVED_SECONDS)} target "
+              f"{TARGET_RESOLVED_SECONDS:.0f} s), steps converged "
+              f"{sum(x.converged for x in b10.steps)}/{len(b10.steps)}; resolution check at "
+              f"d/h = {last.d_over_h:.4g} against {check.n_in}, {check.n_out}, "
+              f"{check.n_theta} ({t_check:.1f} s): {check.to_dict()}, missed "
+              f"{[name for name, *_ in check.failed()]}")
+        out["resolved_branch"] = dict(seconds=wall10, n_theta=10,
+                                      target_seconds=TARGET_RESOLVED_SECONDS,
+                                      converged_steps=sum(x.converged for x in b10.steps),
+                                      steps=len(b10.steps), check=check.to_dict(),
+                                      check_seconds=t_check)
     C.write_json(NAME, out, args.out)
 
 

@@ -49,7 +49,13 @@ def test_event_refuses_an_unknown_kind_and_says_what_it_is():
     assert "fold" in e.describe(5) and "snaps" in e.describe(5) and "28.709" in e.describe(5)
     assert "unresolved" not in e.describe(5)
     assert "unresolved state" in Event("fold", 28.709, 0.553, 5, False).describe(5)
-    assert Event("bifurcation", 20.0, 0.4, 10, True).to_dict()["wavenumber"] == 10
+    b = Event("bifurcation", 20.0, 0.4, 10, True)
+    assert b.to_dict() == {"kind": "bifurcation", "d_over_h": 20.0, "epsilon": 0.4,
+                           "wavenumber": 10, "resolved": True}
+    assert "a secondary bifurcation inside the sector" in b.describe(5)
+    assert "snaps" not in b.describe(5) and "10-fold harmonic" in b.describe(5)
+    assert e.describe(5).startswith("a fold: the m-fold branch turns back in d")
+    assert "raise --n-theta and --n-in" in Event("fold", 28.7, 0.5, 5, False).describe(5)
 
 
 @pytest.fixture(scope="module")

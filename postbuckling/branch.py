@@ -16,7 +16,7 @@ __all__ = ["Step", "PathPoint", "Branch", "STEP_KEYS", "STORED_KEYS"]
 STEP_KEYS = ("d_over_h", "F_tilde", "F_axisymmetric", "amplitude_over_h",
              "peak_to_peak_over_h", "R_mean_over_lg", "R_min_over_lg", "R_max_over_lg",
              "energy", "iterations", "energy_gap", "radial_tail", "angular_tail",
-             "converged", "wrinkled", "feasible", "stable")
+             "converged", "wrinkled", "feasible", "stable", "n_in", "n_out", "n_theta")
 #: the scalar fields of a Step as stored (the mean of R is derived from R_over_lg)
 STORED_KEYS = tuple(k for k in STEP_KEYS if k != "R_mean_over_lg")
 
@@ -52,7 +52,10 @@ class Step:
     stable : the parity test of postbuckling.sector: det J (every harmonic of
         the sector, fixed lift) has the sign of the stable small-lift state
         (an even number of unstable directions; False: odd, unstable)
-    q : the discrete unknowns (postbuckling.fvk.Discretisation.unpack)
+    n_in, n_out, n_theta : the grid of this state (it may grow along the
+        branch: Settings.n_theta_max, n_in_max)
+    q : the discrete unknowns (postbuckling.fvk.Discretisation.unpack, on
+        that grid: ``Branch.grid(step)``)
     """
 
     d_over_h: float
@@ -73,6 +76,9 @@ class Step:
     wrinkled: bool
     feasible: bool
     stable: bool
+    n_in: int
+    n_out: int
+    n_theta: int
     q: np.ndarray = field(repr=False)
 
     def __post_init__(self):
@@ -93,11 +99,14 @@ class Step:
 @dataclass(frozen=True)
 class PathPoint:
     """A converged point of the arclength path: lift, amplitude coordinate
-    (the projection on the bifurcating mode, in h) and unknowns."""
+    (the projection on the bifurcating mode, in h), unknowns and their grid."""
 
     delta: float
     epsilon: float
     q: np.ndarray = field(repr=False)
+    n_in: int = 0
+    n_out: int = 0
+    n_theta: int = 0
 
     def __post_init__(self):
         object.__setattr__(self, "q", _frozen(self.q))
@@ -157,6 +166,11 @@ class Branch:
             if failed:
                 out.append((s.d_over_h, failed))
         return out
+
+    def grid(self, point):
+        """The Discretisation of a Step or PathPoint of this branch (its own grid)."""
+        from .fvk import Discretisation
+        return Discretisation(self.problem, self.m, point.n_in, point.n_out, point.n_theta)
 
     def column(self, key: str) -> np.ndarray:
         return np.array([getattr(s, key) for s in self.steps], dtype=float)

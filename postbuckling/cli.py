@@ -43,18 +43,21 @@ EXIT_CODES = ("exit codes: 0 done, 1 computed but not converged (the path stoppe
 RESOLUTION = ("n_in", "n_out", "n_theta")
 #: the tolerances of a converged step (postbuckling.indicators)
 TOLERANCES = ("energy_tol", "tail_tol")
+#: adaptive resolution of follow (the largest grid)
+ADAPT = ("n_theta_max", "n_in_max")
 
 
-def _resolution(p, names=RESOLUTION + TOLERANCES) -> None:
+def _resolution(p, names=RESOLUTION + TOLERANCES + ADAPT) -> None:
     g = p.add_argument_group("resolution and its tolerances (docs/postbuckling.md section 5)")
     for name in names:
-        g.add_argument("--" + name.replace("_", "-"), type=int if name in RESOLUTION else
-                       parse_float, default=getattr(DEFAULTS, name),
-                       help=f"{HELP[name]} (default {getattr(DEFAULTS, name)})")
+        default = getattr(DEFAULTS, name)
+        g.add_argument("--" + name.replace("_", "-"),
+                       type=int if name in RESOLUTION + ADAPT else parse_float, default=default,
+                       help=HELP[name] + ("" if default is None else f" (default {default})"))
 
 
 def _settings(args) -> Settings:
-    return Settings(**{name: getattr(args, name) for name in RESOLUTION + TOLERANCES
+    return Settings(**{name: getattr(args, name) for name in RESOLUTION + TOLERANCES + ADAPT
                        if hasattr(args, name)})
 
 
@@ -138,14 +141,14 @@ def _text(branch: Branch, check=None) -> str:
                  "(postbuckling.sector)")
     lines.append(f"{'d/h':>8} {'F~':>10} {'F~ axisym':>10} {'a/h':>8} {'ptp/h':>8} "
                  f"{'R_min':>8} {'R_max':>8} {'its':>4} {'E gap':>8} {'tail':>8} {'ok':>3} "
-                 f"{'stable':>6}")
+                 f"{'stable':>6} {'grid':>6}")
     for s in branch.steps:
         ok = "yes" if s.converged and s.feasible else "no"
         lines.append(f"{s.d_over_h:8.4g} {s.F_tilde:10.5g} {s.F_axisymmetric:10.5g} "
                      f"{s.amplitude_over_h:8.4f} {s.peak_to_peak_over_h:8.4f} "
                      f"{s.R_min_over_lg:8.4f} {s.R_max_over_lg:8.4f} {s.iterations:4d} "
                      f"{s.energy_gap:8.1e} {max(s.radial_tail, s.angular_tail):8.1e} {ok:>3} "
-                     f"{'yes' if s.stable else 'no':>6}")
+                     f"{'yes' if s.stable else 'no':>6} {f'{s.n_in}/{s.n_theta}':>6}")
     for e in branch.events:
         lines.append(f"event: {e.describe(branch.m)}")
     if check is not None:
@@ -221,8 +224,7 @@ def _follow(args) -> int:
     if args.check_resolution and branch.steps:
         last = branch.steps[-1]
         with computing():
-            check = resolution_check(discretisation(problem, args.m, settings), last.q,
-                                     last.d_over_h, settings)
+            check = resolution_check(branch.grid(last), last.q, last.d_over_h, settings)
     text = _json(branch, sheet, check) if args.json else _text(branch, check)
     if args.out and not save(args.out, lambda tmp: store.create(tmp, branch), text):
         return EXIT_WRITE

@@ -23,7 +23,7 @@ import math
 
 import numpy as np
 
-from basestates import Problem
+from basestates import Problem, chebyshev
 from harness.blas import single_threaded
 from pathfollow import (Crossings, Found, Point, Projection, SignChange, Stop, arclength,
                         bracketed_root, switch)
@@ -34,6 +34,9 @@ from .fvk import harmonic_rows
 from .branch import Branch, PathPoint, Step
 from .contact import violations
 from .fvk import Discretisation, jacobian
+from .indicators import Indicators
+from .refine import transfer
+from .settings import LIMITS
 from .newton import LiftOff, NewtonError, corrector, delta_column, solve
 from .sector import Event, bordered_sign, det_test, null_wavenumber
 from .indicators import indicators
@@ -119,7 +122,8 @@ def _step(disc, sol, wrinkled, settings, F_axi, reference) -> Step:
     return Step(float(delta), F, float(F_axi), a, p2p, R.copy(),
                 disc.basis.points.copy(), *contact_extremes(disc, q), energy(disc, q, delta),
                 int(sol.iterations), ind.energy_gap, ind.radial_tail, ind.angular_tail,
-                not ind.failed(settings), bool(wrinkled), v.ok, stable, q)
+                not ind.failed(settings), bool(wrinkled), v.ok, stable, disc.n_in, disc.n_out,
+                disc.n_theta, q)
 
 
 class _SectorWatch:
@@ -370,64 +374,161 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
     except (LiftOff, NewtonError) as exc:
         first = min(d for d in rest if d not in F_axi)
         beyond = f"{exc} (the lifts from d/h = {first:g} on are not followed)"
-    V = harmonic_columns(disc) @ bif.mode
-    n_w = disc.sizes[0]
-    row = np.zeros(disc.size)             # eps: W's projection on the mode (in h)
-    row[:n_w] = V[:n_w] / (V[:n_w] @ V[:n_w])
-    q_b = bif.q
     targets = [d for d in d_range if d >= d_w and d not in done and d in F_axi]
+    references = {}
 
-    def at(guess, d):
-        sol = solve(disc, guess, d, settings.tol, settings.max_iter)
-        return Point(sol.delta, sol.q, sol)
+    def reference_on(g):
+        """det J's sign on the stable start, on the grid g."""
+        key = (g.n_in, g.n_out, g.n_theta)
+        if key not in references:
+            q0 = transfer(one, states[0].q, g.with_theta(1))
+            references[key] = float(np.sign(det_test(jacobian(g, spread(g, q0),
+                                                              states[0].delta))))
+        return references[key]
 
-    crossings = Crossings(targets, at, lambda p: emit(_step(disc, p.result, True, settings,
-                                                            F_axi[p.p], reference)),
-                          label="d/h")
-    raw = corrector(disc, settings.tol, settings.max_iter)
-    lift_off = []
-
-    def correct(q, delta, row_q, row_delta, target):
-        try:
-            return raw(q, delta, row_q, row_delta, target)
-        except LiftOff as exc:            # a converged state beyond the edge: the step is
-            lift_off.append(str(exc))     # too long, or the sheet lifts off (said at the end)
-            raise NewtonError(str(exc)) from None
-
+    grid = disc if len(path) < 2 else resume.grid(path[-1])
+    G = _Grid(grid, bif, settings)
+    seeds = []                              # steps to check for lifts before the arclength
     if len(path) < 2:
         eps = (settings.seed, 2 * settings.seed)
         try:
-            seeds = switch(correct, q_b, d_w, V, row, eps)
+            s1, s2 = switch(G.correct, bif.q, d_w, G.V, G.row, eps)
         except NewtonError as exc:
             return _branch(False, f"branch switching failed (eps = {eps[0]:g}, {eps[1]:g} h): "
                                   f"{exc}")
-        path = []
-        previous = Point(d_w, q_b)
-        for s in seeds:
-            hit = crossings(previous, s)
-            if hit is not None:
-                return _branch(False, hit.message)
-            path.append(PathPoint(s.p, float(row @ s.x), s.x))
-            previous = s
+        path = [G.path_point(s1), G.path_point(s2)]
+        seeds = [(Point(d_w, bif.q), s1), (s1, s2)]
     p1, p2 = path[0], path[1]
     pitchfork = float((p2.delta - p1.delta) / (p2.epsilon ** 2 - p1.epsilon ** 2))
     supercritical = pitchfork > 0
     onset = _onset(disc, path, d_w, settings) if supercritical else (None, None)
 
-    def contact_ok(p):
-        v = violations(disc, p.x, p.p)
-        return "" if v.ok else f"contact conditions fail near d/h = {p.p:.4g}: {v.describe()}"
+    fixed = False                           # the grid may no longer grow
+    while True:
+        finer = []                          # the grid this pass hands over to
 
-    projection = Projection(np.vstack([np.zeros(disc.size), row]), np.array([1.0, 0.0]))
-    watch = _SectorWatch(disc, correct, projection, row, events, settings)
-    found = arclength(correct, Point(path[-2].delta, path[-2].q),
-                      Point(path[-1].delta, path[-1].q), projection, step=settings.step,
-                      min_step=settings.min_step, max_steps=settings.max_steps, easy=EASY,
-                      events=[Stop(contact_ok), watch, crossings], done=lambda: crossings.done,
-                      on_point=lambda p: path.append(PathPoint(p.p, float(row @ p.x), p.x)),
-                      label="d/h")
+        def land(p, G=G):
+            if finer:                       # the pass ends: redone on the finer grid
+                return
+            step = _step(G.disc, p.result, True, settings, F_axi[p.p], reference_on(G.disc))
+            grown = None if step.converged or fixed else _grown(G.disc, step, settings)
+            if grown is not None:
+                finer.append(grown)
+                return
+            emit(step)
+
+        crossings = Crossings([d for d in targets if d not in done], G.at, land, label="d/h")
+        for a, b in seeds:                  # the lifts between d_w and the second seed
+            hit = crossings(a, b)
+            if hit is not None:
+                return _branch(False, hit.message)
+            if finer:
+                break
+        if not finer:
+            seeds = []
+
+            def hand_over(a, b):
+                return Found("finer grid", b.p, None, "", True) if finer else None
+
+            a, b = (Point(x.delta, x.q) for x in path[-2:])
+            found = arclength(G.correct, a, b, G.projection, step=settings.step,
+                              min_step=settings.min_step, max_steps=settings.max_steps,
+                              easy=EASY, events=[Stop(G.contact_ok), G.watch(events),
+                                                 crossings, hand_over],
+                              done=lambda: crossings.done,
+                              on_point=lambda p, G=G: path.append(G.path_point(p)),
+                              label="d/h")
+            if not finer:
+                break
+        H = _Grid(finer[0], bif, settings)
+        try:                                # the last two points on the finer grid
+            moved = [H.onto(G.disc, x) for x in path[-2:]]
+        except NewtonError:                 # too far from resolved to move: go on as is
+            fixed = True
+            continue
+        path.extend(H.path_point(x) for x in moved)
+        if seeds:
+            seeds = [(Point(d_w, transfer(disc, bif.q, H.disc)), moved[0]), (moved[0], moved[1])]
+        G = H
     message = found.message
-    if not found.complete and "min_step" in message and lift_off:
-        message = lift_off[-1]
+    if not found.complete and "min_step" in message and G.lift_off:
+        message = G.lift_off[-1]
     message = message or beyond
     return _branch(crossings.done and not message, message)
+
+
+def _grown(disc, step, settings):
+    """The finer grid for an unresolved wrinkled step (None when it may not
+    grow): n_theta + 2 for the angular tail (and for the energy identity
+    first), n_in and n_out x 5/4 for the radial tail (or the energy identity
+    once n_theta is at its maximum); within Settings.n_theta_max, n_in_max."""
+    failed = {name for name, *_ in Indicators(step.energy_gap, step.radial_tail,
+                                              step.angular_tail).failed(settings)}
+    t_max = settings.n_theta_max or settings.n_theta
+    i_max = settings.n_in_max or settings.n_in
+    n_in, n_out, n_theta = disc.n_in, disc.n_out, disc.n_theta
+    if ("angular_tail" in failed or "energy_gap" in failed) and n_theta < t_max:
+        n_theta = min(n_theta + 2, t_max)
+    elif ("radial_tail" in failed or "energy_gap" in failed) and n_in < i_max:
+        n_in = min(5 * n_in // 4, i_max)
+        n_out = min(5 * n_out // 4, LIMITS["n_out"][1])
+    else:
+        return None
+    return Discretisation(disc.problem, disc.m, n_in, n_out, n_theta)
+
+
+class _Grid:
+    """What the wrinkled path needs on one grid: the bifurcating mode and the
+    amplitude row eps = W's projection on it, the projection of the
+    arclength, the corrector (a LiftOff of a trial step is a failed step,
+    remembered for the message), the fixed-lift solve, the contact check."""
+
+    def __init__(self, disc, bif, settings):
+        self.disc, self.settings = disc, settings
+        self.V = harmonic_columns(disc) @ _mode_on(bif.disc, bif.mode, disc)
+        n_w = disc.sizes[0]
+        self.row = np.zeros(disc.size)    # eps: W's projection on the mode (in h)
+        self.row[:n_w] = self.V[:n_w] / (self.V[:n_w] @ self.V[:n_w])
+        self.projection = Projection(np.vstack([np.zeros(disc.size), self.row]),
+                                     np.array([1.0, 0.0]))
+        self.raw = corrector(disc, settings.tol, settings.max_iter)
+        self.lift_off = []
+
+    def correct(self, q, delta, row_q, row_delta, target):
+        try:
+            return self.raw(q, delta, row_q, row_delta, target)
+        except LiftOff as exc:            # a converged state beyond the edge: the step is
+            self.lift_off.append(str(exc))  # too long, or the sheet lifts off (said at the end)
+            raise NewtonError(str(exc)) from None
+
+    def at(self, guess, d):
+        sol = solve(self.disc, guess, d, self.settings.tol, self.settings.max_iter)
+        return Point(sol.delta, sol.q, sol)
+
+    def contact_ok(self, p):
+        v = violations(self.disc, p.x, p.p)
+        return "" if v.ok else f"contact conditions fail near d/h = {p.p:.4g}: {v.describe()}"
+
+    def watch(self, events):
+        return _SectorWatch(self.disc, self.correct, self.projection, self.row, events,
+                            self.settings)
+
+    def path_point(self, p) -> PathPoint:
+        d = self.disc
+        return PathPoint(p.p, float(self.row @ p.x), p.x, d.n_in, d.n_out, d.n_theta)
+
+    def onto(self, coarse, x: PathPoint) -> Point:
+        """The path point x of the grid ``coarse`` corrected on this grid: its
+        interpolant, then the bordered corrector at its amplitude (lift free)."""
+        q = transfer(coarse, x.q, self.disc)
+        return self.correct(q, x.delta, self.row, 0.0, float(self.row @ q))
+
+
+def _mode_on(disc, mode, fine) -> np.ndarray:
+    """The radial profiles of the bifurcating mode (W, Phi_in, Phi_out, R) on
+    another grid's radial points."""
+    i, o = disc.n_in, disc.n_out
+    S_in = chebyshev.interp(i, chebyshev.nodes(fine.n_in))
+    S_out = chebyshev.interp(o, chebyshev.nodes(fine.n_out))
+    return np.concatenate([S_in @ mode[:i], S_in @ mode[i:2 * i], S_out @ mode[2 * i:2 * i + o],
+                           mode[2 * i + o:]])

@@ -31,9 +31,12 @@ LIMITS = {
     "circle": (0.2, 0.999),   # amplitude circle, as a fraction of the mean R
     "energy_tol": (1e-10, 1.0),   # |F~ - dE/d delta| / F~ of a converged step
     "tail_tol": (1e-12, 1.0),     # coefficient tails of a converged step
+    "n_theta_max": (1, 32),   # adaptive resolution: the largest n_theta (None: n_theta)
+    "n_in_max": (16, 160),    # ... and n_in (None: n_in)
 }
 #: the counts (int or numpy integer); the others are finite numbers
-INTEGERS = frozenset(("n_in", "n_out", "n_theta", "max_iter", "max_steps"))
+INTEGERS = frozenset(("n_in", "n_out", "n_theta", "max_iter", "max_steps", "n_theta_max",
+                      "n_in_max"))
 #: what each setting is (in the refusals and the command line's help)
 HELP = {
     "n_in": "Chebyshev points on the lifted patch",
@@ -48,6 +51,8 @@ HELP = {
     "circle": "amplitude circle as a fraction of the mean detachment radius",
     "energy_tol": "tolerance of the energy identity |F - dE/d delta| / F",
     "tail_tol": "tolerance of the radial and angular coefficient tails",
+    "n_theta_max": "largest n_theta the branch may adapt to (default: n_theta, no adaptation)",
+    "n_in_max": "largest n_in the branch may adapt to (default: n_in, no adaptation)",
 }
 
 
@@ -70,6 +75,11 @@ class Settings(ValidatedSettings):
     energy_tol : float  a step is converged when |F~ - dE/d delta| / F~ <= energy_tol
     tail_tol : float    ... and its radial and angular coefficient tails are <= tail_tol
                         (postbuckling.indicators)
+    n_theta_max, n_in_max : int or None  adaptive resolution: where a reported
+                        wrinkled step misses a tolerance, the branch goes on on a
+                        finer grid (n_theta + 2 for the angular tail, n_in and
+                        n_out x 5/4 for the radial tail), up to these; None: the
+                        starting value (no adaptation)
     """
 
     n_in: int = 64
@@ -84,6 +94,8 @@ class Settings(ValidatedSettings):
     circle: float = 0.9
     energy_tol: float = 1e-4
     tail_tol: float = 1e-4
+    n_theta_max: int | None = None
+    n_in_max: int | None = None
 
     LIMITS = LIMITS
     INTEGERS = INTEGERS
@@ -92,6 +104,18 @@ class Settings(ValidatedSettings):
     def _check_rules(self) -> None:
         if self.min_step > self.step:
             raise ValueError(f"min_step = {self.min_step:g} exceeds step = {self.step:g}")
+        for name, start in (("n_theta_max", "n_theta"), ("n_in_max", "n_in")):
+            value = getattr(self, name)
+            if value is not None and value < getattr(self, start):
+                raise ValueError(f"{name} = {value} is below {start} = "
+                                 f"{getattr(self, start)}: the largest grid the branch "
+                                 f"may adapt to starts at {start}")
+
+    @property
+    def adapts(self) -> bool:
+        """The grid may grow along the branch (a maximum above the start)."""
+        return (self.n_theta_max or self.n_theta) > self.n_theta \
+            or (self.n_in_max or self.n_in) > self.n_in
 
     @classmethod
     def from_dict(cls, d: dict) -> "Settings":

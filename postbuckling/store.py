@@ -4,8 +4,10 @@ Layout: file attributes ``format`` (FORMAT), ``problem``, ``settings``,
 ``d_range`` (JSON), ``m``, ``d_w_over_h``, ``supercritical``, ``pitchfork``,
 ``amplitude_coefficient``, ``amplitude_exponent``, ``complete``, ``message``,
 ``events`` (JSON: kind, d_over_h, epsilon, wavenumber); datasets ``steps/<key>``
-(one value per step, STEP_KEYS), ``steps/R_over_lg`` and ``steps/q`` (one
-row per step), ``theta`` and ``path/{delta, epsilon, q}``.  An optional
+(one value per step, STEP_KEYS, each step's grid among them),
+``steps/R_over_lg`` and ``steps/q`` (one row per step, zero-padded to the
+largest grid; a row's length follows from its grid), and
+``path/{delta, epsilon, n_in, n_out, n_theta, q}``.  An optional
 attribute that is None (no bifurcation in the range) is not written; no NaN
 is ever stored.
 """
@@ -20,13 +22,15 @@ from harness import store
 from harness.jsonable import unjson_float
 
 from .branch import STORED_KEYS, Branch, PathPoint, Step
+from .fvk import Discretisation
 from .sector import Event
 from .settings import Settings
 
 __all__ = ["create", "write", "read", "FORMAT", "SUFFIXES"]
 
-#: 2: "pitchfork"; 3: the error indicators per step; 4: "stable" per step, "events"
-FORMAT = "postbuckling-branch-4"
+#: 2: "pitchfork"; 3: the error indicators per step; 4: "stable" per step, "events";
+#: 5: each step's and path point's grid (q and R padded to the largest)
+FORMAT = "postbuckling-branch-5"
 SUFFIXES = (".h5", ".hdf5")
 _OPTIONAL = ("d_w_over_h", "supercritical", "pitchfork", "amplitude_coefficient",
              "amplitude_exponent")
@@ -48,16 +52,22 @@ def _fill(f, branch: Branch) -> None:
     g = f.create_group("steps")
     for key in STORED_KEYS:
         g[key] = np.array([getattr(s, key) for s in branch.steps])
-    n_theta = branch.settings.n_theta
-    size = len(branch.steps[0].q) if branch.steps else 0
-    g["R_over_lg"] = np.array([s.R_over_lg for s in branch.steps]).reshape(-1, n_theta)
-    g["q"] = np.array([s.q for s in branch.steps]).reshape(len(branch.steps), size)
-    f["theta"] = branch.steps[0].theta if branch.steps else np.zeros(0)
+    g["R_over_lg"] = _padded([s.R_over_lg for s in branch.steps])
+    g["q"] = _padded([s.q for s in branch.steps])
     p = f.create_group("path")
-    p["delta"] = np.array([x.delta for x in branch.path])
-    p["epsilon"] = np.array([x.epsilon for x in branch.path])
-    size = len(branch.path[0].q) if branch.path else 0
-    p["q"] = np.array([x.q for x in branch.path]).reshape(len(branch.path), size)
+    for key in ("delta", "epsilon", "n_in", "n_out", "n_theta"):
+        p[key] = np.array([getattr(x, key) for x in branch.path])
+    p["q"] = _padded([x.q for x in branch.path])
+
+
+def _padded(rows) -> np.ndarray:
+    """Rows of different lengths (grids that grew along the branch) as one
+    zero-padded array; each row's length follows from its grid."""
+    width = max((len(r) for r in rows), default=0)
+    out = np.zeros((len(rows), width))
+    for i, r in enumerate(rows):
+        out[i, :len(r)] = r
+    return out
 
 
 def create(path, branch: Branch) -> None:
@@ -82,15 +92,23 @@ def read(path) -> Branch:
         if opt["supercritical"] is not None:
             opt["supercritical"] = bool(opt["supercritical"])
         g = f["steps"]
-        theta = f["theta"][()]
+        m = int(f.attrs["m"])
         steps = []
         for i in range(len(g["d_over_h"])):
-            steps.append(Step(R_over_lg=g["R_over_lg"][i], theta=theta, q=g["q"][i],
-                              **{k: g[k][i].item() for k in STORED_KEYS}))
+            scalars = {k: g[k][i].item() for k in STORED_KEYS}
+            disc = Discretisation(problem, m, scalars["n_in"], scalars["n_out"],
+                                  scalars["n_theta"])
+            steps.append(Step(R_over_lg=g["R_over_lg"][i][:disc.n_theta],
+                              theta=disc.basis.points, q=g["q"][i][:disc.size], **scalars))
         p = f["path"]
-        path = tuple(PathPoint(float(d), float(e), q) for d, e, q in
-                     zip(p["delta"][()], p["epsilon"][()], p["q"][()]))
-        return Branch(problem, int(f.attrs["m"]), settings,
+        path = []
+        for i in range(len(p["delta"])):
+            grid = {k: int(p[k][i]) for k in ("n_in", "n_out", "n_theta")}
+            size = Discretisation(problem, m, **grid).size
+            path.append(PathPoint(float(p["delta"][i]), float(p["epsilon"][i]),
+                                  p["q"][i][:size], **grid))
+        path = tuple(path)
+        return Branch(problem, m, settings,
                       tuple(store.get_json(f.attrs, "d_range")), opt["d_w_over_h"],
                       opt["supercritical"], opt["pitchfork"], opt["amplitude_coefficient"],
                       opt["amplitude_exponent"], tuple(steps), path, bool(f.attrs["complete"]),

@@ -1,0 +1,75 @@
+"""Adaptive resolution along the branch (Settings.n_theta_max, n_in_max):
+the grid grows where a reported step misses a tolerance, and the states
+agree with a branch computed on the final grid throughout."""
+import numpy as np
+import pytest
+
+from basestates import Problem
+from postbuckling import Settings, follow, store
+
+FIG2 = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0)
+LIFTS = [14.0, 15.8, 16.5, 17.5, 18.5, 20.0]
+#: coarse, with tolerances the coarse radial grid meets (n_in = 40: the energy
+#: identity is ~5e-3 there) and an angular one it does not (n_theta = 3)
+LOOSE = dict(n_in=40, energy_tol=1e-2, tail_tol=1e-3)
+
+
+@pytest.fixture(scope="module")
+def adaptive():
+    return follow(FIG2, 7, LIFTS, Settings(n_theta=3, n_theta_max=9, **LOOSE))
+
+
+def test_the_grid_grows_where_the_angular_tail_asks(adaptive):
+    b = adaptive
+    assert b.complete and b.converged
+    grids = [s.n_theta for s in b.steps]
+    assert grids[0] == 3 and grids[-1] > 3 and grids == sorted(grids), grids
+    assert all(s.n_theta <= 9 for s in b.steps) and all(s.n_in == 40 for s in b.steps)
+    fixed = follow(FIG2, 7, LIFTS, Settings(n_theta=3, **LOOSE))   # the same, not adapting
+    assert not fixed.converged and all(s.n_theta == 3 for s in fixed.steps)
+
+
+def test_the_adapted_states_are_those_of_the_final_grid(adaptive):
+    fine = follow(FIG2, 7, LIFTS, Settings(n_theta=9, **LOOSE))
+    for a, f in zip(adaptive.steps, fine.steps):
+        assert a.d_over_h == f.d_over_h
+        assert a.F_tilde == pytest.approx(f.F_tilde, rel=2e-5)
+        assert a.amplitude_over_h == pytest.approx(f.amplitude_over_h, abs=2e-4)
+
+
+def test_a_branch_of_several_grids_is_stored_and_resumed(adaptive, tmp_path):
+    path = tmp_path / "b.h5"
+    store.create(path, adaptive)
+    back = store.read(path)
+    assert [(s.n_theta, s.d_over_h) for s in back.steps] == \
+        [(s.n_theta, s.d_over_h) for s in adaptive.steps]
+    for s, t in zip(back.steps, adaptive.steps):
+        assert np.array_equal(s.q, t.q) and np.array_equal(s.theta, t.theta)
+    assert [p.n_theta for p in back.path] == [p.n_theta for p in adaptive.path]
+    partial = []
+    settings = Settings(n_theta=3, n_theta_max=9, **LOOSE)
+    follow(FIG2, 7, LIFTS[:4], settings, on_step=partial.append)
+    half = partial[-1]
+    # continue a partial branch of the full range: the same states at the end
+    cut = type(half)(half.problem, half.m, settings, tuple(LIFTS), half.d_w_over_h,
+                     half.supercritical, half.pitchfork, half.amplitude_coefficient,
+                     half.amplitude_exponent, half.steps[:4], half.path, False, "",
+                     half.events)
+    resumed = follow(FIG2, 7, LIFTS, settings, resume=cut)
+    assert resumed.converged
+    assert [s.F_tilde for s in resumed.steps] == pytest.approx(
+        [s.F_tilde for s in adaptive.steps], rel=1e-7)
+
+
+def test_the_largest_grid_is_refused_below_the_start():
+    with pytest.raises(ValueError, match="n_theta_max = 4 is below n_theta = 6"):
+        Settings(n_theta_max=4)
+    assert not Settings().adapts and Settings(n_in_max=80).adapts
+
+
+def test_the_energy_identity_grows_n_in_when_n_theta_may_not():
+    b = follow(FIG2, 7, [14.0, 16.5, 17.5],
+               Settings(n_in=40, n_theta=5, n_in_max=64, energy_tol=3e-3, tail_tol=1e-2))
+    assert b.converged
+    assert [(s.n_in, s.n_out, s.n_theta) for s in b.steps] == [(40, 24, 5), (50, 30, 5),
+                                                                (50, 30, 5)]

@@ -152,7 +152,7 @@ def top_view(disc: Discretisation, q, ax=None, n_r: int = 60, n_theta=None, *,
 
     Parameters
     ----------
-    disc : Discretisation   of the state (``continuation.discretisation``)
+    disc : Discretisation   of the state (``Branch.grid(step)``: its own grid)
     q : array               the state's unknowns (``Step.q``)
     ax : Axes               None: a new figure
     n_r : int               radial grid points inside R(theta) (n_r // 2 beyond it)

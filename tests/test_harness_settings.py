@@ -208,6 +208,8 @@ def _valid(mod, name):
 def _in_limits(s, mod):
     for name, (low, high) in mod.LIMITS.items():
         v = getattr(s, name)
+        if v is None and name in ("n_theta_max", "n_in_max"):     # optional: the start
+            continue
         assert type(v) is (int if name in mod.INTEGERS else float), (name, v)
         assert low <= v <= high and not (name in getattr(mod, "OPEN_LOW", ()) and v == low)
     if mod is sb:
@@ -218,11 +220,12 @@ def _in_limits(s, mod):
         assert s.modes[0] >= sb.MIN_MODE[s.model] and type(s.check) is bool
     else:
         assert s.min_step <= s.step
+        assert (s.n_theta_max or s.n_theta) >= s.n_theta and (s.n_in_max or s.n_in) >= s.n_in
 
 
 #: fields a rule between fields may name when another one was changed
 RULES = {"stability": {"N", "N_base", "N_base_max", "delta_lo", "modes"},
-         "postbuckling": {"min_step"}}
+         "postbuckling": {"min_step", "n_theta_max", "n_in_max"}}
 
 
 def _named(message, names):

@@ -459,19 +459,24 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
 
 def _grown(disc, step, settings):
     """The finer grid for an unresolved wrinkled step (None when it may not
-    grow): n_theta + 2 for the angular tail (and for the energy identity
-    first), n_in and n_out x 5/4 for the radial tail (or the energy identity
-    once n_theta is at its maximum); within Settings.n_theta_max, n_in_max."""
+    grow): n_theta + 2 for the angular tail, n_in and n_out x 5/4 for the
+    radial tail or an energy identity whose angular tail is met (measured:
+    past 1.2 d_w the identity is limited by n_in once the angular tail is;
+    n_theta when n_in is at its maximum); within Settings.n_theta_max,
+    n_in_max."""
     failed = {name for name, *_ in Indicators(step.energy_gap, step.radial_tail,
                                               step.angular_tail).failed(settings)}
     t_max = settings.n_theta_max or settings.n_theta
     i_max = settings.n_in_max or settings.n_in
     n_in, n_out, n_theta = disc.n_in, disc.n_out, disc.n_theta
-    if ("angular_tail" in failed or "energy_gap" in failed) and n_theta < t_max:
+    angular = "angular_tail" in failed
+    if angular and n_theta < t_max:
         n_theta = min(n_theta + 2, t_max)
-    elif ("radial_tail" in failed or "energy_gap" in failed) and n_in < i_max:
+    elif failed - {"angular_tail"} and n_in < i_max:
         n_in = min(5 * n_in // 4, i_max)
         n_out = min(5 * n_out // 4, LIMITS["n_out"][1])
+    elif failed and n_theta < t_max:
+        n_theta = min(n_theta + 2, t_max)
     else:
         return None
     return Discretisation(disc.problem, disc.m, n_in, n_out, n_theta)

@@ -73,3 +73,25 @@ def test_the_energy_identity_grows_n_in_when_n_theta_may_not():
     assert b.converged
     assert [(s.n_in, s.n_out, s.n_theta) for s in b.steps] == [(40, 24, 5), (50, 30, 5),
                                                                 (50, 30, 5)]
+
+
+@pytest.mark.parametrize("gap, radial, angular, grid", [
+    (1e-6, 1e-9, 1e-3, (64, 24, 8)),        # the angular tail: n_theta + 2
+    (1e-3, 1e-9, 1e-6, (80, 30, 6)),        # the energy identity, angular met: n_in x 5/4
+    (1e-6, 1e-3, 1e-6, (80, 30, 6)),        # the radial tail
+    (1e-3, 1e-9, 1e-3, (64, 24, 8)),        # both: the angular tail first
+    (1e-6, 1e-9, 1e-6, None),               # resolved: nothing grows
+])
+def test_which_way_the_grid_grows(gap, radial, angular, grid):
+    from types import SimpleNamespace
+    from postbuckling.continuation import _grown
+    from postbuckling.fvk import Discretisation
+    disc = Discretisation(FIG2, 7, 64, 24, 6)
+    step = SimpleNamespace(energy_gap=gap, radial_tail=radial, angular_tail=angular)
+    g = _grown(disc, step, Settings(n_theta_max=16, n_in_max=96))
+    assert (None if g is None else (g.n_in, g.n_out, g.n_theta)) == grid
+    at_max = _grown(disc, step, Settings(n_theta_max=6, n_in_max=64))
+    assert at_max is None
+    if gap > 1e-4 and angular <= 1e-4:          # n_in at its maximum: n_theta instead
+        g = _grown(disc, step, Settings(n_theta_max=16, n_in_max=64))
+        assert (g.n_in, g.n_theta) == (64, 8)

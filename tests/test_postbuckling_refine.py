@@ -57,3 +57,37 @@ def test_a_check_that_cannot_re_solve_fails_every_measure():
 def test_finer_stays_within_the_settings_limits():
     f = finer(Discretisation(FIG2, 7, 150, 90, 30))
     assert (f.n_in, f.n_out, f.n_theta) == (160, 96, 32)
+
+
+def test_the_check_measures_what_an_independent_fine_branch_gives():
+    """The re-solve on the finer grid is the state a branch followed on that
+    grid reaches at the same lift: the check's three changes equal those of
+    the two branches' steps (F~, a and R_max as the steps report them)."""
+    s = Settings(n_in=40, n_theta=3)
+    coarse = follow(FIG2, 7, [15.8], s).steps[-1]
+    c = resolution_check(discretisation(FIG2, 7, s), coarse.q, 15.8, s)
+    assert (type(c.n_in), type(c.n_out), type(c.n_theta)) == (int, int, int)
+    fine = follow(FIG2, 7, [15.8], Settings(n_in=c.n_in, n_out=c.n_out,
+                                            n_theta=c.n_theta)).steps[-1]
+    assert c.force_change == pytest.approx(abs(fine.F_tilde / coarse.F_tilde - 1), rel=1e-4)
+    assert c.amplitude_change == pytest.approx(
+        abs(fine.amplitude_over_h - coarse.amplitude_over_h) / coarse.amplitude_over_h,
+        rel=1e-3)
+    assert c.R_max_change == pytest.approx(
+        abs(fine.R_max_over_lg / coarse.R_max_over_lg - 1), rel=1e-3)
+    assert c.to_dict() == {"n_in": c.n_in, "n_out": c.n_out, "n_theta": c.n_theta,
+                           "solved": True, "force_change": c.force_change,
+                           "amplitude_change": c.amplitude_change,
+                           "R_max_change": c.R_max_change}
+
+
+def test_a_re_solve_that_fails_is_a_failed_check(monkeypatch):
+    import postbuckling.refine as refine
+    from pathfollow import NewtonError
+
+    def fails(*args, **kwargs):
+        raise NewtonError("mocked: no state on the finer grid")
+    disc = Discretisation(FIG2, 7, 40, 24, 3)
+    monkeypatch.setattr(refine, "solve", fails)
+    c = refine.resolution_check(disc, np.zeros(disc.size), 15.8, Settings(n_in=40, n_theta=3))
+    assert c == ResolutionCheck(60, 36, 7, False) and len(c.failed()) == 3

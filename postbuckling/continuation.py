@@ -113,9 +113,10 @@ def _step(disc, sol, wrinkled, settings, F_axi, reference) -> Step:
     delta = sol.delta
     own = disc if wrinkled else disc.with_theta(1)
     F = force(own, sol.q)
-    ind = indicators(own, sol.q, delta, F)
     q = sol.q if wrinkled else spread(disc, sol.q)
-    stable = bool(np.sign(det_test(jacobian(disc, q, delta))) == reference)
+    J = jacobian(disc, q, delta)            # at the state: the parity, and the identity's
+    ind = indicators(own, sol.q, delta, F, J if wrinkled else None)   # tangent (own = disc)
+    stable = bool(np.sign(det_test(J)) == reference)
     a, p2p = amplitude(disc, q, settings.circle) if wrinkled else (0.0, 0.0)
     v = violations(disc, q, delta)
     R = disc.unpack(q).R

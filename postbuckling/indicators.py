@@ -62,12 +62,15 @@ class Indicators:
         return asdict(self)
 
 
-def energy_slope(disc: Discretisation, q, delta: float, rel: float = 1e-4) -> float:
+def energy_slope(disc: Discretisation, q, delta: float, rel: float = 1e-4,
+                 J=None) -> float:
     """dE/d delta along the branch's tangent (see the module docstring), the
     tangent solved with the Jacobian at (q, delta) itself: a Jacobian from
     elsewhere (Newton's last, at the iterate before q) would make the value
-    depend on the path that reached q."""
-    t = tangent(jacobian(disc, q, delta), delta_column(disc))
+    depend on the path that reached q.  ``J``: that Jacobian, when the
+    caller has assembled it already."""
+    J = jacobian(disc, q, delta) if J is None else J
+    t = tangent(J, delta_column(disc))
     h = rel * delta
     return (energy(disc, q + h * t, delta + h) - energy(disc, q - h * t, delta - h)) / (2 * h)
 
@@ -86,9 +89,10 @@ def _tails(disc, values) -> tuple:
     return radial, angular
 
 
-def indicators(disc: Discretisation, q, delta: float, F: float) -> Indicators:
-    """The :class:`Indicators` of the converged state q at ``delta`` (force F)."""
+def indicators(disc: Discretisation, q, delta: float, F: float, J=None) -> Indicators:
+    """The :class:`Indicators` of the converged state q at ``delta`` (force F;
+    ``J``: the Jacobian at (q, delta) if at hand, see :func:`energy_slope`)."""
     f = disc.unpack(q)
     tails = [_tails(disc, v) for v in (f.W, f.phi_in, f.phi_out)]
-    gap = abs(F - energy_slope(disc, q, delta)) / abs(F)
+    gap = abs(F - energy_slope(disc, q, delta, J=J)) / abs(F)
     return Indicators(float(gap), max(t[0] for t in tails), max(t[1] for t in tails))

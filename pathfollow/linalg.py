@@ -39,7 +39,8 @@ class Factors:
         Raises :class:`SingularMatrix` on a zero row or column, a zero or a
         non-finite pivot.
         """
-        A = np.asarray(A, dtype=float)
+        A = np.asarray(A)
+        A = A.astype(np.result_type(A.dtype, float), copy=False)      # real or complex
         n = A.shape[0]
         if not np.all(np.isfinite(A)):
             raise SingularMatrix("a non-finite entry")
@@ -67,7 +68,8 @@ class Factors:
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         """``x`` with ``A x = b``."""
-        b = np.asarray(b, dtype=float)
+        b = np.asarray(b)
+        b = b.astype(np.result_type(b.dtype, float), copy=False)
         scale = self.r if b.ndim == 1 else self.r[:, None]
         x = sla.lu_solve(self.lu, scale * b, check_finite=False)
         return (self.c if b.ndim == 1 else self.c[:, None]) * x

@@ -15,6 +15,10 @@ conditions at the indenter) and two differentiation matrices, one for even
 and one for odd input.  The whole disk (stage 2) is another basis with the
 same interface (a periodic Fourier grid, both matrices equal), not a new
 solver.  docs/postbuckling.md section 2.
+
+:class:`Period` is the whole period 0 < theta < 2 pi / m of an m-fold state
+(both parities), for the Bloch waves u = exp(i j theta) v(theta) with v of
+period 2 pi / m that perturb it (docs/postbuckling.md section 8).
 """
 from __future__ import annotations
 
@@ -23,7 +27,7 @@ from functools import cached_property
 
 import numpy as np
 
-__all__ = ["Sector"]
+__all__ = ["Sector", "Period"]
 
 
 @dataclass(frozen=True)
@@ -94,3 +98,89 @@ class Sector:
     def harmonic(self, values, k: int = 1) -> np.ndarray:
         """The coefficient of cos(k m theta) of an even function, axis -1."""
         return np.asarray(values) @ self.to_coefficients[k]
+
+
+@dataclass(frozen=True)
+class Period:
+    """The period 0 < theta < 2 pi / m, for Bloch waves of index j.
+
+    A Bloch wave u(theta) = exp(i j theta) v(theta), v of period 2 pi / m, is
+    stored by the values of v at the n points phi_l = m theta_l =
+    (l + 1/2) 2 pi / n (the sector's points and their mirror images for
+    n = 2 n_theta), and interpolated by
+
+        v = sum_k c_k exp(i k phi),   k = -n/2 .. n/2 - 1,
+
+    so u holds the harmonics k m + j.  The derivative of u is the wave of
+    the same j whose v' = sum_k i (k m + j) c_k exp(i k phi).  For j = 0
+    (the state itself, real) the unpaired harmonic k = -n/2 is not
+    differentiated, so the matrix is real.
+
+    Parameters
+    ----------
+    m : int    the state's symmetry (m >= 2)
+    n : int    points per period (even, >= 2)
+    j : int    the Bloch index, 0 <= j < m
+    """
+
+    m: int
+    n: int
+    j: int = 0
+
+    def __post_init__(self):
+        if int(self.m) != self.m or self.m < 2:
+            raise ValueError(f"m = {self.m}: the number of folds must be an integer >= 2")
+        if int(self.n) != self.n or self.n < 2 or self.n % 2:
+            raise ValueError(f"n = {self.n}: an even number of points per period, >= 2")
+        if int(self.j) != self.j or not 0 <= self.j < self.m:
+            raise ValueError(f"j = {self.j}: the Bloch index is an integer in [0, m)")
+
+    @cached_property
+    def phi(self) -> np.ndarray:
+        """m theta at the points, in (0, 2 pi)."""
+        return (np.arange(self.n) + 0.5) * 2 * np.pi / self.n
+
+    @cached_property
+    def points(self) -> np.ndarray:
+        return self.phi / self.m
+
+    @cached_property
+    def k(self) -> np.ndarray:
+        """The index k of each coefficient (FFT order)."""
+        return np.rint(np.fft.fftfreq(self.n, 1.0 / self.n)).astype(int)
+
+    @cached_property
+    def harmonics(self) -> np.ndarray:
+        """The signed harmonic k m + j of each coefficient."""
+        return self.k * self.m + self.j
+
+    @cached_property
+    def wavenumbers(self) -> np.ndarray:
+        """|k m + j|: the wavenumber each coefficient's indenter rows need."""
+        return np.abs(self.harmonics)
+
+    @cached_property
+    def _exp(self) -> np.ndarray:
+        return np.exp(1j * np.outer(self.phi, self.k))
+
+    @cached_property
+    def to_coefficients(self) -> np.ndarray:
+        """Values of v -> its coefficients c_k."""
+        return self._exp.conj().T / self.n
+
+    @cached_property
+    def d(self) -> np.ndarray:
+        """d/dtheta of the wave, on the values of v."""
+        ik = 1j * self.harmonics.astype(float)
+        if self.j == 0:
+            ik[self.k == -self.n // 2] = 0.0
+        D = (self._exp * ik[None, :]) @ self.to_coefficients
+        return D.real.copy() if self.j == 0 else D
+
+    @property
+    def d_even(self) -> np.ndarray:
+        return self.d
+
+    @property
+    def d_odd(self) -> np.ndarray:
+        return self.d

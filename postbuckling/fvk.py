@@ -36,9 +36,11 @@ import numpy as np
 from basestates import Problem, chebyshev
 
 from .angular import Sector
-from .mapped import Patch
+from .dual import act, stack
+from .mapped import Patch, along_s
 
-__all__ = ["Discretisation", "Fields", "residual", "jacobian", "harmonic_rows", "punch_jets"]
+__all__ = ["Discretisation", "Fields", "residual", "jacobian", "harmonic_rows", "punch_jets",
+           "punch_rows"]
 
 _STEP = 1e-30          # complex step in R
 
@@ -110,8 +112,7 @@ class Discretisation:
     def punch_rows(self) -> np.ndarray:
         """(n_theta, 2, 4): the rows whose null space is spanned by the scaled
         jets of the regular punch solutions (:func:`punch_jets`)."""
-        return np.array([np.linalg.svd(punch_jets(n))[0][:, 2:].T
-                         for n in self.basis.wavenumbers])
+        return punch_rows(self.basis.wavenumbers)
 
     @cached_property
     def delta_rows(self) -> np.ndarray:
@@ -126,6 +127,12 @@ class Discretisation:
         ni, no = self.n_in, self.n_out
         return [(ni - 4, "value"), (5, "value"), (ni - 4, "value"), (2, "coefficient"),
                 (no - 4, "value"), (4, "value"), (2, "value")]
+
+
+def punch_rows(wavenumbers) -> np.ndarray:
+    """(len, 2, 4): for each wavenumber n, two rows whose null space is
+    spanned by the two columns of :func:`punch_jets` (n)."""
+    return np.array([np.linalg.svd(punch_jets(n))[0][:, 2:].T for n in wavenumbers])
 
 
 def punch_jets(n) -> np.ndarray:
@@ -172,32 +179,33 @@ def _blocks(disc, f: Fields, delta, d: Fields | None = None) -> list:
     else:
         eq_w = inner.biharmonic(W) - inner.bracket(dP0, dW0, W) + pr.gravity
         eq_p = inner.biharmonic(Pi) + ww * inner.bracket(dW0, dW0, W)
-    eq_w = sc_in * np.tensordot(P_in, eq_w, axes=(1, 0))
-    eq_p = sc_in * np.tensordot(P_in, eq_p, axes=(1, 0))
+    eq_w = sc_in * along_s(P_in, eq_w)
+    eq_p = sc_in * along_s(P_in, eq_p)
 
     h_in = _per_theta(inner.length / 2, W)
     Wx = inner.dx(W)
     Wxx = inner.dx(Wx)
-    w_bc = np.stack([W[0] - (0 if lin else delta), h_in * Wx[0], W[-1], h_in * Wx[-1],
+    w_bc = stack([W[0] - (0 if lin else delta), h_in * Wx[0], W[-1], h_in * Wx[-1],
                      h_in ** 2 * Wxx[-1]])
 
     jets_in = [Pi]
     for _ in range(3):
         jets_in.append(inner.dx(jets_in[-1]))
     x0 = pr.x0
-    punch = np.stack([x0 ** j * jets_in[j][0] for j in range(4)])      # (4, t, ...)
-    coeff = np.tensordot(disc.basis.to_coefficients, punch, axes=(1, 1))  # (t, 4, ...)
-    punch_rows = np.einsum("kij,kj...->ik...", disc.punch_rows, coeff)
+    punch = stack([x0 ** j * jets_in[j][0] for j in range(4)])         # (4, t, ...)
+    coeff = act(disc.basis.to_coefficients, punch,
+                lambda C, u: np.tensordot(C, u, axes=(1, 1)))           # (t, 4, ...)
+    punch_eqs = act(disc.punch_rows, coeff, lambda P, c: np.einsum("kij,kj...->ik...", P, c))
 
     eq_o = outer.biharmonic(Po)
-    eq_o = sc_out * np.tensordot(P_out, eq_o, axes=(1, 0))
+    eq_o = sc_out * along_s(P_out, eq_o)
     jets_out = [Po]
     for _ in range(3):
         jets_out.append(outer.dx(jets_out[-1]))
-    iface = np.stack([h_in ** j * (jets_in[j][-1] - jets_out[j][0]) for j in range(4)])
+    iface = stack([h_in ** j * (jets_in[j][-1] - jets_out[j][0]) for j in range(4)])
     h_out = _per_theta(outer.length / 2, W)
-    edge = np.stack([Po[-1], h_out * jets_out[1][-1]])
-    return [eq_w, w_bc, eq_p, punch_rows, eq_o, iface, edge]
+    edge = stack([Po[-1], h_out * jets_out[1][-1]])
+    return [eq_w, w_bc, eq_p, punch_eqs, eq_o, iface, edge]
 
 
 def _flat(blocks, batch: bool):

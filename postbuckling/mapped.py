@@ -16,7 +16,10 @@ Every operator acts on arrays of shape (n_s, n_theta, *batch), so the same
 function gives a residual (one state) and a Jacobian (the identity as batch);
 nothing is assembled twice.  Fields are even in theta unless an operator says
 otherwise.  Complex values are allowed throughout (complex-step derivatives
-with respect to the boundary curves).
+with respect to the boundary curves), and so are :class:`~postbuckling.dual.Dual`
+fields and curves (the linearisation in Bloch waves, whose angular
+derivative is a :class:`~postbuckling.dual.Pair`: the state's on the value,
+the wave's on the changes).
 """
 from __future__ import annotations
 
@@ -27,15 +30,26 @@ import numpy as np
 
 from basestates import chebyshev
 
-__all__ = ["Patch"]
+from .dual import Dual, act
+
+__all__ = ["Patch", "along_s"]
 
 
-def _along_s(D, u):
+def _s(D, u):
     return np.tensordot(D, u, axes=(1, 0))
 
 
-def _along_theta(D, u):
+def _theta(D, u):
     return np.moveaxis(np.tensordot(D, u, axes=(1, 1)), 0, 1)
+
+
+def along_s(D, u):
+    """D applied along the first (s) axis of u (an array or a Dual)."""
+    return act(D, u, _s)
+
+
+def _along_theta(D, u):
+    return act(D, u, _theta)
 
 
 @dataclass(frozen=True, eq=False)
@@ -65,7 +79,7 @@ class Patch:
     @cached_property
     def _slopes(self):
         d = self.basis.d_even
-        return d @ self.x_a, d @ self.x_b
+        return act(d, self.x_a, np.matmul), act(d, self.x_b, np.matmul)
 
     @cached_property
     def length(self) -> np.ndarray:
@@ -88,13 +102,14 @@ class Patch:
 
     def _b(self, a, u):
         """Broadcast a (n, n_theta) or (n_theta,) coefficient against u."""
-        a = np.asarray(a)
+        if not isinstance(a, Dual):
+            a = np.asarray(a)
         if a.ndim == 1:
             a = a[None, :]
         return a.reshape(a.shape + (1,) * (u.ndim - 2))
 
     def ds(self, u):
-        return _along_s(self._ds, u)
+        return along_s(self._ds, u)
 
     def dx(self, u):
         """d/dx at fixed theta."""

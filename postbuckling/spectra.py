@@ -1,0 +1,170 @@
+"""The Bloch spectra of a state and the verdict: stable against every angular perturbation?
+
+For each Bloch block j = 0 .. floor(m / 2) of :mod:`postbuckling.bloch`
+the k eigenvalues of J_j y = lambda M y nearest the shift SHIFT are found by
+shift-invert (scipy's ARPACK on the equilibrated LU of J_j - SHIFT M, the
+embedded default; or SLEPc's Krylov-Schur with the same transformation).
+The shift sits just below zero because block 0 of a wrinkled state is
+singular up to aliasing (the rotation): an LU at exactly zero loses the
+spectrum around it (measured: spurious complex pairs with negative real
+part at sigma = 0, none at -0.01, -0.05, -0.2, whose eigenvalues agree to
+1e-7).  Row and column equilibration leave the eigenvalues alone and keep
+the LU accurate (the FvK rows and the Airy unknowns differ by ten orders of
+magnitude: without it the eigenvalues moved by 1e-4 with the shift).
+
+Verdict (docs/postbuckling.md section 8): the state is stable against block
+j when every eigenvalue found has a positive real part, the rotation mode
+left out.  The rotation mode is the eigenvector of block 0 whose W is
+parallel to that of y_rot = d q / d theta (|cos| > ROTATION_OVERLAP); its
+eigenvalue, zero in the continuous problem, measures the angular aliasing of
+the collocation and is reported (``rotation``).  Eigenvalues move
+continuously along a branch, so one that crosses zero is among those nearest
+the shift when it does; a sign change of ``lowest`` between two states is a
+secondary bifurcation into the harmonics of that block.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse.linalg as spla
+
+from harness.blas import single_threaded
+from pathfollow import Factors
+
+from .bloch import Block, block, rotation
+from .fvk import Discretisation
+
+__all__ = ["SHIFT", "ROTATION_OVERLAP", "BACKENDS", "Spectrum", "spectrum", "BlockVerdict",
+           "verdicts", "stable"]
+
+#: the shift of the shift-invert transformation (below the rotation's zero)
+SHIFT = -0.05
+#: |cos| between W of an eigenvector and of d q / d theta that marks the rotation
+ROTATION_OVERLAP = 0.9
+BACKENDS = ("scipy", "slepc")
+
+
+@dataclass(frozen=True, eq=False)
+class Spectrum:
+    """Eigenvalues of one block nearest SHIFT, sorted by real part, and their
+    eigenvectors (columns, in the unknowns of the block's discretisation)."""
+
+    j: int
+    values: np.ndarray
+    vectors: np.ndarray
+
+
+def _scipy(J, M, k):
+    n = J.shape[0]
+    factors = Factors.of(J - SHIFT * M)
+    dtype = np.result_type(J.dtype, complex)
+    op = spla.LinearOperator((n, n), matvec=lambda v: factors.solve(M @ v), dtype=dtype)
+    theta, vecs = spla.eigs(op, k=min(k, n - 2), which="LM", tol=1e-13, maxiter=50 * n)
+    return SHIFT + 1.0 / theta, vecs
+
+
+def _slepc(J, M, k):
+    from stability.eigen import solve
+    r = 1.0 / np.abs(J).max(axis=1)                 # the same equilibration as Factors
+    c = 1.0 / np.abs(J * r[:, None]).max(axis=0)
+    Js, Ms = J * r[:, None] * c[None, :], M * r[:, None] * c[None, :]
+    n = J.shape[0]
+    if np.iscomplexobj(Js):        # PETSc here is real: the realified pencil, each value twice
+        Jr = np.block([[Js.real, -Js.imag], [Js.imag, Js.real]])
+        Mr = np.block([[Ms.real, -Ms.imag], [Ms.imag, Ms.real]])
+        s = solve(Jr, Mr, "slepc", k=2 * k, target=SHIFT)
+        vecs = s.vectors[:n] + 1j * s.vectors[n:]
+        keep = []
+        for i, lam in enumerate(s.values):
+            if all(abs(lam - s.values[o]) > 1e-8 * max(1.0, abs(lam)) for o in keep):
+                keep.append(i)
+        vals, vecs = s.values[keep][:k], vecs[:, keep][:, :k]
+    else:
+        s = solve(Js, Ms, "slepc", k=k, target=SHIFT)
+        vals, vecs = s.values, s.vectors
+    return vals, c[:, None] * vecs
+
+
+@single_threaded
+def spectrum(b: Block, k: int = 6, backend: str = "scipy") -> Spectrum:
+    """The k eigenvalues of the block nearest SHIFT (module docstring)."""
+    if backend not in BACKENDS:
+        raise ValueError(f"backend = {backend!r}: one of {BACKENDS}")
+    vals, vecs = (_scipy if backend == "scipy" else _slepc)(b.J, b.M, k)
+    order = np.argsort(vals.real)
+    return Spectrum(b.disc.j, vals[order], b.C @ vecs[:, order])
+
+
+@dataclass(frozen=True)
+class BlockVerdict:
+    """Block j of one state.
+
+    j : the Bloch index;  values : the eigenvalues found (real parts, sorted),
+        the rotation mode left out
+    lowest : the smallest of them (lambda_min of the block)
+    harmonic : the dominant wavenumber |k m + j| of the lowest mode's W
+    imaginary : the imaginary part of the lowest eigenvalue (zero for a
+        resolved, self-adjoint-like mode: a large one marks a spurious value)
+    rotation : the rotation mode's eigenvalue (block 0 of a wrinkled state;
+        None otherwise): the aliasing of the angular collocation
+    """
+
+    j: int
+    values: tuple
+    lowest: float
+    harmonic: int
+    imaginary: float
+    rotation: float | None
+
+    @property
+    def stable(self) -> bool:
+        return self.lowest > 0.0
+
+    def to_dict(self) -> dict:
+        return {"j": self.j, "lowest": self.lowest, "harmonic": self.harmonic,
+                "imaginary": self.imaginary, "rotation": self.rotation,
+                "values": list(self.values)}
+
+
+def _w_part(disc, v):
+    return disc.unpack(v).W
+
+
+def _overlap(a, b) -> float:
+    na, nb = np.linalg.norm(a), np.linalg.norm(b)
+    if na == 0.0 or nb == 0.0:
+        return 0.0
+    return float(abs(np.vdot(a.ravel(), b.ravel())) / (na * nb))
+
+
+def verdicts(disc: Discretisation, q, delta: float, k: int = 6,
+             backend: str = "scipy") -> tuple:
+    """The BlockVerdict of every block j = 0 .. floor(m / 2) of the sector
+    state q at lift delta."""
+    out = []
+    for j in range(disc.m // 2 + 1):
+        b = block(disc, q, delta, j)
+        s = spectrum(b, k, backend)
+        wave = b.disc.basis.wave
+        keep = np.ones(s.values.size, dtype=bool)
+        rot = None
+        if j == 0:
+            W_rot = _w_part(b.disc, rotation(disc, q))
+            over = [_overlap(_w_part(b.disc, v), W_rot) for v in s.vectors.T]
+            if over and max(over) > ROTATION_OVERLAP:
+                i = int(np.argmax(over))
+                keep[i] = False
+                rot = float(s.values[i].real)
+        vals, vecs = s.values[keep], s.vectors[:, keep]
+        i = int(np.argmin(vals.real))
+        c = np.abs(_w_part(b.disc, vecs[:, i]) @ wave.to_coefficients.T).max(axis=0)
+        out.append(BlockVerdict(j, tuple(float(v) for v in vals.real), float(vals[i].real),
+                                int(wave.wavenumbers[int(np.argmax(c))]),
+                                float(vals[i].imag), rot))
+    return tuple(out)
+
+
+def stable(blocks) -> bool:
+    """Stable against every block (each BlockVerdict's lowest > 0)."""
+    return all(b.stable for b in blocks)

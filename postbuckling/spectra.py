@@ -73,11 +73,11 @@ def _slepc(J, M, k):
     if np.iscomplexobj(Js):        # PETSc here is real: the realified pencil, each value twice
         Jr = np.block([[Js.real, -Js.imag], [Js.imag, Js.real]])
         Mr = np.block([[Ms.real, -Ms.imag], [Ms.imag, Ms.real]])
-        s = solve(Jr, Mr, "slepc", k=2 * k, target=SHIFT)
+        s = solve(Jr, Mr, "slepc", k=2 * k + 2, target=SHIFT)
         vecs = s.vectors[:n] + 1j * s.vectors[n:]
-        keep = []
+        keep = []              # one of each pair (lambda, conj lambda; a real one twice)
         for i, lam in enumerate(s.values):
-            if all(abs(lam - s.values[o]) > 1e-8 * max(1.0, abs(lam)) for o in keep):
+            if all(abs(lam - np.conj(s.values[o])) > 1e-6 * max(1.0, abs(lam)) for o in keep):
                 keep.append(i)
         vals, vecs = s.values[keep][:k], vecs[:, keep][:, :k]
     else:
@@ -138,12 +138,12 @@ def _overlap(a, b) -> float:
     return float(abs(np.vdot(a.ravel(), b.ravel())) / (na * nb))
 
 
-def verdicts(disc: Discretisation, q, delta: float, k: int = 6,
-             backend: str = "scipy") -> tuple:
-    """The BlockVerdict of every block j = 0 .. floor(m / 2) of the sector
-    state q at lift delta."""
+def verdicts(disc: Discretisation, q, delta: float, k: int = 6, backend: str = "scipy",
+             blocks=None) -> tuple:
+    """The BlockVerdict of the blocks ``blocks`` (default: every j = 0 ..
+    floor(m / 2)) of the sector state q at lift delta."""
     out = []
-    for j in range(disc.m // 2 + 1):
+    for j in (range(disc.m // 2 + 1) if blocks is None else blocks):
         b = block(disc, q, delta, j)
         s = spectrum(b, k, backend)
         wave = b.disc.basis.wave

@@ -134,6 +134,8 @@ class Branch:
     message : why the path stopped early ('' when complete)
     events : the folds and secondary bifurcations found on the wrinkled path
         (postbuckling.sector.Event, in path order); a fold ends the path
+    bloch : the Bloch stability of every step (postbuckling.secondary.
+        BranchStability), when it was computed (``follow --stability``); None
     """
 
     problem: Problem
@@ -150,6 +152,7 @@ class Branch:
     complete: bool = True
     message: str = ""
     events: tuple = ()
+    bloch: object = None
 
     @property
     def converged(self) -> bool:

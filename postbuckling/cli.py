@@ -3,14 +3,17 @@
 ``follow``: the branch from the axisymmetric state into the m-fold wrinkled
 one over a range of lifts, saved step by step (``--out``, HDF5), resumable
 (``--resume``), with progress on stderr; ``--json`` prints m, d_w_over_h,
-supercritical and the steps.  ``axisymmetric``: one axisymmetric state of
-the same discretisation (R_over_lg, F_tilde).  Problem options and exit codes
+supercritical and the steps; ``--stability`` adds the Bloch stability of
+every step and the secondary bifurcations.  ``stability``: the Bloch
+stability of one state.  ``axisymmetric``: one axisymmetric state of the
+same discretisation (R_over_lg, F_tilde).  Problem options and exit codes
 are the toolkit's (README, "Exit codes").
 """
 from __future__ import annotations
 
 import argparse
 import json
+from dataclasses import replace
 import math
 import os
 import sys
@@ -29,7 +32,9 @@ from .newton import LiftOff, NewtonError
 from .indicators import indicators
 from .observables import energy, force
 from .refine import TOLERANCES as RESOLUTION_TOLERANCES, resolution_check
+from .secondary import along
 from .settings import DEFAULTS, HELP, Settings
+from .spectra import BACKENDS, verdicts
 from . import store
 
 __all__ = ["main"]
@@ -91,7 +96,24 @@ def _parser() -> argparse.ArgumentParser:
                         "n_out, n_theta + 4) and compare F~, a, R_max (tolerances "
                         + ", ".join(f"{k} {v:g}" for k, v in RESOLUTION_TOLERANCES.items())
                         + "); exit 1 if one misses")
+    _bloch(f, switch=True)
     f.set_defaults(run=_follow)
+    b = sub.add_parser(
+        "stability", help="the stability of one state against every angular perturbation",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="The state of the m-fold branch at one lift (followed from the "
+                    "axisymmetric one) and the eigenvalues nearest zero of each Bloch block "
+                    "j = 0 .. floor(m/2) of its linearisation on the whole disk "
+                    "(docs/postbuckling.md section 8).",
+        epilog="example:\n  python -m postbuckling stability --m 7 --d-over-h 17 --nu 0.47 "
+               "--x0 0.32 --a-over-lg 33.5 --tau 0\n" + EXIT_CODES)
+    b.add_argument("--m", type=int, required=True, help="number of folds (>= 2)")
+    b.add_argument("--d-over-h", type=parse_float, required=True, help="the lift d/h (> 0)")
+    add_problem_arguments(b, outer=False, slip=False)
+    _resolution(b)
+    _bloch(b, switch=False)
+    b.add_argument("--json", action="store_true", help="print the verdicts as JSON")
+    b.set_defaults(run=_stability)
     a = sub.add_parser("axisymmetric", help="one axisymmetric state of the 2-D discretisation")
     a.add_argument("--d-over-h", type=parse_float, required=True, help="the lift d/h (> 0)")
     add_problem_arguments(a, outer=False, slip=False)
@@ -103,6 +125,39 @@ def _parser() -> argparse.ArgumentParser:
                    help="replace the table between the markers in this file")
     v.set_defaults(run=_validate)
     return p
+
+
+#: the largest number of eigenvalues per block
+MAX_EIGENVALUES = 50
+
+
+def _bloch(p, switch: bool) -> None:
+    g = p.add_argument_group("Bloch stability (docs/postbuckling.md section 8)")
+    if switch:
+        g.add_argument("--stability", action="store_true",
+                       help="the eigenvalues nearest zero of every Bloch block at every "
+                            "reported step, and the secondary bifurcations between steps "
+                            "(about 3 s per block and step at the default grid)")
+    g.add_argument("--eigenvalues", type=int, default=6,
+                   help="eigenvalues per block (default 6)")
+    g.add_argument("--backend", choices=BACKENDS, default=BACKENDS[0],
+                   help="shift-invert by scipy's ARPACK (default) or SLEPc")
+
+
+def _check_bloch(args) -> None:
+    if getattr(args, "stability", True) is False:
+        for name, default in (("eigenvalues", 6), ("backend", BACKENDS[0])):
+            if getattr(args, name) != default:
+                raise ValueError(f"--{name} applies to the Bloch stability: add --stability "
+                                 f"(or drop --{name})")
+    if not 1 <= args.eigenvalues <= MAX_EIGENVALUES:
+        raise ValueError(f"--eigenvalues {args.eigenvalues}: between 1 and {MAX_EIGENVALUES}")
+    if args.backend == "slepc":
+        from stability.eigen import SlepcMissing, require_backend
+        try:
+            require_backend("slepc")
+        except SlepcMissing as exc:
+            raise ValueError(f"--backend slepc: {exc}") from exc
 
 
 def _validate(args) -> int:
@@ -120,6 +175,18 @@ def _validate(args) -> int:
 def _si(sheet, step: dict) -> dict:
     return {"d_m": step["d_over_h"] * sheet.h, "F_N": step["F_tilde"] * sheet.force_unit,
             "R_mean_m": step["R_mean_over_lg"] * sheet.l_g}
+
+
+def _bloch_text(bloch, m: int) -> list:
+    lines = ["Bloch stability: the lowest eigenvalue of each block j (harmonics k m +- j; "
+             "the rotation left out), postbuckling.spectra"]
+    js = range(m // 2 + 1)
+    lines.append(f"{'d/h':>8} " + " ".join(f"{f'j={j}':>10}" for j in js) + f" {'stable':>6}")
+    for s in bloch.steps:
+        lines.append(f"{s.d_over_h:8.4g} " + " ".join(f"{b.lowest:10.3e}" for b in s.blocks)
+                     + f" {'yes' if s.stable else 'no':>6}")
+    lines += [f"secondary: {e.describe(m)}" for e in bloch.secondary]
+    return lines
 
 
 def _text(branch: Branch, check=None) -> str:
@@ -151,6 +218,8 @@ def _text(branch: Branch, check=None) -> str:
                      f"{'yes' if s.stable else 'no':>6} {f'{s.n_in}/{s.n_theta}':>6}")
     for e in branch.events:
         lines.append(f"event: {e.describe(branch.m)}")
+    if branch.bloch is not None:
+        lines += _bloch_text(branch.bloch, branch.m)
     if check is not None:
         lines.append(f"resolution check at d/h = {branch.steps[-1].d_over_h:g} against n_in = "
                      f"{check.n_in}, n_out = {check.n_out}, n_theta = {check.n_theta}: " + (
@@ -164,6 +233,13 @@ def _text(branch: Branch, check=None) -> str:
 
 def _json(branch: Branch, sheet, check=None) -> str:
     d = branch.to_dict()
+    if branch.bloch is not None:
+        for step, b in zip(d["steps"], branch.bloch.steps):
+            step.update({k: v for k, v in b.to_dict().items()
+                         if k not in ("d_over_h", "wrinkled", "stable")})
+            step["bloch_stable"] = b.stable
+        d["secondary"] = [e.to_dict() for e in branch.bloch.secondary]
+        d["bloch"] = {"eigenvalues": branch.bloch.k, "backend": branch.bloch.backend}
     if check is not None:
         d["resolution_check"] = dict(check.to_dict(), d_over_h=branch.steps[-1].d_over_h,
                                      tolerances=RESOLUTION_TOLERANCES)
@@ -179,6 +255,7 @@ def _follow(args) -> int:
     check_problem(problem, args.m)
     check_settings(settings)
     check_range(args.d_range)
+    _check_bloch(args)
     resume = None
     if args.resume:
         if not args.out:
@@ -220,6 +297,21 @@ def _follow(args) -> int:
     finally:
         if bar is not None:
             bar.close()
+    if args.stability and branch.steps:
+        bar = None
+        if not args.no_progress:
+            from tqdm import tqdm
+            bar = tqdm(total=len(branch.steps), desc="Bloch blocks", unit="step",
+                       file=sys.stderr)
+        try:
+            with computing():
+                tick = None if bar is None else (lambda n: (setattr(bar, "n", n),
+                                                            bar.refresh()))
+                bloch = along(branch, args.eigenvalues, args.backend, progress=tick)
+        finally:
+            if bar is not None:
+                bar.close()
+        branch = replace(branch, bloch=bloch)
     check = None
     if args.check_resolution and branch.steps:
         last = branch.steps[-1]
@@ -248,6 +340,58 @@ def _follow(args) -> int:
             print(f"error: the state at d/h = {s.d_over_h:g} fails the contact checks",
                   file=sys.stderr)
     return EXIT_NOT_CONVERGED
+
+
+def _stability(args) -> int:
+    problem, sheet = problem_from_args(args)
+    settings = _settings(args)
+    check_problem(problem, args.m)
+    check_settings(settings)
+    if not (math.isfinite(args.d_over_h) and args.d_over_h > 0):
+        raise ValueError(f"--d-over-h {args.d_over_h:g}: the lift must be finite and > 0")
+    _check_bloch(args)
+    with computing():
+        branch = follow(problem, args.m, [args.d_over_h], settings)
+        if not branch.steps:
+            raise ComputationFailed(f"no state at d/h = {args.d_over_h:g}: {branch.message}")
+        s = branch.steps[-1]
+        blocks = verdicts(branch.grid(s), s.q, s.d_over_h, args.eigenvalues, args.backend)
+    stable = all(b.stable for b in blocks)
+    ok = s.converged and s.feasible
+    out = {"m": args.m, "d_over_h": s.d_over_h, "d_w_over_h": branch.d_w_over_h,
+           "wrinkled": s.wrinkled, "converged": ok, "stable": stable,
+           "bloch_min": [b.lowest for b in blocks],
+           "bloch_harmonic": [b.harmonic for b in blocks],
+           "rotation": blocks[0].rotation, "blocks": [b.to_dict() for b in blocks],
+           "eigenvalues": args.eigenvalues, "backend": args.backend,
+           "state": s.to_dict()}
+    if sheet is not None:
+        out["si"] = _si(sheet, s.to_dict())
+    if args.json:
+        print(json.dumps(jsonable(out), indent=1))
+    else:
+        kind = "wrinkled" if s.wrinkled else "axisymmetric"
+        verdict = "stable against every angular perturbation" if stable else "unstable"
+        print(f"m = {args.m}, d/h = {s.d_over_h:g}: the {kind} state (F~ = {s.F_tilde:.6g}, "
+              f"a/h = {s.amplitude_over_h:.4f}; grid {s.n_in}/{s.n_out}/{s.n_theta}) is "
+              f"{verdict}")
+        print(f"{'j':>3} {'lowest':>12} {'harmonic':>8} {'stable':>6}")
+        for b in blocks:
+            print(f"{b.j:3d} {b.lowest:12.5e} {b.harmonic:8d} {'yes' if b.stable else 'no':>6}")
+        if blocks[0].rotation is not None:
+            print(f"rotation mode (j = 0, left out): eigenvalue {blocks[0].rotation:.1e} "
+                  "(zero in the continuous problem: the angular aliasing)")
+    if not ok:
+        failed = branch.unresolved()
+        why = "; ".join(f"{name} {value:.1e} > {tol:g} ({remedy})"
+                        for _, f in failed for name, value, tol, remedy in f)
+        print(f"error: the state at d/h = {s.d_over_h:g} is not resolved"
+              + (f": {why}" if why else ": it fails the contact checks"), file=sys.stderr)
+        return EXIT_NOT_CONVERGED
+    if not branch.complete:
+        print(f"error: the branch is not complete: {branch.message}", file=sys.stderr)
+        return EXIT_NOT_CONVERGED
+    return EXIT_OK
 
 
 def _axisymmetric(args) -> int:

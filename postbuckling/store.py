@@ -3,7 +3,8 @@
 Layout: file attributes ``format`` (FORMAT), ``problem``, ``settings``,
 ``d_range`` (JSON), ``m``, ``d_w_over_h``, ``supercritical``, ``pitchfork``,
 ``amplitude_coefficient``, ``amplitude_exponent``, ``complete``, ``message``,
-``events`` (JSON: kind, d_over_h, epsilon, wavenumber); datasets ``steps/<key>``
+``events`` (JSON: kind, d_over_h, epsilon, wavenumber), ``bloch`` (JSON, when the
+Bloch stability was computed: postbuckling.secondary.BranchStability); datasets ``steps/<key>``
 (one value per step, STEP_KEYS, each step's grid among them),
 ``steps/R_over_lg`` and ``steps/q`` (one row per step, zero-padded to the
 largest grid; a row's length follows from its grid), and
@@ -23,6 +24,7 @@ from harness.jsonable import unjson_float
 
 from .branch import STORED_KEYS, Branch, PathPoint, Step
 from .fvk import Discretisation
+from .secondary import BranchStability
 from .sector import Event
 from .settings import Settings
 
@@ -49,6 +51,8 @@ def _fill(f, branch: Branch) -> None:
     f.attrs["complete"] = branch.complete
     f.attrs["message"] = branch.message
     store.set_json(f.attrs, "events", [e.to_dict() for e in branch.events])
+    if branch.bloch is not None:
+        store.set_json(f.attrs, "bloch", branch.bloch.to_dict())
     g = f.create_group("steps")
     for key in STORED_KEYS:
         g[key] = np.array([getattr(s, key) for s in branch.steps])
@@ -113,5 +117,7 @@ def read(path) -> Branch:
                       opt["supercritical"], opt["pitchfork"], opt["amplitude_coefficient"],
                       opt["amplitude_exponent"], tuple(steps), path, bool(f.attrs["complete"]),
                       str(f.attrs["message"]),
-                      tuple(Event(**e) for e in store.get_json(f.attrs, "events")))
+                      tuple(Event(**e) for e in store.get_json(f.attrs, "events")),
+                      BranchStability.from_dict(store.get_json(f.attrs, "bloch"))
+                      if "bloch" in f.attrs else None)
 

@@ -57,6 +57,21 @@ def run(argv, capsys):
       "--out", "b.h5"], ["--resume continues FILE, --overwrite replaces it"]),
     (["axisymmetric", "--d-over-h", "8", *FIG2, "--n-theta", "4"],
      ["unrecognized arguments: --n-theta"]),
+    (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--eigenvalues", "8"],
+     ["--eigenvalues applies to the Bloch stability", "add --stability"]),
+    (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--backend", "slepc"],
+     ["--backend applies to the Bloch stability"]),
+    (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--stability", "--eigenvalues",
+      "0"], ["--eigenvalues 0", "between 1 and 50"]),
+    (["stability", "--m", "7", "--d-over-h", "17", *FIG2, "--eigenvalues", "51"],
+     ["--eigenvalues 51", "between 1 and 50"]),
+    (["stability", "--m", "7", "--d-over-h", "17", *FIG2, "--backend", "dense"],
+     ["--backend", "invalid choice"]),
+    (["stability", "--m", "7", "--d-over-h", "-3", *FIG2], ["--d-over-h -3", "> 0"]),
+    (["stability", "--m", "1", "--d-over-h", "17", *FIG2], ["m = 1", "integer >= 2"]),
+    (["stability", "--m", "7", "--d-over-h", "17", *FIG2[:-1], "0.5"], ["tau = 0.5"]),
+    (["stability", "--m", "7", "--d-over-h", "17", *FIG2, "--stability"],
+     ["unrecognized arguments: --stability"]),
 ])
 def test_bad_input_is_refused_by_name(argv, words, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
@@ -230,3 +245,49 @@ def test_check_resolution_reports_and_exits_1_when_it_misses(capsys):
     assert missed and code == 1
     for k in missed:
         assert f"resolution check at d/h = 16.5 failed: {k}" in err
+
+
+def test_stability_of_one_state_json(capsys):
+    """The 7-fold state just past onset (coarse grid): stable in every block,
+    the rotation found in block 0; exit 0 (the coarse tolerances are met)."""
+    code, out, err = run(["stability", "--m", "7", "--d-over-h", "15.6", *FIG2, *COARSE,
+                          "--json"], capsys)
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["wrinkled"] and d["stable"] and d["converged"]
+    assert len(d["bloch_min"]) == 4 and min(d["bloch_min"]) > 0
+    assert d["bloch_harmonic"] == [7, 6, 5, 4]
+    assert abs(d["rotation"]) < 1e-5 and d["blocks"][0]["j"] == 0
+    assert d["state"]["d_over_h"] == 15.6
+
+
+def test_stability_below_a_threshold_of_another_harmonic_says_unstable(capsys):
+    """The axisymmetric state of the 8-fold run past d_w(7): block 1 (harmonic
+    7) is negative, the text says unstable and names the block."""
+    code, out, err = run(["stability", "--m", "8", "--d-over-h", "15.5", *FIG2, *COARSE],
+                         capsys)
+    assert code == 0, err
+    assert "axisymmetric state" in out and "is unstable" in out
+    row = [line.split() for line in out.splitlines() if line.strip().startswith("1 ")][0]
+    assert float(row[1]) < 0 and row[2] == "7" and row[3] == "no"
+
+
+def test_follow_with_stability_reports_each_step_and_stores_it(capsys, tmp_path):
+    target = tmp_path / "b.h5"
+    code, out, err = run(["follow", "--m", "8", "--d-range", "15.5,15.9,16.7", *FIG2,
+                          *COARSE, "--stability", "--eigenvalues", "4", "--json",
+                          "--no-progress", "--out", str(target)], capsys)
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["bloch"] == {"eigenvalues": 4, "backend": "scipy"}
+    for s in d["steps"]:
+        assert len(s["bloch_min"]) == 5 and isinstance(s["bloch_stable"], bool)
+        assert "stable" in s                         # the sector parity stays
+    assert d["steps"][0]["bloch_min"][1] < 0         # harmonic 7 past d_w(7)
+    assert d["steps"][-1]["bloch_stable"]
+    regained = [e for e in d["secondary"] if e["bloch"] == 1]
+    assert regained and regained[0]["kind"] == "regains" and regained[0]["harmonic"] == 7
+    assert regained[0]["bracket"] == [15.9, 16.7]
+    stored = store.read(target)
+    assert stored.bloch is not None
+    assert [b.lowest for b in stored.bloch.steps[0].blocks] == d["steps"][0]["bloch_min"]

@@ -18,7 +18,7 @@ solver.  docs/postbuckling.md section 2.
 
 :class:`Period` is the whole period 0 < theta < 2 pi / m of an m-fold state
 (both parities), for the Bloch waves u = exp(i j theta) v(theta) with v of
-period 2 pi / m that perturb it (docs/postbuckling.md section 8).
+period 2 pi / m that perturb it (docs/postbuckling.md section 7).
 """
 from __future__ import annotations
 

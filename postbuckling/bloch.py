@@ -5,7 +5,7 @@ linearisation on the whole disk splits into blocks by the Bloch index j:
 perturbations u = exp(i j theta) v(theta) with v of period 2 pi / m hold
 the harmonics k m + j (k any integer), and j, -j give complex-conjugate
 blocks, so j = 0 .. floor(m / 2) is every block (docs/postbuckling.md
-section 8).  Block j is the sector problem's Jacobian with three changes:
+section 7).  Block j is the sector problem's Jacobian with three changes:
 
 * the unknowns live on the whole period (the sector and its mirror image,
   2 n_theta points: :class:`~postbuckling.angular.Period`), both parities;

@@ -104,7 +104,7 @@ def _parser() -> argparse.ArgumentParser:
         description="The state of the m-fold branch at one lift (followed from the "
                     "axisymmetric one) and the eigenvalues nearest zero of each Bloch block "
                     "j = 0 .. floor(m/2) of its linearisation on the whole disk "
-                    "(docs/postbuckling.md section 8).",
+                    "(docs/postbuckling.md section 7).",
         epilog="example:\n  python -m postbuckling stability --m 7 --d-over-h 17 --nu 0.47 "
                "--x0 0.32 --a-over-lg 33.5 --tau 0\n" + EXIT_CODES)
     b.add_argument("--m", type=int, required=True, help="number of folds (>= 2)")
@@ -132,7 +132,7 @@ MAX_EIGENVALUES = 50
 
 
 def _bloch(p, switch: bool) -> None:
-    g = p.add_argument_group("Bloch stability (docs/postbuckling.md section 8)")
+    g = p.add_argument_group("Bloch stability (docs/postbuckling.md section 7)")
     if switch:
         g.add_argument("--stability", action="store_true",
                        help="the eigenvalues nearest zero of every Bloch block at every "

@@ -12,7 +12,7 @@ mode (at the step where the eigenvalue is negative), whether stability is
 lost or regained, and whether every block is positive after it.  Crossings
 on the axisymmetric part of the branch are the primary thresholds d_w(m')
 of the linear toolkit, not secondary bifurcations, and are not listed
-(docs/postbuckling.md section 8).
+(docs/postbuckling.md section 7).
 """
 from __future__ import annotations
 

@@ -12,7 +12,7 @@ part at sigma = 0, none at -0.01, -0.05, -0.2, whose eigenvalues agree to
 the LU accurate (the FvK rows and the Airy unknowns differ by ten orders of
 magnitude: without it the eigenvalues moved by 1e-4 with the shift).
 
-Verdict (docs/postbuckling.md section 8): the state is stable against block
+Verdict (docs/postbuckling.md section 7): the state is stable against block
 j when every eigenvalue found has a positive real part, the rotation mode
 left out.  The rotation mode is the eigenvector of block 0 whose W is
 parallel to that of y_rot = d q / d theta (|cos| > ROTATION_OVERLAP); its

@@ -36,7 +36,7 @@ from .bloch import Block, block, rotation
 from .fvk import Discretisation
 
 __all__ = ["SHIFT", "ROTATION_OVERLAP", "BACKENDS", "Spectrum", "spectrum", "BlockVerdict",
-           "verdicts", "stable"]
+           "verdicts", "stable", "harmonic_eigenvalue"]
 
 #: the shift of the shift-invert transformation (below the rotation's zero)
 SHIFT = -0.05
@@ -146,7 +146,6 @@ def verdicts(disc: Discretisation, q, delta: float, k: int = 6, backend: str = "
     for j in (range(disc.m // 2 + 1) if blocks is None else blocks):
         b = block(disc, q, delta, j)
         s = spectrum(b, k, backend)
-        wave = b.disc.basis.wave
         keep = np.ones(s.values.size, dtype=bool)
         rot = None
         if j == 0:
@@ -158,13 +157,31 @@ def verdicts(disc: Discretisation, q, delta: float, k: int = 6, backend: str = "
                 rot = float(s.values[i].real)
         vals, vecs = s.values[keep], s.vectors[:, keep]
         i = int(np.argmin(vals.real))
-        c = np.abs(_w_part(b.disc, vecs[:, i]) @ wave.to_coefficients.T).max(axis=0)
         out.append(BlockVerdict(j, tuple(float(v) for v in vals.real), float(vals[i].real),
-                                int(wave.wavenumbers[int(np.argmax(c))]),
-                                float(vals[i].imag), rot))
+                                _dominant(b, vecs[:, i]), float(vals[i].imag), rot))
     return tuple(out)
 
 
 def stable(blocks) -> bool:
     """Stable against every block (each BlockVerdict's lowest > 0)."""
     return all(b.stable for b in blocks)
+
+
+def _dominant(b: Block, vector) -> int:
+    wave = b.disc.basis.wave
+    c = np.abs(_w_part(b.disc, vector) @ wave.to_coefficients.T).max(axis=0)
+    return int(wave.wavenumbers[int(np.argmax(c))])
+
+
+def harmonic_eigenvalue(disc: Discretisation, q, delta: float, j: int, wavenumber: int,
+                        k: int = 6) -> float:
+    """The lowest eigenvalue (real part) of block j whose mode's W is
+    dominated by the harmonic ``wavenumber`` (at an axisymmetric state each
+    mode is one harmonic: the toolkit's lambda_min of that m)."""
+    b = block(disc, q, delta, j)
+    s = spectrum(b, k)
+    found = [v.real for v, y in zip(s.values, s.vectors.T) if _dominant(b, y) == wavenumber]
+    if not found:
+        raise ValueError(f"no eigenvalue of harmonic {wavenumber} among the {k} of block "
+                         f"j = {j} nearest {SHIFT}: is |k m +- j| = {wavenumber} in it?")
+    return float(min(found))

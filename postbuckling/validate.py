@@ -1,5 +1,7 @@
 """``python -m postbuckling validate``: the README's postbuckling table, recomputed.
 
+Checks 5 and 6 are the Bloch-Floquet stability (docs/postbuckling.md section 7).
+
 Every number is computed here: the 2-D solver against ``basestates`` (check 1
 of the issue: the axisymmetric state and its convergence in n_in), against
 ``stability`` (check 2: the bifurcation at d_w(m) for m = 6, 7, 8) and along
@@ -17,11 +19,14 @@ from basestates import Problem
 from stability import Settings as StabilitySettings, find_threshold
 from harness.tables import Block, error_cell, markdown_table
 
-from .axisymmetric import axisymmetric_branch
+from pathfollow import bracketed_root
+
+from .axisymmetric import axisymmetric_branch, spread
 from .bifurcation import locate
 from .continuation import discretisation, follow
 from .observables import force
 from .settings import DEFAULTS
+from .spectra import harmonic_eigenvalue, verdicts
 
 __all__ = ["render", "BLOCK", "FIG2", "START", "END", "FLOOR"]
 
@@ -131,6 +136,52 @@ def branch_rows(linear):
     return rows, table
 
 
+#: the harmonics of check 5 (blocks j = 0..2 of the 7-fold period)
+BLOCH_HARMONICS = (5, 6, 7, 8, 9)
+
+
+def bloch_rows(linear, m: int = 7):
+    """Check 5: the zero of each harmonic's eigenvalue in its Bloch block of
+    the m-fold period, at axisymmetric states, against the toolkit's d_w."""
+    d_w = {mt.m: mt.d_w_over_h for mt in linear.modes}
+    disc = discretisation(FIG2, m, DEFAULTS, 2)         # the period's harmonics k m + j, |k| <= 2
+    one = disc.with_theta(1)
+    rows = []
+    for h in BLOCH_HARMONICS:
+        j = min(h % m, m - h % m)
+        start = axisymmetric_branch(one, [0.99 * d_w[h]])[0]
+
+        def lam(delta, j=j, h=h, start=start):
+            q = spread(disc, axisymmetric_branch(one, [delta], start)[0].q)
+            return harmonic_eigenvalue(disc, q, delta, j, h)
+
+        root = bracketed_root(lam, 0.995 * d_w[h], 1.005 * d_w[h], xtol=1e-7).x
+        rows.append([str(j), str(h), f"{d_w[h]:.5f}", f"{root:.5f}",
+                     f"{100 * (root / d_w[h] - 1):+.4f} %"])
+    return rows
+
+
+#: check 6: each branch's lift, in units of its linear d_w
+BORN_AT = 1.01
+
+
+def born_rows(linear):
+    """Check 6: the Bloch verdicts of the branches m* - 1, m*, m* + 1 just past
+    their onset (default grid; each state's indicators stated)."""
+    d_w = {mt.m: mt.d_w_over_h for mt in linear.modes}
+    rows = []
+    for m in (linear.m - 1, linear.m, linear.m + 1):
+        b = follow(FIG2, m, [BORN_AT * d_w[m]])
+        s = b.steps[-1]
+        v = verdicts(b.grid(s), s.q, s.d_over_h)
+        rows.append([str(m), f"{s.d_over_h:.4f}", "yes" if s.wrinkled else "no",
+                     " ".join(f"{x.lowest:+.4f} ({x.harmonic})" for x in v),
+                     "yes" if all(x.stable for x in v) else
+                     "no: j = " + ", ".join(str(x.j) for x in v if not x.stable),
+                     "yes" if s.converged and s.feasible else "no"])
+    return rows
+
+
 @single_threaded
 def render() -> str:
     linear = find_threshold(FIG2, StabilitySettings(table=True))
@@ -177,5 +228,22 @@ def render() -> str:
         markdown_table(("d/d_w", "d/h", "F~ wrinkled", "F~ axisymmetric", "difference",
                         "a/h", "max - min of w/h", "R/l_g", "energy identity", "tail",
                         "converged", "stable"), f_rows),
+        "",
+        "Check 5: stability against every angular perturbation (`postbuckling.bloch`, "
+        "docs/postbuckling.md section 7) at axisymmetric states: Bloch block j of the "
+        "7-fold period holds the harmonics 7k +- j; the lift where the eigenvalue of "
+        "harmonic m' in its block crosses zero against `stability threshold --table`'s "
+        "d_w(m') (default grid, n_theta = 2).",
+        "",
+        markdown_table(("block j", "harmonic m'", "stability d_w(m')/h", "2-D Bloch zero",
+                        "difference"), bloch_rows(linear)),
+        "",
+        f"Check 6: the branches m* - 1, m*, m* + 1 born at d = {BORN_AT:g} d_w(m): the "
+        "lowest eigenvalue of each Bloch block j = 0, 1, ... (and the harmonic of its "
+        "mode); stable: every block positive, else the blocks that are not (default grid; "
+        "converged: the state's indicators).",
+        "",
+        markdown_table(("m", "d/h", "wrinkled", "lowest eigenvalue per block j (harmonic)",
+                        "stable", "converged"), born_rows(linear)),
         END]
     return "\n".join(parts)

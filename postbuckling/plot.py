@@ -23,7 +23,7 @@ import numpy as np
 from .fvk import Discretisation, Fields
 from .observables import contact_extremes, contact_line, sample, stresses
 
-__all__ = ["branch_curves", "top_view", "surface_view", "hoop_stress_map"]
+__all__ = ["branch_curves", "top_view", "surface_view", "hoop_stress_map", "bloch_curves"]
 
 #: angular grid points per wavelength 2 pi / m of the maps (default)
 PER_WAVELENGTH = 48
@@ -256,3 +256,29 @@ def hoop_stress_map(disc: Discretisation, q, ax=None, n_r: int = 60, n_theta=Non
     ticks = np.unique(ticks[(ticks >= norm.vmin) & (ticks <= norm.vmax)])  # both sides of 0
     return _finish_map(ax, mesh, r"$\sigma_{\theta\theta}\ [B/(h\ell_g^2)]$", colorbar,
                        _title(disc, q, "hoop stress"), ticks)
+
+
+def bloch_curves(bloch, ax=None, *, m: int | None = None, label: str = ""):
+    """The lowest eigenvalue of each Bloch block against d/h
+    (a :class:`~postbuckling.secondary.BranchStability`: ``follow
+    --stability``, ``postbuckling.secondary.along``); zero marked, the
+    secondary bifurcations as vertical lines, wrinkled steps filled."""
+    ax = _new_axes((5.2, 3.6)) if ax is None else ax
+    d = np.array([s.d_over_h for s in bloch.steps])
+    wrinkled = np.array([s.wrinkled for s in bloch.steps])
+    lows = np.array([[b.lowest for b in s.blocks] for s in bloch.steps])
+    prefix = f"{label} " if label else ""
+    for j in range(lows.shape[1]):
+        line, = ax.plot(d, lows[:, j], "-", lw=1.2, label=f"{prefix}j = {j}")
+        ax.plot(d[wrinkled], lows[wrinkled, j], "o", ms=3, color=line.get_color())
+        ax.plot(d[~wrinkled], lows[~wrinkled, j], "o", ms=3, mfc="none",
+                color=line.get_color())
+    for e in bloch.secondary:
+        ax.axvline(e.d_over_h, color="0.5", lw=0.8, ls=":")
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.set_xlabel("d / h")
+    ax.set_ylabel("lowest eigenvalue of block j")
+    ax.set_title((f"m = {m}: " if m else "") + "Bloch blocks (filled: wrinkled states)",
+                 fontsize=9)
+    ax.legend(fontsize=7, ncol=2)
+    return ax

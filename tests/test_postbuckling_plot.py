@@ -168,3 +168,21 @@ def test_hoop_stress_is_the_nodal_stress(state):
         inside = slice(1, -1)                                 # the interface belongs to both
         got = sample(disc, field, patch.x[inside], theta[inside], field="phi")
         np.testing.assert_allclose(got, tt[inside], atol=1e-8 * np.abs(tt).max())
+
+
+def test_bloch_curves_draw_every_block_and_the_secondary_bifurcations():
+    from postbuckling.secondary import BranchStability, Secondary, StepStability
+    from postbuckling.spectra import BlockVerdict
+
+    def step(d, lows, wrinkled=True):
+        return StepStability(d, wrinkled, tuple(BlockVerdict(j, (x,), x, 7, 0.0, None)
+                                                for j, x in enumerate(lows)))
+    rec = BranchStability(6, "scipy", (step(15.0, (0.1, -0.1), False), step(16.0, (0.2, -0.05)),
+                                       step(17.0, (0.3, 0.05))),
+                          (Secondary(16.5, (16.0, 17.0), 1, 7, "regains", True, False),))
+    ax = plot.bloch_curves(rec, m=8)
+    lines = [ln for ln in ax.get_lines() if ln.get_label().startswith("j = ")]
+    assert [ln.get_label() for ln in lines] == ["j = 0", "j = 1"]
+    assert list(lines[1].get_ydata()) == [-0.1, -0.05, 0.05]
+    vertical = [ln for ln in ax.get_lines() if list(ln.get_xdata()) == [16.5, 16.5]]
+    assert len(vertical) == 1 and "m = 8" in ax.get_title()

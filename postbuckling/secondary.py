@@ -5,23 +5,35 @@ verdicts of :mod:`postbuckling.spectra` (each block's lowest eigenvalue,
 its harmonic, the rotation's eigenvalue); between two consecutive wrinkled
 steps, a block whose lowest eigenvalue changes sign is a secondary
 bifurcation into the harmonics of that block: it is reported with the
-bracket of reported lifts, the lift where the linear interpolant of the
-eigenvalue vanishes (an estimate between the steps, not a located root:
-refine ``--d-range`` around it), the block j, the harmonic of the critical
-mode (at the step where the eigenvalue is negative), whether stability is
-lost or regained, and whether every block is positive after it.  Crossings
+bracket of reported lifts, the block j, the harmonic of the critical mode
+(at the step where the eigenvalue is negative), whether stability is lost
+or regained, and whether every block is positive after it.  Its lift is
+located (:func:`locate`): Brent's method on the block's lowest eigenvalue
+along the branch between the two steps, each state a Newton solve at fixed
+lift from the secant between the steps' states (``located`` True); where a
+Newton solve fails or leaves the wrinkled branch the lift is the zero of the
+eigenvalue's linear interpolant between the steps (``located`` False).  Crossings
 on the axisymmetric part of the branch are the primary thresholds d_w(m')
 of the linear toolkit, not secondary bifurcations, and are not listed
 (docs/postbuckling.md section 7).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+
+from pathfollow import bracketed_root
 
 from .branch import Branch
+from .newton import LiftOff, NewtonError, solve
+from .observables import amplitude
+from .refine import transfer
 from .spectra import BlockVerdict, verdicts
 
-__all__ = ["StepStability", "Secondary", "BranchStability", "along", "SECONDARY_KINDS"]
+__all__ = ["StepStability", "Secondary", "BranchStability", "along", "locate",
+           "SECONDARY_KINDS", "XTOL"]
+
+#: the tolerance in d/h of a located secondary bifurcation
+XTOL = 1e-6
 
 SECONDARY_KINDS = ("loses", "regains")
 
@@ -64,6 +76,7 @@ class Secondary:
     kind: str
     stable_after: bool
     first: bool
+    located: bool = False
 
     def __post_init__(self):
         if self.kind not in SECONDARY_KINDS:
@@ -72,20 +85,25 @@ class Secondary:
     def describe(self, m: int) -> str:
         lo, hi = self.bracket
         what = "loses stability" if self.kind == "loses" else "regains stability"
+        where = (f"at d/h = {self.d_over_h:.6g}" if self.located else
+                 f"between d/h = {lo:g} and {hi:g} (~{self.d_over_h:.4g} by interpolation: "
+                 "not located)")
         return (f"the {m}-fold branch {what} in Bloch block j = {self.bloch} (harmonic "
-                f"{self.harmonic}) between d/h = {lo:g} and {hi:g} (~{self.d_over_h:.4g} by "
-                f"interpolation){'; the first loss' if self.first else ''}; "
-                f"{'stable' if self.stable_after else 'unstable'} after it")
+                f"{self.harmonic}) {where}{'; the first loss' if self.first else ''}; "
+                f"{'stable' if self.stable_after else 'unstable'} after the step at "
+                f"d/h = {hi:g}")
 
     def to_dict(self) -> dict:
         return {"d_over_h": self.d_over_h, "bracket": list(self.bracket), "bloch": self.bloch,
                 "harmonic": self.harmonic, "kind": self.kind,
-                "stable_after": self.stable_after, "first": self.first}
+                "stable_after": self.stable_after, "first": self.first,
+                "located": self.located}
 
     @classmethod
     def from_dict(cls, d: dict) -> "Secondary":
         return cls(float(d["d_over_h"]), tuple(d["bracket"]), int(d["bloch"]),
-                   int(d["harmonic"]), d["kind"], bool(d["stable_after"]), bool(d["first"]))
+                   int(d["harmonic"]), d["kind"], bool(d["stable_after"]), bool(d["first"]),
+                   bool(d.get("located", False)))
 
 
 @dataclass(frozen=True)
@@ -129,13 +147,45 @@ def _secondaries(steps) -> tuple:
     return tuple(out)
 
 
-def along(branch: Branch, k: int = 6, backend: str = "scipy", progress=None) -> BranchStability:
+def locate(branch: Branch, event: Secondary, k: int = 6, backend: str = "scipy",
+           xtol: float = XTOL) -> Secondary:
+    """The event with its lift located (module docstring); the event as it
+    was (``located`` False) where a state in the bracket cannot be solved."""
+    lo, hi = event.bracket
+    by_lift = {s.d_over_h: s for s in branch.steps}
+    a, b = by_lift[lo], by_lift[hi]
+    grid = max((a, b), key=lambda s: (s.n_theta, s.n_in))
+    disc = branch.grid(grid)
+    qa, qb = (transfer(branch.grid(s), s.q, disc) if s is not grid else s.q for s in (a, b))
+    circle = branch.settings.circle
+    floor = 0.5 * min(amplitude(disc, qa, circle)[0], amplitude(disc, qb, circle)[0])
+
+    def lowest(d):
+        guess = qa + (d - lo) / (hi - lo) * (qb - qa)
+        sol = solve(disc, guess, d)
+        if amplitude(disc, sol.q, circle)[0] < floor:
+            raise NewtonError(f"the state at d/h = {d:g} left the wrinkled branch")
+        return verdicts(disc, sol.q, d, k, backend, blocks=(event.bloch,))[0].lowest
+
+    try:
+        root = bracketed_root(lowest, lo, hi, xtol=xtol)
+    except (NewtonError, LiftOff, ValueError):
+        return event
+    return replace(event, d_over_h=float(root.x), located=True)
+
+
+def along(branch: Branch, k: int = 6, backend: str = "scipy", progress=None,
+          locating: bool = True) -> BranchStability:
     """The Bloch verdicts of every step of ``branch`` (``progress(n)`` after
-    each) and the secondary bifurcations between them."""
+    each) and the secondary bifurcations between them, each located
+    (:func:`locate`) unless ``locating`` is False."""
     tick = progress or (lambda n: None)
     steps = []
     for i, s in enumerate(branch.steps):
         v = verdicts(branch.grid(s), s.q, s.d_over_h, k, backend)
         steps.append(StepStability(s.d_over_h, s.wrinkled, v))
         tick(i + 1)
-    return BranchStability(k, backend, tuple(steps), _secondaries(steps))
+    events = _secondaries(steps)
+    if locating:
+        events = tuple(locate(branch, e, k, backend) for e in events)
+    return BranchStability(k, backend, tuple(steps), events)

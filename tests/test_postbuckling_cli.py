@@ -287,7 +287,8 @@ def test_follow_with_stability_reports_each_step_and_stores_it(capsys, tmp_path)
     assert d["steps"][-1]["bloch_stable"]
     regained = [e for e in d["secondary"] if e["bloch"] == 1]
     assert regained and regained[0]["kind"] == "regains" and regained[0]["harmonic"] == 7
-    assert regained[0]["bracket"] == [15.9, 16.7]
+    assert regained[0]["bracket"] == [15.9, 16.7] and regained[0]["located"]
+    assert 15.9 < regained[0]["d_over_h"] < 16.7
     stored = store.read(target)
     assert stored.bloch is not None
     assert [b.lowest for b in stored.bloch.steps[0].blocks] == d["steps"][0]["bloch_min"]

@@ -21,6 +21,10 @@ meets another branch (a secondary bifurcation, e.g. the 2m harmonic of a
   of them (``stable`` True); each event flips it.  A parity, not a count:
   two eigenvalues crossing at once leave it unchanged.
 
+The watches of a path (``pathfollow`` events): :class:`SectorWatch` on the
+arclength path of the wrinkled branch, :class:`HarmonicWatch` on the
+axisymmetric one (the harmonics 2m, 3m, ... of the sector).
+
 docs/postbuckling.md section 6.
 """
 from __future__ import annotations
@@ -29,11 +33,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pathfollow import Factors
+from pathfollow import Factors, Found, SignChange, bracketed_root
 
-from .fvk import Discretisation, jacobian
+from .axisymmetric import spread
+from .bifurcation import harmonic_columns
+from .fvk import Discretisation, harmonic_rows, jacobian
+from .indicators import indicators
+from .newton import delta_column, solve
+from .observables import force
 
-__all__ = ["Event", "det_test", "null_wavenumber", "bordered_sign", "EVENT_KINDS"]
+__all__ = ["Event", "det_test", "null_wavenumber", "bordered_sign", "EVENT_KINDS",
+           "SectorWatch", "HarmonicWatch"]
 
 EVENT_KINDS = ("fold", "bifurcation")
 
@@ -102,3 +112,90 @@ def null_wavenumber(disc: Discretisation, q, delta: float, sweeps: int = 3) -> i
     W = disc.unpack(v).W
     c = np.abs(W @ disc.basis.to_coefficients.T).max(axis=0)
     return int(disc.basis.wavenumbers[int(np.argmax(c))])
+
+
+class SectorWatch:
+    """The arclength event of det J's sign (postbuckling.sector): located on
+    the step by Brent's method between corrected points on the chord's
+    hyperplanes, told a fold (the path ends: a snap) or a secondary
+    bifurcation (recorded, the path goes on) by the bordered Jacobian's sign,
+    and its harmonic from the null vector.  Appends an Event to ``events``."""
+
+    def __init__(self, disc, correct, projection, row, events, settings):
+        self.disc, self.correct, self.projection, self.row = disc, correct, projection, row
+        self.events, self.settings = events, settings
+        self.change = SignChange("det J", self._test, self._between, xtol=1e-8)
+
+    def _J(self, point):
+        J = getattr(point.result, "jacobian", None)     # Newton's last: at the iterate
+        return J if J is not None else jacobian(self.disc, point.x, point.p)  # before x
+
+    def _test(self, point):
+        return det_test(self._J(point))
+
+    def _chord(self, a, b):
+        ca, cb = (self.projection(p.x, p.p) for p in (a, b))
+        t = (cb - ca) / np.linalg.norm(cb - ca)
+        return ca, cb, t
+
+    def _between(self, a, b, w):
+        ca, cb, t = self._chord(a, b)
+        return self.correct(a.x + w * (b.x - a.x), a.p + w * (b.p - a.p),
+                            t @ self.projection.C, float(t @ self.projection.c),
+                            float(t @ (ca + w * (cb - ca))))
+
+    def __call__(self, a, b):
+        hit = self.change(a, b)
+        if hit is None:
+            return None
+        _, _, t = self._chord(a, b)
+        row_q, row_p = t @ self.projection.C, float(t @ self.projection.c)
+        g = delta_column(self.disc)
+        same = (bordered_sign(self._J(a), g, row_q, row_p)
+                == bordered_sign(self._J(b), g, row_q, row_p))
+        x = hit.point
+        ind = indicators(self.disc, x.x, x.p, force(self.disc, x.x))
+        event = Event("fold" if same else "bifurcation", float(x.p), float(self.row @ x.x),
+                      null_wavenumber(self.disc, x.x, x.p), not ind.failed(self.settings))
+        self.events.append(event)
+        return Found(event.kind, x.p, x, event.describe(self.disc.m), event.kind == "fold",
+                     (a, b))
+
+
+class HarmonicWatch:
+    """On the axisymmetric path: the signs of det J_k (the sector Jacobian
+    restricted to harmonic k m, k = 2 .. n_theta - 1); a change is located by
+    Brent's method on det J_k along the path and recorded as an Event (never
+    stops the path)."""
+
+    def __init__(self, disc, events, settings):
+        self.disc, self.events, self.settings = disc, events, settings
+        self.one = disc.with_theta(1)
+        self.ks = range(2, disc.n_theta)
+        self.seen = {}
+
+    def _tests(self, point) -> dict:
+        if point.p not in self.seen:
+            J = jacobian(self.disc, spread(self.disc, point.x), point.p)
+            self.seen[point.p] = {k: det_test(harmonic_rows(
+                self.disc, J @ harmonic_columns(self.disc, k), k)) for k in self.ks}
+        return self.seen[point.p]
+
+    def __call__(self, a, b):
+        if not self.ks:
+            return None
+        ta, tb = self._tests(a), self._tests(b)
+        for k in self.ks:
+            if (ta[k] > 0) == (tb[k] > 0):
+                continue
+
+            def g(d, k=k):
+                st = solve(self.one, a.x + (d - a.p) / (b.p - a.p) * (b.x - a.x), d)
+                J = jacobian(self.disc, spread(self.disc, st.q), d)
+                return det_test(harmonic_rows(self.disc, J @ harmonic_columns(self.disc, k), k))
+            d_k = bracketed_root(g, a.p, b.p, xtol=1e-6 * b.p).x
+            st = solve(self.one, a.x + (d_k - a.p) / (b.p - a.p) * (b.x - a.x), d_k)
+            ind = indicators(self.one, st.q, d_k, force(self.one, st.q))
+            self.events.append(Event("bifurcation", float(d_k), 0.0, int(k * self.disc.m),
+                                     not ind.failed(self.settings)))
+        return None

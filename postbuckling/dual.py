@@ -61,11 +61,11 @@ class Dual:
         return np.shape(self.b)
 
     def __getitem__(self, index):
-        index = index if isinstance(index, tuple) else (index,)
+        """Indexes the value's axes (the changes keep their batch axis last)."""
         return Dual(self.b[index], self.t[index])
 
-    def reshape(self, *shape):
-        shape = shape[0] if len(shape) == 1 and isinstance(shape[0], tuple) else shape
+    def reshape(self, shape):
+        """The value reshaped to ``shape`` (an int or a tuple), the changes alike."""
         b = np.reshape(self.b, shape)
         return Dual(b, np.reshape(self.t, b.shape + self.t.shape[-1:]))
 
@@ -122,12 +122,13 @@ def act(M, u, apply):
     return Dual(apply(base, u.b), apply(tangent, u.t))
 
 
-def stack(items, axis: int = 0):
-    """np.stack of arrays and Duals (a plain array: no changes)."""
+def stack(items):
+    """np.stack along a new first axis of arrays and Duals (a plain array: no
+    changes)."""
     duals = [x for x in items if isinstance(x, Dual)]
     if not duals:
-        return np.stack(items, axis=axis)
+        return np.stack(items)
     batch = duals[0].t.shape[-1]
     ts = [x.t if isinstance(x, Dual) else np.zeros(np.shape(x) + (batch,)) for x in items]
     bs = [x.b if isinstance(x, Dual) else x for x in items]
-    return Dual(np.stack(bs, axis=axis), np.stack(ts, axis=axis))
+    return Dual(np.stack(bs), np.stack(ts))

@@ -63,6 +63,10 @@ def test_dual_indexing_reshape_stack_and_pair():
     with pytest.raises(ValueError, match="integer powers"):
         x ** 0.5
     assert np.allclose((np.ones(4) + x).b, 1 + x.b)      # an ndarray defers to Dual
+    assert np.allclose(x.reshape((4, 3)).t[3, 2], x.t.reshape(4, 3, 5)[3, 2])
+    plain = act(Pair(A, B), x.b, lambda M, u: M @ u)      # a plain array: the base map
+    assert np.allclose(plain, A @ x.b)
+    assert np.array_equal(stack([x.b, x.b]), np.stack([x.b, x.b]))
 
 
 # --- the period basis ---------------------------------------------------------------

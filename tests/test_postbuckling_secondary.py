@@ -1,4 +1,6 @@
 """postbuckling.secondary: sign changes between steps, and the record's round trip."""
+from dataclasses import replace
+
 import pytest
 
 from postbuckling.secondary import BranchStability, Secondary, StepStability, _secondaries
@@ -6,31 +8,44 @@ from postbuckling.spectra import BlockVerdict
 
 
 def _step(d, lows, wrinkled=True, harmonics=(8, 7, 6)):
-    return StepStability(d, wrinkled, tuple(BlockVerdict(j, (lo,), lo, h, 0.0, None)
+    return StepStability(d, wrinkled, tuple(BlockVerdict(j, (lo,), lo, h, 0.0, 1e-9 * (j == 0))
                                             for j, (lo, h) in enumerate(zip(lows, harmonics))))
 
 
 def test_a_sign_change_between_wrinkled_steps_is_a_secondary_bifurcation():
-    steps = [_step(15.0, (0.1, -0.2, 0.1), wrinkled=False),     # axisymmetric: not listed
-             _step(16.0, (0.1, -0.1, 0.1)),
-             _step(17.0, (0.1, 0.1, 0.1)),                       # j = 1 regains at 16.5
-             _step(18.0, (0.1, 0.1, -0.3)),                      # j = 2 loses at 17.25
-             _step(19.0, (0.2, 0.1, -0.1))]
+    steps = [_step(15.0, (0.1, -0.2, -0.3), wrinkled=False),    # axisymmetric: not listed
+             _step(15.5, (0.1, -0.1, 0.1)),                      # (j = 2 changed sign here)
+             _step(16.0, (0.1, 0.1, 0.1), harmonics=(8, 9, 6)),  # j = 1 regains at 15.75
+             _step(16.5, (0.1, 0.1, -0.3), harmonics=(8, 9, 13)),   # j = 2 loses at 16.125
+             _step(17.0, (0.2, -0.1, -0.1), harmonics=(8, 15, 13))]  # j = 1 loses at 16.75
     out = _secondaries(steps)
-    assert [(e.bloch, e.kind) for e in out] == [(1, "regains"), (2, "loses")]
-    assert out[0].d_over_h == pytest.approx(16.5) and out[0].bracket == (16.0, 17.0)
+    assert [(e.bloch, e.kind) for e in out] == [(1, "regains"), (2, "loses"), (1, "loses")]
+    assert out[0].d_over_h == pytest.approx(15.75) and out[0].bracket == (15.5, 16.0)
     assert out[0].stable_after and not out[0].first and out[0].harmonic == 7
-    assert out[1].d_over_h == pytest.approx(17.25) and out[1].first
-    assert not out[1].stable_after and out[1].harmonic == 6
-    assert "loses stability in Bloch block j = 2" in out[1].describe(8)
-    assert "the first loss" in out[1].describe(8) and "unstable after the step at d/h = 18" in out[1].describe(8)
+    assert out[1].d_over_h == pytest.approx(16.125) and out[1].first
+    assert not out[1].stable_after and out[1].harmonic == 13      # the negative side's
+    assert out[2].d_over_h == pytest.approx(16.75) and not out[2].first
+    assert out[2].harmonic == 15 and not out[2].located
+    assert out[1].describe(8) == (
+        "the 8-fold branch loses stability in Bloch block j = 2 (harmonic 13) between "
+        "d/h = 16 and 16.5 (~16.12 by interpolation: not located); the first loss; "
+        "unstable after the step at d/h = 16.5")
+    assert replace(out[0], located=True).describe(8) == (
+        "the 8-fold branch regains stability in Bloch block j = 1 (harmonic 7) at "
+        "d/h = 15.75; stable after the step at d/h = 16")
+    d = steps[2].to_dict()
+    assert d["bloch_min"] == [0.1, 0.1, 0.1] and d["bloch_harmonic"] == [8, 9, 6]
+    assert d["stable"] and d["wrinkled"] and d["rotation"] == 1e-9 and d["d_over_h"] == 16.0
+    assert d["blocks"][1] == {"j": 1, "lowest": 0.1, "harmonic": 9, "imaginary": 0.0,
+                              "rotation": 0.0, "values": [0.1]}
+    assert not steps[1].stable and steps[1].to_dict()["stable"] is False
 
 
 def test_no_sign_change_no_event_and_the_record_round_trips():
     steps = (_step(16.0, (0.1, 0.2, 0.3)), _step(17.0, (0.2, 0.1, 0.05)))
     assert _secondaries(steps) == ()
     rec = BranchStability(6, "scipy", steps, (Secondary(16.5, (16.0, 17.0), 1, 7, "loses",
-                                                        False, True),))
+                                                        True, True, True),))
     back = BranchStability.from_dict(rec.to_dict())
     assert back == rec and back.steps[0].stable
     with pytest.raises(ValueError, match="Secondary.kind"):

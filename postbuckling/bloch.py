@@ -138,18 +138,20 @@ class Block:
 
 
 def _paired(wd: WaveDiscretisation) -> tuple:
-    """(rows, C): the j = 0 block without the unpaired harmonic k = -n/2.
+    """(rows, cols): the j = 0 block without the unpaired harmonic k = -n/2.
 
     On n points per period the harmonic n m / 2 has one real function
     (sin(n m theta / 2) at the points), whose derivative vanishes there: a
-    mode of the grid, not of the disk.  C spans, field by field and s node
-    by s node, the functions orthogonal to it; ``rows`` the same for the
-    value rows (with C^T) and drops coefficient k = -n/2 of the
-    coefficient rows, so the block is C_r^T J C."""
+    mode of the grid, not of the disk.  ``cols`` (n, n - 1) spans the
+    functions orthogonal to it; it acts on every group of n unknowns (one
+    field at one s node, or R).  ``rows`` (groups, n, n - 1) acts on every
+    group of n rows: ``cols`` on the value rows, and on the coefficient rows
+    the map that drops k = -n/2 and makes the others real (the pair k, -k of
+    a real function is one complex number).  The block is rows^T J cols,
+    group by group (:func:`_reduce`)."""
     t = wd.n_theta
     alt = (-1.0) ** np.arange(t)[None, :]
     Q = sla.null_space(alt)                                    # (t, t - 1), real
-    cols = sla.block_diag(*([Q] * (2 * wd.n_in + wd.n_out + 1)))
     T = np.zeros((t, t - 1), dtype=complex)    # coefficient rows: k, -k -> real, imaginary
     T[0, 0] = 1.0
     for k in range(1, t // 2):
@@ -158,7 +160,14 @@ def _paired(wd: WaveDiscretisation) -> tuple:
     parts = []
     for count, space in wd.row_spaces:
         parts += [Q if space == "value" else T] * count
-    return sla.block_diag(*parts), cols
+    return np.array(parts), Q
+
+
+def _reduce(A, rows, cols) -> np.ndarray:
+    """rows^T A cols with both acting group by group (:func:`_paired`)."""
+    g, t, r = rows.shape
+    A = (A.reshape(A.shape[0], -1, t) @ cols).reshape(A.shape[0], -1)      # columns
+    return np.einsum("gtk,gtc->gkc", rows, A.reshape(g, t, -1)).reshape(g * r, -1)
 
 
 def _mass(wd: WaveDiscretisation, f: Fields) -> np.ndarray:
@@ -215,8 +224,9 @@ def block(disc: Discretisation, q, delta: float, j: int) -> Block:
     M = _mass(wd, on_period(disc, q))
     C = np.eye(wd.size)
     if j == 0:
-        rows, C = _paired(wd)
-        J, M = rows.T @ J @ C, (rows.T @ M @ C).real
+        rows, cols = _paired(wd)
+        J, M = _reduce(J, rows, cols), _reduce(M, rows, cols).real
+        C = sla.block_diag(*([cols] * (wd.size // wd.n_theta)))
     if j == 0 or 2 * j == disc.m:
         J = J.real.copy() if np.abs(J.imag).max() <= 1e-12 * np.abs(J).max() else J
     return Block(wd, J, M, C, base)

@@ -140,24 +140,36 @@ def branch_rows(linear):
 BLOCH_HARMONICS = (5, 6, 7, 8, 9)
 
 
+#: the radial resolutions of check 5 (the default and a finer one)
+BLOCH_N_IN = (DEFAULTS.n_in, 96)
+
+
+def _bloch_zero(disc, h, d_w):
+    """The lift where harmonic h's eigenvalue in its Bloch block of disc's
+    period crosses zero at axisymmetric states (Brent near the linear d_w)."""
+    m, one = disc.m, disc.with_theta(1)
+    j = min(h % m, m - h % m)
+    start = axisymmetric_branch(one, [0.99 * d_w])[0]
+
+    def lam(delta):
+        q = spread(disc, axisymmetric_branch(one, [delta], start)[0].q)
+        return harmonic_eigenvalue(disc, q, delta, j, h)
+
+    return j, bracketed_root(lam, 0.995 * d_w, 1.005 * d_w, xtol=1e-7).x
+
+
 def bloch_rows(linear, m: int = 7):
     """Check 5: the zero of each harmonic's eigenvalue in its Bloch block of
     the m-fold period, at axisymmetric states, against the toolkit's d_w."""
     d_w = {mt.m: mt.d_w_over_h for mt in linear.modes}
-    disc = discretisation(FIG2, m, DEFAULTS, 2)         # the period's harmonics k m + j, |k| <= 2
-    one = disc.with_theta(1)
+    discs = [discretisation(FIG2, m, DEFAULTS.with_(n_in=n), 2) for n in BLOCH_N_IN]
     rows = []
     for h in BLOCH_HARMONICS:
-        j = min(h % m, m - h % m)
-        start = axisymmetric_branch(one, [0.99 * d_w[h]])[0]
-
-        def lam(delta, j=j, h=h, start=start):
-            q = spread(disc, axisymmetric_branch(one, [delta], start)[0].q)
-            return harmonic_eigenvalue(disc, q, delta, j, h)
-
-        root = bracketed_root(lam, 0.995 * d_w[h], 1.005 * d_w[h], xtol=1e-7).x
-        rows.append([str(j), str(h), f"{d_w[h]:.5f}", f"{root:.5f}",
-                     f"{100 * (root / d_w[h] - 1):+.4f} %"])
+        cells = []
+        for disc in discs:      # the period's harmonics k m + j, |k| <= 2
+            j, root = _bloch_zero(disc, h, d_w[h])
+            cells += [f"{root:.5f}", f"{100 * (root / d_w[h] - 1):+.4f} %"]
+        rows.append([str(j), str(h), f"{d_w[h]:.5f}"] + cells)
     return rows
 
 
@@ -233,10 +245,12 @@ def render() -> str:
         "docs/postbuckling.md section 7) at axisymmetric states: Bloch block j of the "
         "7-fold period holds the harmonics 7k +- j; the lift where the eigenvalue of "
         "harmonic m' in its block crosses zero against `stability threshold --table`'s "
-        "d_w(m') (default grid, n_theta = 2).",
+        f"d_w(m') (n_out = {d.n_out}, n_theta = 2; at n_in = {BLOCH_N_IN[0]} the same lifts "
+        "as check 2's sector zeros, the remainder the 2-D radial resolution).",
         "",
-        markdown_table(("block j", "harmonic m'", "stability d_w(m')/h", "2-D Bloch zero",
-                        "difference"), bloch_rows(linear)),
+        markdown_table(("block j", "harmonic m'", "stability d_w(m')/h",
+                        f"2-D, n_in = {BLOCH_N_IN[0]}", "difference",
+                        f"2-D, n_in = {BLOCH_N_IN[1]}", "difference"), bloch_rows(linear)),
         "",
         f"Check 6: the branches m* - 1, m*, m* + 1 born at d = {BORN_AT:g} d_w(m): the "
         "lowest eigenvalue of each Bloch block j = 0, 1, ... (and the harmonic of its "

@@ -23,7 +23,8 @@ import numpy as np
 from .fvk import Discretisation, Fields
 from .observables import contact_extremes, contact_line, sample, stresses
 
-__all__ = ["branch_curves", "top_view", "surface_view", "hoop_stress_map", "bloch_curves"]
+__all__ = ["branch_curves", "top_view", "surface_view", "hoop_stress_map", "bloch_curves",
+           "bloch_mode"]
 
 #: angular grid points per wavelength 2 pi / m of the maps (default)
 PER_WAVELENGTH = 48
@@ -282,3 +283,26 @@ def bloch_curves(bloch, ax=None, *, m: int | None = None, label: str = ""):
                  fontsize=9)
     ax.legend(fontsize=7, ncol=2)
     return ax
+
+
+def bloch_mode(disc: Discretisation, q, mode, ax=None, n_theta=None, *, cmap="RdBu_r",
+               colorbar=True):
+    """The critical mode of a Bloch block on the whole disk: the Eulerian
+    change of w, Re(exp(i j theta) v), normalised to max 1, on the lifted
+    region of the state (a :class:`~postbuckling.spectra.Mode`,
+    ``postbuckling.spectra.critical_mode``); the contact line drawn."""
+    from basestates import chebyshev
+    ax = _new_axes((5.0, 4.3)) if ax is None else ax
+    n_theta = PER_WAVELENGTH * disc.m + 1 if n_theta is None else int(n_theta)
+    theta = np.linspace(0.0, 2 * np.pi, n_theta)
+    R = contact_line(disc, q, theta)
+    x0 = disc.problem.x0
+    s = chebyshev.nodes(mode.f.shape[0])
+    r = x0 + (R[None, :] - x0) * (1 + s[:, None]) / 2
+    w = mode.on(theta)
+    mesh = ax.pcolormesh(r * np.cos(theta), r * np.sin(theta), w, cmap=cmap, vmin=-1, vmax=1,
+                         shading="gouraud", gid="mode")
+    _draw_contact_line(ax, theta, R, "k")
+    title = (rf"Bloch block $j = {mode.j}$: $\lambda = {mode.value.real:.3g}$, "
+             rf"harmonic {mode.harmonic}")
+    return _finish_map(ax, mesh, r"$w'$ (max 1)", colorbar, title)

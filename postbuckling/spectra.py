@@ -32,11 +32,12 @@ import scipy.sparse.linalg as spla
 from harness.blas import single_threaded
 from pathfollow import Factors
 
-from .bloch import Block, block, rotation
+from .bloch import Block, block, on_period, rotation
 from .fvk import Discretisation
+from .mapped import Patch
 
 __all__ = ["SHIFT", "ROTATION_OVERLAP", "BACKENDS", "Spectrum", "spectrum", "BlockVerdict",
-           "verdicts", "stable", "harmonic_eigenvalue"]
+           "verdicts", "stable", "harmonic_eigenvalue", "Mode", "critical_mode"]
 
 #: the shift of the shift-invert transformation (below the rotation's zero)
 SHIFT = -0.05
@@ -185,3 +186,47 @@ def harmonic_eigenvalue(disc: Discretisation, q, delta: float, j: int, wavenumbe
         raise ValueError(f"no eigenvalue of harmonic {wavenumber} among the {k} of block "
                          f"j = {j} nearest {SHIFT}: is |k m +- j| = {wavenumber} in it?")
     return float(min(found))
+
+
+@dataclass(frozen=True, eq=False)
+class Mode:
+    """The critical mode of a block: the lowest eigenvalue (rotation left
+    out), and the Eulerian change of W it carries, f = dW - W_x (1 + s)/2 dR
+    on the lifted patch, as the Bloch wave's periodic part v on the period's
+    points (n_in, n): w' = Re(exp(i j theta) v) (the mass of the pencil)."""
+
+    j: int
+    value: complex
+    harmonic: int
+    f: np.ndarray
+    wave: object
+
+    def on(self, theta) -> np.ndarray:
+        """w'(s_i, theta) at any theta (n_in, len(theta)): the wave's Fourier
+        series, normalised to max |w'| = 1."""
+        theta = np.atleast_1d(theta)
+        c = self.f @ self.wave.to_coefficients.T                       # (n_in, n)
+        e = np.exp(1j * np.outer(self.wave.harmonics, theta))          # (n, len)
+        w = (c @ e).real
+        return w / np.abs(w).max()
+
+
+def critical_mode(disc: Discretisation, q, delta: float, j: int, k: int = 6) -> Mode:
+    """The lowest mode of block j of the sector state q (rotation left out)."""
+    b = block(disc, q, delta, j)
+    s = spectrum(b, k)
+    keep = list(range(s.values.size))
+    if j == 0:
+        W_rot = _w_part(b.disc, rotation(disc, q))
+        over = [_overlap(_w_part(b.disc, v), W_rot) for v in s.vectors.T]
+        if over and max(over) > ROTATION_OVERLAP:
+            keep.remove(int(np.argmax(over)))
+    i = min(keep, key=lambda i: s.values[i].real)
+    y = b.disc.unpack(s.vectors[:, i])
+    f = on_period(disc, q)
+    inner = Patch(b.disc.n_in, b.disc.basis.state, np.full(b.disc.n_theta, disc.problem.x0),
+                  f.R)
+    carried = inner.dx(f.W) * (1 + inner.s[:, None]) / 2
+    eulerian = y.W - carried * y.R[None, :]
+    return Mode(j, complex(s.values[i]), _dominant(b, s.vectors[:, i]), eulerian,
+                b.disc.basis.wave)

@@ -85,3 +85,24 @@ def test_block_verdict_reads_its_sign():
     d = BlockVerdict(0, (0.2, 0.3), 0.2, 0, 1e-9, -1e-8).to_dict()
     assert d == {"j": 0, "lowest": 0.2, "harmonic": 0, "imaginary": 1e-9,
                  "rotation": -1e-8, "values": [0.2, 0.3]}
+
+
+def test_the_critical_mode_is_a_bloch_wave_of_its_block():
+    """On a circle the mode's w' (sampled, numpy's FFT: independent of the
+    block's own basis) holds only the harmonics 8 k +- 1 of block j = 1, and
+    the dominant one is the harmonic the verdict names (7)."""
+    from postbuckling.spectra import critical_mode
+    coarse = Settings(n_in=40, n_theta=4, energy_tol=1e-2, tail_tol=0.1)
+    br = follow(FIG2, 8, [15.9], coarse)
+    s = br.steps[0]
+    mode = critical_mode(br.grid(s), s.q, s.d_over_h, 1)
+    assert mode.value.real < 0 and mode.harmonic == 7
+    theta = np.linspace(0, 2 * np.pi, 720, endpoint=False)
+    c = np.abs(np.fft.rfft(mode.on(theta)[mode.f.shape[0] // 2]))
+    assert int(np.argmax(c)) == 7
+    other = [n for n in range(c.size) if n % 8 not in (1, 7)]
+    assert c[other].max() < 1e-10 * c.max()
+    from postbuckling import plot
+    ax = plot.bloch_mode(br.grid(s), s.q, mode)
+    assert any(getattr(x, "get_gid", lambda: None)() == "mode" for x in ax.collections)
+    assert "j = 1" in ax.get_title() and "harmonic 7" in ax.get_title()

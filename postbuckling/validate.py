@@ -168,7 +168,8 @@ def bloch_rows(linear, m: int = 7):
         cells = []
         for disc in discs:      # the period's harmonics k m + j, |k| <= 2
             j, root = _bloch_zero(disc, h, d_w[h])
-            cells += [f"{root:.5f}", f"{100 * (root / d_w[h] - 1):+.4f} %"]
+            p = 100 * (root / d_w[h] - 1)
+            cells += [f"{root:.5f}", f"{0.0 if abs(p) < 5e-5 else p:+.4f} %"]   # no -0.0000
         rows.append([str(j), str(h), f"{d_w[h]:.5f}"] + cells)
     return rows
 

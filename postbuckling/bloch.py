@@ -41,7 +41,7 @@ from harness.blas import single_threaded
 
 from .angular import Period
 from .dual import Dual, Pair
-from .fvk import Discretisation, Fields, _blocks, punch_rows
+from .fvk import Discretisation, Fields, projection, punch_rows, row_blocks
 from .mapped import Patch
 
 __all__ = ["WaveBasis", "WaveDiscretisation", "Block", "block", "wave_jacobian", "on_period",
@@ -175,10 +175,9 @@ def _mass(wd: WaveDiscretisation, f: Fields) -> np.ndarray:
     the collocated Eulerian change of W (at fixed x): the change at fixed s,
     dW, less what moving the detachment line carries along
     (x = x0 + l (1 + s) / 2), as in the toolkit's pencil."""
-    from .fvk import _project
     n, t = wd.n_in, wd.n_theta
     inner = Patch(n, wd.basis.state, np.full(t, wd.problem.x0), f.R)
-    P = _project(n)
+    P = projection(n)
     sc = (inner.length / 2) ** 4
     M = np.zeros((wd.size, wd.size))
     M[:(n - 4) * t, :n * t] = np.kron(P, np.diag(sc))
@@ -210,7 +209,7 @@ def wave_jacobian(disc: Discretisation, q, delta: float, j: int) -> tuple:
                        Dual(f.phi_in, E[a:b].reshape(wd.n_in, t, -1)),
                        Dual(f.phi_out, E[b:c].reshape(wd.n_out, t, -1)),
                        Dual(f.R, E[c:]))
-        out = _blocks(wd, duals, delta)
+        out = row_blocks(wd, duals, delta)
         cols.append(np.concatenate([x.t.reshape(-1, c1 - c0) for x in out]))
         if base is None:
             base = np.concatenate([np.ravel(x.b) for x in out])

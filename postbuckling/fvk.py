@@ -40,7 +40,7 @@ from .dual import act, stack
 from .mapped import Patch, along_s
 
 __all__ = ["Discretisation", "Fields", "residual", "jacobian", "harmonic_rows", "punch_jets",
-           "punch_rows"]
+           "punch_rows", "row_blocks", "projection"]
 
 _STEP = 1e-30          # complex step in R
 
@@ -142,7 +142,9 @@ def punch_jets(n) -> np.ndarray:
     return np.stack([np.ones(2), p, p * (p - 1), p * (p - 1) * (p - 2)])
 
 
-def _project(n):
+def projection(n):
+    """The Driscoll-Hale resampling of n second-kind values onto the n - 4
+    first-kind points where the fourth-order equations are collocated."""
     return chebyshev.resample(n, n - 4)
 
 
@@ -156,9 +158,11 @@ def _per_theta(a, like):
     return a.reshape((-1,) + (1,) * (like.ndim - 2))
 
 
-def _blocks(disc, f: Fields, delta, d: Fields | None = None) -> list:
+def row_blocks(disc, f: Fields, delta, d: Fields | None = None) -> list:
     """The row blocks: the residual at f (d None), or its linearisation at f
-    in the field directions d (batched, R held fixed)."""
+    in the field directions d (batched, R held fixed).  With f's arrays
+    :class:`~postbuckling.dual.Dual`, the residual and its changes
+    (postbuckling.bloch)."""
     pr = disc.problem
     inner, outer = disc.patches(f.R)
     ww = pr.kappa / 2          # 6 (1 - nu^2): the coefficient of [W, W] in compatibility
@@ -166,7 +170,7 @@ def _blocks(disc, f: Fields, delta, d: Fields | None = None) -> list:
     W, Pi, Po = (d.W, d.phi_in, d.phi_out) if lin else (f.W, f.phi_in, f.phi_out)
     sc_in = _per_theta((inner.length / 2) ** 4, W)
     sc_out = _per_theta((outer.length / 2) ** 4, W)
-    P_in, P_out = _project(disc.n_in), _project(disc.n_out)
+    P_in, P_out = projection(disc.n_in), projection(disc.n_out)
 
     dW0 = inner.derivatives(f.W)
     dP0 = inner.derivatives(f.phi_in)
@@ -216,7 +220,7 @@ def _flat(blocks, batch: bool):
 
 def residual(disc: Discretisation, q, delta: float) -> np.ndarray:
     """The residual G(q; delta) of the discrete equations (module docstring)."""
-    return _flat(_blocks(disc, disc.unpack(q), delta), False)
+    return _flat(row_blocks(disc, disc.unpack(q), delta), False)
 
 
 def jacobian(disc: Discretisation, q, delta: float) -> np.ndarray:
@@ -232,7 +236,7 @@ def jacobian(disc: Discretisation, q, delta: float) -> np.ndarray:
         parts = [np.zeros(shape + eye.shape[-1:]) for shape in shapes]
         parts[k] = eye
         d = Fields(parts[0], parts[1], parts[2], None)
-        cols.append(_flat(_blocks(disc, f, delta, d), True))
+        cols.append(_flat(row_blocks(disc, f, delta, d), True))
     J = np.hstack(cols + [np.zeros((disc.size, n_r))])
     start = n_w + n_p + n_o
     for j in range(n_r):

@@ -234,7 +234,11 @@ def _text(branch: Branch, check=None) -> str:
 def _json(branch: Branch, sheet, check=None) -> str:
     d = branch.to_dict()
     if branch.bloch is not None:
-        for step, b in zip(d["steps"], branch.bloch.steps):
+        by_lift = {b.d_over_h: b for b in branch.bloch.steps}
+        for step in d["steps"]:           # a resumed record may cover fewer steps
+            b = by_lift.get(step["d_over_h"])
+            if b is None:
+                continue
             step.update({k: v for k, v in b.to_dict().items()
                          if k not in ("d_over_h", "wrinkled", "stable")})
             step["bloch_stable"] = b.stable
@@ -297,6 +301,8 @@ def _follow(args) -> int:
     finally:
         if bar is not None:
             bar.close()
+    if resume is not None and resume.bloch is not None and not args.stability:
+        branch = replace(branch, bloch=resume.bloch)     # kept: its steps are this branch's
     if args.stability and branch.steps:
         bar = None
         if not args.no_progress:

@@ -291,4 +291,9 @@ def test_follow_with_stability_reports_each_step_and_stores_it(capsys, tmp_path)
     assert 15.9 < regained[0]["d_over_h"] < 16.7
     stored = store.read(target)
     assert stored.bloch is not None
+    code, out2, err = run(["follow", "--m", "8", "--d-range", "15.5,15.9,16.7", *FIG2, *COARSE,
+                           "--json", "--no-progress", "--out", str(target), "--resume"], capsys)
+    assert code == 0, err                       # resumed without --stability: the record kept
+    assert json.loads(out2)["secondary"] == d["secondary"]
+    assert store.read(target).bloch is not None
     assert [b.lowest for b in stored.bloch.steps[0].blocks] == d["steps"][0]["bloch_min"]

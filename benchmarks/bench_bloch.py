@@ -56,7 +56,8 @@ def main():
                                       assembly_seconds=t1 - t0, eigen_seconds=t2 - t1,
                                       lowest=float(sp.values[0].real)))
     print("(a) one block at d/h = 17, m = 7, n_in = 64, n_out = 24")
-    print(C.table(rows, ["n_theta", "j", "unknowns", "assembly s", "eigenvalues s", "lowest"]))
+    print(C.table(rows, ["n_theta", "j", "unknowns", "assembly s", "eigenvalues s",
+                        "lowest (block 0: the rotation)"]))
     d_w = find_threshold(FIG2).d_w_over_h
     lifts = np.linspace(0.8 * d_w, 2.0 * d_w, 6 if args.quick else 25)
     t0 = time.perf_counter()

@@ -9,8 +9,10 @@ angular resolution n_theta = 4, 6, 8, 10 at n_in = 64, with the block's size;
 every step (follow + postbuckling.secondary.along) in at most 10 minutes,
 at the default grid (not the adapted one: states past ~1.1 d_w are not
 resolved there, so this measures the cost, not a result), split between the
-branch and the eigenproblems.  Nothing is asserted: a missed target is
-printed MISSED.
+branch and the eigenproblems; (c) the states at d/h = 20, 22, 24 on the
+finer grid (n_in, n_out, n_theta) = (80, 24, 16), their indicators and the
+lowest eigenvalue of each block (docs/postbuckling.md section 7; about
+20 min).  Nothing is asserted: a missed target is printed MISSED.
 
 Run: ``.venv/bin/python benchmarks/bench_bloch.py [--quick]``; writes
 ``benchmarks/results/bench_bloch.json``.
@@ -26,13 +28,16 @@ import numpy as np
 from postbuckling import DEFAULTS, follow
 from postbuckling.bloch import block
 from postbuckling.secondary import along
-from postbuckling.spectra import spectrum
+from postbuckling.spectra import spectrum, verdicts
 from postbuckling.validate import FIG2
 from stability import find_threshold
 
 NAME = "bench_bloch"
 TARGET_SECONDS = 600.0
 N_THETA = (4, 6, 8, 10)
+#: part (c): the finer grid and its lifts
+FINE = dict(n_in=80, n_out=24, n_theta=16)
+FINE_LIFTS = (20.0, 22.0, 24.0)
 
 
 def main():
@@ -76,6 +81,24 @@ def main():
                          converged_steps=sum(s.converged for s in br.steps),
                          secondary=[e.to_dict() for e in bloch.secondary],
                          bloch=bloch.to_dict())
+    if not args.quick:
+        t0 = time.perf_counter()
+        fine = follow(FIG2, 7, FINE_LIFTS, DEFAULTS.with_(**FINE))
+        t_fine = time.perf_counter() - t0
+        out["fine"] = dict(grid=FINE, branch_seconds=t_fine, states=[])
+        print(f"(c) the states on the grid {FINE} (branch {t_fine:.0f} s):")
+        for s in fine.steps:
+            t0 = time.perf_counter()
+            v = verdicts(fine.grid(s), s.q, s.d_over_h)
+            t_v = time.perf_counter() - t0
+            print(f"  d/h = {s.d_over_h:g}: converged {s.converged} (energy gap "
+                  f"{s.energy_gap:.1e}, angular tail {s.angular_tail:.1e}); lowest per block "
+                  + ", ".join(f"{b.lowest:.4f} ({b.harmonic})" for b in v)
+                  + f"; rotation {v[0].rotation:.1e}; {t_v:.0f} s")
+            out["fine"]["states"].append(dict(d_over_h=s.d_over_h, converged=s.converged,
+                                              energy_gap=s.energy_gap,
+                                              angular_tail=s.angular_tail, seconds=t_v,
+                                              blocks=[b.to_dict() for b in v]))
     C.write_json(NAME, out, args.out)
 
 

@@ -1,11 +1,12 @@
 """postbuckling.spectra: the Bloch spectra of wrinkled states and the verdict.
 
-The claims of issue 19 on the Fig. 2 sheet, frictionless, at a coarse grid
-(n_in, n_out, n_theta = 48, 16, 4; the onset lifts there: d_w(7) = 15.374,
-d_w(8) = 15.676): the branch of m* = 7 is born stable against every block;
-the 8-fold branch is born unstable in the blocks that hold the harmonics 7
-and 6 (j = 1, 2) and restabilises further up; the rotation's eigenvalue is
-the angular aliasing and falls with n_theta.
+The claims of issue 19 on the Fig. 2 sheet, frictionless, at the default
+grid (64, 24, 6; every state here meets its indicators): the 8-fold branch
+is born unstable in the block that holds m* = 7 (j = 1) and restabilises by
+d/h = 16.6 (the births of m* - 1, m*, m* + 1 in every block are README check
+6, recomputed by tests/test_readme.py); the rotation's eigenvalue is the
+angular aliasing and falls with n_theta; SLEPc finds scipy's eigenvalues;
+the critical mode is a Bloch wave of its block.
 """
 import numpy as np
 import pytest
@@ -16,12 +17,12 @@ from postbuckling.bloch import block
 from postbuckling.spectra import BlockVerdict, spectrum, stable, verdicts
 
 FIG2 = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0)
-COARSE = Settings()          # the defaults (64, 24, 6): every state here meets the indicators
+GRID = Settings()            # the defaults (64, 24, 6)
 
 
 @pytest.fixture(scope="module")
 def branch_8():
-    return follow(FIG2, 8, [15.75, 16.6], COARSE)
+    return follow(FIG2, 8, [15.75, 16.6], GRID)
 
 
 def _verdicts(branch, i, blocks=None):
@@ -30,26 +31,16 @@ def _verdicts(branch, i, blocks=None):
     return verdicts(branch.grid(s), s.q, s.d_over_h, blocks=blocks)
 
 
-def test_the_branch_of_m_star_is_born_stable_against_every_block():
-    br = follow(FIG2, 7, [15.45], COARSE)
-    v = _verdicts(br, 0)
-    assert [b.j for b in v] == [0, 1, 2, 3]
-    assert stable(v)
-    assert [b.harmonic for b in v] == [7, 6, 5, 4]       # each block's softest harmonic
-    assert all(abs(b.imaginary) < 1e-6 for b in v)
-    assert v[0].rotation is not None and abs(v[0].rotation) < 1e-6
-    assert all(b.rotation is None for b in v[1:])
-
-
 def test_another_branch_is_born_unstable_where_m_star_lives_and_restabilises(branch_8):
-    onset = _verdicts(branch_8, 0, blocks=(1, 2, 3))
-    assert not stable(onset) and [b.j for b in onset] == [1, 2, 3]
+    """(The verdicts of the branches m* - 1, m*, m* + 1 at birth, every block,
+    are README check 6, recomputed by tests/test_readme.py.)"""
+    onset = _verdicts(branch_8, 0, blocks=(1,))
+    assert not stable(onset) and onset[0].j == 1
     assert onset[0].lowest < 0 and onset[0].harmonic == 7      # j = 1 holds 8 - 1
-    assert onset[1].lowest < 0 and onset[1].harmonic == 6      # j = 2 holds 8 - 2
-    assert onset[2].lowest > 0
-    later = _verdicts(branch_8, 1, blocks=(1, 2))
+    later = _verdicts(branch_8, 1, blocks=(1,))
     assert stable(later) and later[0].harmonic == 7
     assert later[0].lowest > onset[0].lowest
+    assert all(abs(b.imaginary) < 1e-6 for b in onset + later)
 
 
 def test_the_rotation_eigenvalue_is_the_aliasing_and_falls_with_n_theta():

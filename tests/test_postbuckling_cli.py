@@ -297,3 +297,25 @@ def test_follow_with_stability_reports_each_step_and_stores_it(capsys, tmp_path)
     assert json.loads(out2)["secondary"] == d["secondary"]
     assert store.read(target).bloch is not None
     assert [b.lowest for b in stored.bloch.steps[0].blocks] == d["steps"][0]["bloch_min"]
+
+
+def test_stability_of_an_unresolved_state_exits_1_naming_the_indicator(capsys):
+    """The coarse grid at the default tolerances: the verdicts are printed,
+    the state's missed indicator named with its remedy, exit 1."""
+    code, out, err = run(["stability", "--m", "7", "--d-over-h", "15.6", *FIG2, "--n-in", "40",
+                          "--n-theta", "4"], capsys)
+    assert code == 1
+    assert "stable against every angular perturbation" in out
+    assert "is not resolved" in err and "raise" in err
+
+
+def test_stability_with_slepc_gives_scipy_s_verdict(capsys, slepc):
+    argv = ["stability", "--m", "7", "--d-over-h", "15.6", *FIG2, *COARSE, "--json",
+            "--eigenvalues", "4"]
+    code, out, err = run(argv, capsys)
+    assert code == 0, err
+    code2, out2, err2 = run(argv + ["--backend", "slepc"], capsys)
+    assert code2 == 0, err2
+    a, b = json.loads(out), json.loads(out2)
+    assert b["backend"] == "slepc" and a["bloch_harmonic"] == b["bloch_harmonic"]
+    assert a["bloch_min"] == pytest.approx(b["bloch_min"], abs=1e-6)

@@ -45,7 +45,7 @@ from .fvk import Discretisation, Fields, projection, punch_rows, row_blocks
 from .mapped import Patch
 
 __all__ = ["WaveBasis", "WaveDiscretisation", "Block", "block", "wave_jacobian", "on_period",
-           "rotation"]
+           "rotation", "carried"]
 
 #: the entries (unknowns x batch) of one tangent array in an assembly chunk
 _CHUNK = 4_000_000
@@ -110,10 +110,9 @@ def on_period(disc: Discretisation, q) -> Fields:
 def rotation(disc: Discretisation, q) -> np.ndarray:
     """y_rot = d q / d theta on the period's points (the rotation's neutral
     direction; real), in the unknowns of block 0."""
-    period = Period(disc.m, 2 * disc.n_theta)
+    wd = _wave_discretisation(disc, 0)
     f = on_period(disc, q)
-    D = period.d
-    wd = WaveDiscretisation(disc.problem, disc.m, disc.n_in, disc.n_out, period.n, 0)
+    D = wd.basis.state.d
     return wd.pack(Fields(f.W @ D.T, f.phi_in @ D.T, f.phi_out @ D.T, D @ f.R))
 
 
@@ -170,32 +169,46 @@ def _reduce(A, rows, cols) -> np.ndarray:
     return np.einsum("gtk,gtc->gkc", rows, A.reshape(g, t, -1)).reshape(g * r, -1)
 
 
+def carried(wd: WaveDiscretisation, f: Fields) -> np.ndarray:
+    """W_x (1 + s) / 2 at the lifted patch's nodes (n_in, n): the change of W
+    at fixed s that moving the detachment line by dR = 1 carries along
+    (x = x0 + l (1 + s) / 2); the Eulerian change is dW - carried dR."""
+    inner = Patch(wd.n_in, wd.basis.state, np.full(wd.n_theta, wd.problem.x0), f.R)
+    return inner.dx(f.W) * (1 + inner.s[:, None]) / 2
+
+
 def _mass(wd: WaveDiscretisation, f: Fields) -> np.ndarray:
     """M y = (l / 2)^4 P (dW - W_x (1 + s) / 2 dR) on the W-equation rows:
     the collocated Eulerian change of W (at fixed x): the change at fixed s,
     dW, less what moving the detachment line carries along
     (x = x0 + l (1 + s) / 2), as in the toolkit's pencil."""
     n, t = wd.n_in, wd.n_theta
-    inner = Patch(n, wd.basis.state, np.full(t, wd.problem.x0), f.R)
     P = projection(n)
-    sc = (inner.length / 2) ** 4
+    sc = ((f.R - wd.problem.x0) / 2) ** 4
     M = np.zeros((wd.size, wd.size))
     M[:(n - 4) * t, :n * t] = np.kron(P, np.diag(sc))
-    carried = inner.dx(f.W) * (1 + inner.s[:, None]) / 2          # (n, t)
     start = sum(wd.sizes[:3])
-    M[:(n - 4) * t, start:] = -np.einsum("ik,kt,tu->itu", P, carried,
+    M[:(n - 4) * t, start:] = -np.einsum("ik,kt,tu->itu", P, carried(wd, f),
                                          np.diag(sc)).reshape((n - 4) * t, t)
     return M
+
+
+def _wave_discretisation(disc: Discretisation, j: int) -> WaveDiscretisation:
+    if not 0 <= j <= disc.m // 2:
+        raise ValueError(f"j = {j}: the Bloch index runs over 0 .. floor(m / 2) = {disc.m // 2}")
+    return WaveDiscretisation(disc.problem, disc.m, disc.n_in, disc.n_out, 2 * disc.n_theta, j)
 
 
 def wave_jacobian(disc: Discretisation, q, delta: float, j: int) -> tuple:
     """(wd, J, residual): the Jacobian of the whole period in Bloch waves j
     about the sector state q (every unknown of ``wd``, unreduced), and the
     state's residual on the period grid."""
-    if not 0 <= j <= disc.m // 2:
-        raise ValueError(f"j = {j}: the Bloch index runs over 0 .. floor(m / 2) = {disc.m // 2}")
-    f = on_period(disc, q)
-    wd = WaveDiscretisation(disc.problem, disc.m, disc.n_in, disc.n_out, 2 * disc.n_theta, j)
+    wd = _wave_discretisation(disc, j)
+    return (wd,) + _jacobian(wd, on_period(disc, q), delta)
+
+
+def _jacobian(wd: WaveDiscretisation, f: Fields, delta: float) -> tuple:
+    """(J, residual) of :func:`wave_jacobian` for the state f on the period."""
     S = wd.size
     t = wd.n_theta
     a, b, c = np.cumsum(wd.sizes[:3])
@@ -213,14 +226,16 @@ def wave_jacobian(disc: Discretisation, q, delta: float, j: int) -> tuple:
         cols.append(np.concatenate([x.t.reshape(-1, c1 - c0) for x in out]))
         if base is None:
             base = np.concatenate([np.ravel(x.b) for x in out])
-    return wd, np.hstack(cols), base
+    return np.hstack(cols), base
 
 
 @single_threaded
 def block(disc: Discretisation, q, delta: float, j: int) -> Block:
     """Bloch block j of the sector state q at lift delta (module docstring)."""
-    wd, J, base = wave_jacobian(disc, q, delta, j)
-    M = _mass(wd, on_period(disc, q))
+    wd = _wave_discretisation(disc, j)
+    f = on_period(disc, q)
+    J, base = _jacobian(wd, f, delta)
+    M = _mass(wd, f)
     C = np.eye(wd.size)
     if j == 0:
         rows, cols = _paired(wd)

@@ -34,7 +34,7 @@ from .observables import energy, force
 from .refine import TOLERANCES as RESOLUTION_TOLERANCES, resolution_check
 from .secondary import along
 from .settings import DEFAULTS, HELP, Settings
-from .spectra import BACKENDS, verdicts
+from .spectra import BACKENDS, stable as all_stable, verdicts
 from . import store
 
 __all__ = ["main"]
@@ -362,7 +362,7 @@ def _stability(args) -> int:
             raise ComputationFailed(f"no state at d/h = {args.d_over_h:g}: {branch.message}")
         s = branch.steps[-1]
         blocks = verdicts(branch.grid(s), s.q, s.d_over_h, args.eigenvalues, args.backend)
-    stable = all(b.stable for b in blocks)
+    stable = all_stable(blocks)
     ok = s.converged and s.feasible
     out = {"m": args.m, "d_over_h": s.d_over_h, "d_w_over_h": branch.d_w_over_h,
            "wrinkled": s.wrinkled, "converged": ok, "stable": stable,

@@ -32,9 +32,8 @@ import scipy.sparse.linalg as spla
 from harness.blas import single_threaded
 from pathfollow import Factors
 
-from .bloch import Block, block, on_period, rotation
+from .bloch import Block, block, carried, on_period, rotation
 from .fvk import Discretisation
-from .mapped import Patch
 
 __all__ = ["SHIFT", "ROTATION_OVERLAP", "BACKENDS", "Spectrum", "spectrum", "BlockVerdict",
            "verdicts", "stable", "harmonic_eigenvalue", "Mode", "critical_mode"]
@@ -139,6 +138,17 @@ def _overlap(a, b) -> float:
     return float(abs(np.vdot(a.ravel(), b.ravel())) / (na * nb))
 
 
+def _rotation_index(disc: Discretisation, q, b: Block, s: Spectrum):
+    """The index in ``s`` of block 0's rotation mode (its W parallel to that
+    of dq/dtheta, |cos| > ROTATION_OVERLAP), or None (another block, or an
+    axisymmetric state: dq/dtheta = 0)."""
+    if b.disc.j != 0:
+        return None
+    W_rot = _w_part(b.disc, rotation(disc, q))
+    over = [_overlap(_w_part(b.disc, v), W_rot) for v in s.vectors.T]
+    return int(np.argmax(over)) if over and max(over) > ROTATION_OVERLAP else None
+
+
 def verdicts(disc: Discretisation, q, delta: float, k: int = 6, backend: str = "scipy",
              blocks=None) -> tuple:
     """The BlockVerdict of the blocks ``blocks`` (default: every j = 0 ..
@@ -148,14 +158,10 @@ def verdicts(disc: Discretisation, q, delta: float, k: int = 6, backend: str = "
         b = block(disc, q, delta, j)
         s = spectrum(b, k, backend)
         keep = np.ones(s.values.size, dtype=bool)
-        rot = None
-        if j == 0:
-            W_rot = _w_part(b.disc, rotation(disc, q))
-            over = [_overlap(_w_part(b.disc, v), W_rot) for v in s.vectors.T]
-            if over and max(over) > ROTATION_OVERLAP:
-                i = int(np.argmax(over))
-                keep[i] = False
-                rot = float(s.values[i].real)
+        r = _rotation_index(disc, q, b, s)
+        rot = None if r is None else float(s.values[r].real)
+        if r is not None:
+            keep[r] = False
         vals, vecs = s.values[keep], s.vectors[:, keep]
         i = int(np.argmin(vals.real))
         out.append(BlockVerdict(j, tuple(float(v) for v in vals.real), float(vals[i].real),
@@ -215,18 +221,9 @@ def critical_mode(disc: Discretisation, q, delta: float, j: int, k: int = 6) -> 
     """The lowest mode of block j of the sector state q (rotation left out)."""
     b = block(disc, q, delta, j)
     s = spectrum(b, k)
-    keep = list(range(s.values.size))
-    if j == 0:
-        W_rot = _w_part(b.disc, rotation(disc, q))
-        over = [_overlap(_w_part(b.disc, v), W_rot) for v in s.vectors.T]
-        if over and max(over) > ROTATION_OVERLAP:
-            keep.remove(int(np.argmax(over)))
-    i = min(keep, key=lambda i: s.values[i].real)
+    r = _rotation_index(disc, q, b, s)
+    i = min((i for i in range(s.values.size) if i != r), key=lambda i: s.values[i].real)
     y = b.disc.unpack(s.vectors[:, i])
-    f = on_period(disc, q)
-    inner = Patch(b.disc.n_in, b.disc.basis.state, np.full(b.disc.n_theta, disc.problem.x0),
-                  f.R)
-    carried = inner.dx(f.W) * (1 + inner.s[:, None]) / 2
-    eulerian = y.W - carried * y.R[None, :]
+    eulerian = y.W - carried(b.disc, on_period(disc, q)) * y.R[None, :]
     return Mode(j, complex(s.values[i]), _dominant(b, s.vectors[:, i]), eulerian,
                 b.disc.basis.wave)

@@ -45,6 +45,13 @@ def lifted_fields(N, W, Psi, x0, X, x) -> dict:
                 Psi=Psi_x, dPsi=dPsi, sigma_rr=Psi_x / x, sigma_tt=dPsi)
 
 
+def line_reaction(N, W, x0, X):
+    """-W'''(X^-) from the values W on the N Chebyshev nodes of [x0, X]
+    (holomorphic in W and X, like :func:`lifted_fields`)."""
+    c = 2.0 / (X - x0)
+    return -c ** 3 * (cheb.diff(N, 3)[-1] @ W)
+
+
 def _frozen_array(a) -> np.ndarray:
     a = np.array(a, dtype=float)
     a.setflags(write=False)
@@ -112,7 +119,7 @@ class BaseState:
 
     A BaseState is also what the perturbation operator reads (the field
     protocol of :mod:`stability.profile`): ``x_in``, ``x_out``, ``nu``, ``A``,
-    ``slip_front`` and ``sample(x)``.
+    ``slip_front``, ``friction``, ``line_reaction`` and ``sample(x)``.
     """
 
     problem: Problem
@@ -188,6 +195,18 @@ class BaseState:
         if np.any(x < self.problem.x0 - 1e-12) or np.any(x > self.X + 1e-12):
             raise ValueError("lifted(x) takes x in [x0, X]; use profile() for the contact region")
         return lifted_fields(self.N, self.W, self.Psi, self.problem.x0, self.X, x)
+
+    @property
+    def friction(self) -> float:
+        """The friction traction per unit area where the sheet slides next to the
+        detachment line, tau / A (``Problem.friction``; 0 frictionless)."""
+        return self.problem.friction
+
+    @property
+    def line_reaction(self) -> float:
+        """The plane's line reaction at the detachment line, -W'''(X^-) (> 0:
+        compressive)."""
+        return line_reaction(self.N, self.W, self.problem.x0, self.X)
 
     @property
     def sigma_rr_X(self) -> float:

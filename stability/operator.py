@@ -291,6 +291,24 @@ def _phi_inner_rows(m, x0):
     return _span_rows(np.column_stack([_power_derivs(m, x0), _power_derivs(m + 2, x0)]))
 
 
+def line_jumps(m, X, friction, nu) -> np.ndarray:
+    """The jumps (lifted - flat) of phi and its first three derivatives at X
+    per unit displacement dR of the detachment line, R = X + dR cos(m theta),
+    when the contact region slides against the friction f (docs/derivation.md
+    section 4):
+
+        (f X^2 / (m^2 - 1), f X / (m^2 - 1), -nu f, -(1 - nu) f / X).
+
+    The friction's potential V = -f r acts where the sheet rests, so the base
+    state's Airy function is not C^3 across the line (its jumps J0..J3 of
+    :mod:`postbuckling.friction`); moving the line by dR cos(m theta) changes
+    those jumps by dJ_j and carries the base state's jump of the next
+    derivative: [phi^(j)] = dJ_j - [Phi0^(j+1)] dR.  Zero without friction.
+    """
+    mm = m * m
+    return friction * np.array([X * X / (mm - 1), X / (mm - 1), -nu, -(1 - nu) / X])
+
+
 @dataclass(frozen=True, eq=False)
 class Blocks:
     """The collocated operators of one mode (rows scaled by (x / x_out)^2).
@@ -301,7 +319,9 @@ class Blocks:
         (on the grid's n nodes: Zf is n x (N - 4))
     coupled model only (else None): brW, the rows of [W0, .]_m; bend, those of
     L_m^2 (for phi); Cp, Zp, phi's span rows at both ends and their null
-    space; kappa = 12 (1 - nu^2)
+    space; kappa = 12 (1 - nu^2); Cpf, the same rows' dependence on f (the
+    moving line's friction jumps, :func:`line_jumps`; None without friction):
+    Cp phi + Cpf f = 0
     """
 
     lhs_f: np.ndarray
@@ -313,6 +333,7 @@ class Blocks:
     Cp: np.ndarray | None = None
     Zp: np.ndarray | None = None
     kappa: float | None = None
+    Cpf: np.ndarray | None = None
 
 
 def blocks(grid: ModeGrid, base, model: str, A: float, load_multiplier: bool = False) -> Blocks:
@@ -344,8 +365,16 @@ def blocks(grid: ModeGrid, base, model: str, A: float, load_multiplier: bool = F
              else _phi_stuck_rows(m, base.x_out, front, base.nu))
     Cp = np.vstack([_phi_inner_rows(m, base.x_in) @ _end_rows(D, c, 0),
                     outer @ _end_rows(D, c, -1)])
+    fr = getattr(base, "friction", 0.0)
+    Cpf = None
+    if fr:
+        # the line moves by dR = f''(X) / reaction (f''(X) = -W0'''(X) dR), and
+        # phi's flat-side jets at X are the lifted side's minus the jumps
+        dR = c ** 2 * D[2][-1] / base.line_reaction
+        jump = outer @ line_jumps(m, base.x_out, fr, base.nu)
+        Cpf = np.vstack([np.zeros((2, grid.n)), -jump[:, None] * dR[None, :]])
     return Blocks(lhs_f, rhs_f, Cf, Zf, brW=brW, bend=bend, Cp=Cp, Zp=_null(Cp),
-                  kappa=12.0 * (1.0 - base.nu ** 2))
+                  kappa=12.0 * (1.0 - base.nu ** 2), Cpf=Cpf)
 
 
 # --------------------------------------------------------------- reduce ----
@@ -415,15 +444,22 @@ def reduce(grid: ModeGrid, b: Blocks, model: str, full: bool = False) -> Pencil:
             K = np.vstack([b.lhs_f, b.Cf]) @ grid.S
             M = np.vstack([b.rhs_f, np.zeros((nb, n))]) @ grid.S
         return Pencil(b.lhs_f @ b.Zf, b.rhs_f @ b.Zf, b.Zf, None, K, M, grid.m, model, N, grid)
-    G = np.linalg.solve(b.bend @ b.Zp, b.kappa * b.brW @ b.Zf)   # phi-coordinates z = -G y
-    lhs = b.lhs_f @ b.Zf - (-b.brW @ b.Zp) @ G
-    Phi = -b.Zp @ G
+    # phi = T y - Zp z: T y satisfies the phi rows (Cp T = -Cpf Zf; T = 0
+    # without friction), z = G y solves phi's equation
+    rhs_phi = b.kappa * b.brW @ b.Zf
+    T = 0.0
+    if b.Cpf is not None:
+        T = -b.Cp.T @ np.linalg.solve(b.Cp @ b.Cp.T, b.Cpf @ b.Zf)     # holomorphic
+        rhs_phi = rhs_phi + b.bend @ T
+    G = np.linalg.solve(b.bend @ b.Zp, rhs_phi)
+    Phi = T - b.Zp @ G
+    lhs = b.lhs_f @ b.Zf - b.brW @ Phi
     K = M = None
     if full:
         K = np.block([[b.lhs_f, -b.brW],
                       [b.Cf, np.zeros((nb, N))],
                       [b.kappa * b.brW, b.bend],
-                      [np.zeros((4, N)), b.Cp]])
+                      [np.zeros((4, N)) if b.Cpf is None else b.Cpf, b.Cp]])
         M = np.block([[b.rhs_f, np.zeros((N - 4, N))],
                       [np.zeros((nb + N - 4 + 4, 2 * N))]])
     return Pencil(lhs, b.rhs_f @ b.Zf, b.Zf, Phi, K, M, grid.m, model, N, grid)

@@ -28,7 +28,7 @@ import scipy.linalg as sla
 
 import pathfollow
 from basestates import contact
-from basestates.state import lifted_fields
+from basestates.state import lifted_fields, line_reaction
 from basestates.lifted import jacobian
 from .operator import pencil
 
@@ -60,6 +60,8 @@ class SteppedState:
         self.A = state.problem.A
         # partial slip: the front moves with the stepped sigma_rr(X) (complex x*)
         self.slip_front = contact.slip_front(state.problem, self.X, self.Psi[-1] / self.X)
+        self.friction = state.problem.friction
+        self.line_reaction = line_reaction(N, self.W, self.x_in, self.X)
 
     def sample(self, x) -> dict:
         """sigma_rr = Psi/x, sigma_tt = Psi', slope W', curvature W'' at the

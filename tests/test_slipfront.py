@@ -136,8 +136,10 @@ def test_displacement_of_the_airy_powers(m):
 
 def _explicit_annulus_lambda(base, m, N):
     """lambda_min with phi in the sliding annulus as 4 explicit coefficients:
-    C^3 matching at X and u_r = u_theta = 0 at x* as 6 rows of an unreduced
-    pencil (a second discretisation of the stuck-front condition)."""
+    matching at X (C^3 up to the moving line's friction jumps,
+    op.line_jumps, dR = f''(X) / reaction) and u_r = u_theta = 0 at x* as 6
+    rows of an unreduced pencil (a second discretisation of the stuck-front
+    condition)."""
     grid = op.discretise(base.x_in, base.x_out, m, N)
     b = op.blocks(grid, base, "coupled", base.A)
     D, c, X, xs, nu = grid.D, grid.c, base.x_out, base.slip_front, base.nu
@@ -146,12 +148,14 @@ def _explicit_annulus_lambda(base, m, N):
     U = [((p - m * m) - nu * p * (p - 1)) / (p - 1) for p in powers]
     V = [(p * (p - 1) - nu * (p - m * m) - u) / m for p, u in zip(powers, U)]
     inner = op._phi_inner_rows(m, base.x_in) @ op._end_rows(D, c, 0)
+    dR = c ** 2 * D[2][-1] / base.line_reaction
+    moving = -np.outer(op.line_jumps(m, X, base.friction, nu), dR)
     Z4, ZN = np.zeros((4, N)), np.zeros((N - 4, 4))
     K = np.block([[b.lhs_f, -b.brW, ZN],
                   [b.Cf, np.zeros((4, N)), np.zeros((4, 4))],
                   [b.kappa * b.brW, b.bend, ZN],
                   [np.zeros((2, N)), inner, np.zeros((2, 4))],
-                  [Z4, op._end_rows(D, c, -1), -G],
+                  [moving, op._end_rows(D, c, -1), -G],
                   [np.zeros((2, 2 * N)), np.array([U, V])]])
     M = np.zeros_like(K)
     M[:N - 4, :N] = b.rhs_f

@@ -108,6 +108,14 @@ def resample(n: int, m: int) -> np.ndarray:
 
 
 @lru_cache(maxsize=None)
+def antiderivative(n: int) -> np.ndarray:
+    """``Q @ values`` = int_{-1}^{s} f ds' at the n second-kind points (exact for
+    the degree n - 1 interpolant: ``numpy.polynomial.chebyshev.chebint``)."""
+    c = C.chebint(_values_to_coeffs(n), lbnd=-1.0)
+    return _readonly(C.chebvander(nodes(n), n) @ c)
+
+
+@lru_cache(maxsize=None)
 def quad_weights(n: int) -> np.ndarray:
     """Clenshaw-Curtis weights on [-1, 1]: ``sum(w * f(s)) = int f ds``."""
     k = np.arange(n)

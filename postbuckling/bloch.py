@@ -193,7 +193,17 @@ def _mass(wd: WaveDiscretisation, f: Fields) -> np.ndarray:
     return M
 
 
+#: why the Bloch analysis refuses a sheet with friction
+FRICTION_REFUSED = (
+    "the Bloch stability is built frictionless only: with friction the jumps of the "
+    "contact line (postbuckling.friction) need harmonic 1, where block j = 1 resonates "
+    "(the net friction force on a lifted region that is not m-fold symmetric) and the "
+    "sheet's rigid translation must be fixed; give --tau 0 (or --mu 0)")
+
+
 def _wave_discretisation(disc: Discretisation, j: int) -> WaveDiscretisation:
+    if disc.problem.friction:
+        raise ValueError(FRICTION_REFUSED)
     if not 0 <= j <= disc.m // 2:
         raise ValueError(f"j = {j}: the Bloch index runs over 0 .. floor(m / 2) = {disc.m // 2}")
     return WaveDiscretisation(disc.problem, disc.m, disc.n_in, disc.n_out, 2 * disc.n_theta, j)

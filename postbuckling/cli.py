@@ -27,7 +27,9 @@ from harness.options import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGE
 
 from .axisymmetric import axisymmetric_branch
 from .branch import Branch
-from .continuation import check_problem, check_range, check_settings, discretisation, follow
+from .bloch import FRICTION_REFUSED
+from .continuation import (check_problem, check_range, check_settings, check_slip, discretisation,
+                           follow)
 from .newton import LiftOff, NewtonError
 from .indicators import indicators
 from .observables import energy, force
@@ -70,7 +72,8 @@ def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="python -m postbuckling", epilog=EXIT_CODES,
         description="The lifted sheet past the wrinkling threshold: nonlinear 2-D FvK "
-                    "states with unilateral contact (stage 1: frictionless, m-fold).")
+                    "states with unilateral contact (m-fold; with friction the contact "
+                    "region slides everywhere).")
     sub = p.add_subparsers(dest="command", required=True)
     f = sub.add_parser(
         "follow", help="follow the branch through the m-fold wrinkling bifurcation",
@@ -83,7 +86,7 @@ def _parser() -> argparse.ArgumentParser:
     f.add_argument("--d-range", type=range_type("--d-range"), required=True,
                    metavar="START:STOP:COUNT",
                    help="the lifts d/h to report: start:stop:count or a comma list")
-    add_problem_arguments(f, outer=False, slip=False)       # frictionless: no slip to choose
+    add_problem_arguments(f, outer=False)      # --slip: the lifts below d* (check_slip)
     _resolution(f)
     o = f.add_argument_group("output")
     o.add_argument("--out", metavar="FILE.h5", help="write the branch (HDF5) after every step")
@@ -109,14 +112,14 @@ def _parser() -> argparse.ArgumentParser:
                "--x0 0.32 --a-over-lg 33.5 --tau 0\n" + EXIT_CODES)
     b.add_argument("--m", type=int, required=True, help="number of folds (>= 2)")
     b.add_argument("--d-over-h", type=parse_float, required=True, help="the lift d/h (> 0)")
-    add_problem_arguments(b, outer=False, slip=False)
+    add_problem_arguments(b, outer=False)
     _resolution(b)
     _bloch(b, switch=False)
     b.add_argument("--json", action="store_true", help="print the verdicts as JSON")
     b.set_defaults(run=_stability)
     a = sub.add_parser("axisymmetric", help="one axisymmetric state of the 2-D discretisation")
     a.add_argument("--d-over-h", type=parse_float, required=True, help="the lift d/h (> 0)")
-    add_problem_arguments(a, outer=False, slip=False)
+    add_problem_arguments(a, outer=False)
     _resolution(a, ("n_in", "n_out") + TOLERANCES)      # one angular point: no --n-theta
     a.add_argument("--json", action="store_true", help="print the state as JSON")
     a.set_defaults(run=_axisymmetric)
@@ -144,7 +147,9 @@ def _bloch(p, switch: bool) -> None:
                    help="shift-invert by scipy's ARPACK (default) or SLEPc")
 
 
-def _check_bloch(args) -> None:
+def _check_bloch(args, problem) -> None:
+    if getattr(args, "stability", True) and problem.friction:
+        raise ValueError(f"tau = {problem.tau:g}: {FRICTION_REFUSED}")
     if getattr(args, "stability", True) is False:
         for name, default in (("eigenvalues", 6), ("backend", BACKENDS[0])):
             if getattr(args, name) != default:
@@ -259,7 +264,7 @@ def _follow(args) -> int:
     check_problem(problem, args.m)
     check_settings(settings)
     check_range(args.d_range)
-    _check_bloch(args)
+    _check_bloch(args, problem)
     resume = None
     if args.resume:
         if not args.out:
@@ -355,7 +360,7 @@ def _stability(args) -> int:
     check_settings(settings)
     if not (math.isfinite(args.d_over_h) and args.d_over_h > 0):
         raise ValueError(f"--d-over-h {args.d_over_h:g}: the lift must be finite and > 0")
-    _check_bloch(args)
+    _check_bloch(args, problem)
     with computing():
         branch = follow(problem, args.m, [args.d_over_h], settings)
         if not branch.steps:
@@ -405,6 +410,7 @@ def _axisymmetric(args) -> int:
     check_problem(problem, 2)
     if not (math.isfinite(args.d_over_h) and args.d_over_h > 0):
         raise ValueError(f"--d-over-h {args.d_over_h:g}: the lift must be finite and > 0")
+    check_slip(problem, [args.d_over_h])
     settings = _settings(args)
     one = discretisation(problem, 2, settings, 1)
     with computing():

@@ -23,6 +23,7 @@ import math
 
 import numpy as np
 
+import basestates
 from basestates import Problem, chebyshev
 from harness.blas import single_threaded
 from pathfollow import Crossings, Found, Point, Projection, SignChange, Stop, arclength, switch
@@ -41,7 +42,8 @@ from .indicators import indicators
 from .observables import amplitude, contact_extremes, energy, force
 from .settings import DEFAULTS, Settings
 
-__all__ = ["follow", "check_problem", "check_settings", "check_range", "discretisation"]
+__all__ = ["follow", "check_problem", "check_settings", "check_range", "check_slip",
+           "discretisation"]
 
 #: easy corrector: grow the step after this many Newton iterations or fewer
 EASY = 4
@@ -50,12 +52,9 @@ SCAN_START = 1.0
 
 
 def check_problem(problem: Problem, m) -> None:
-    """Refuse, by name, what stage 1 does not solve."""
+    """Refuse, by name, what the 2-D solver does not solve."""
     if not isinstance(problem, Problem):
         raise TypeError("problem must be a basestates.Problem")
-    if problem.tau != 0:
-        raise ValueError(f"tau = {problem.tau:g}: the 2-D solver is frictionless (stage 1); "
-                         "give --tau 0 (or --mu 0)")
     if math.isinf(problem.A):
         raise ValueError("a/l_g = inf: the 2-D solver needs a finite sheet (its flat patch "
                          "ends at the edge); give --a-over-lg, e.g. 33.5")
@@ -78,6 +77,29 @@ def check_settings(settings) -> None:
         raise ValueError(f"n_theta = {settings.n_theta}: a wrinkled state needs n_theta >= 2 "
                          "angular points (harmonics 0 and m); n_theta = 1 is the axisymmetric "
                          "state (python -m postbuckling axisymmetric)")
+
+
+def check_slip(problem: Problem, d_range) -> None:
+    """Refuse lifts where the contact region is partly stuck.
+
+    With friction the 2-D solver slides the whole contact region (complete
+    slip, docs/postbuckling.md section 9).  On loading from a flat sheet
+    (``problem.slip = 'partial'``) that is the state only from the slip onset
+    d* on (the stick front r* reaches the edge, :func:`basestates.slip_onset`);
+    below it the sheet is partly stuck, which the 2-D solver does not model.
+    ``slip = 'complete'`` (the paper's Sec. V) takes the complete-slip
+    equations at every lift.
+    """
+    if problem.friction == 0 or problem.slip == "complete":
+        return
+    d_star = basestates.slip_onset(problem)
+    if min(d_range) < d_star:
+        raise ValueError(
+            f"d/h = {min(d_range):g} is below the slip onset d*/h = {d_star:.4f} of this "
+            "sheet: there the contact region is partly stuck (a stick front inside the "
+            "sheet), which the 2-D solver does not model (it slides everywhere); ask for "
+            f"lifts d/h >= {d_star:.4f}, or give --slip complete for the paper's "
+            "complete slip at every lift")
 
 
 def discretisation(problem, m, settings: Settings, n_theta=None) -> Discretisation:
@@ -196,7 +218,9 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
 
     Parameters
     ----------
-    problem : Problem       frictionless (tau = 0), finite sheet
+    problem : Problem       finite sheet; with friction (tau > 0) the contact
+                            region slides everywhere (complete slip): lifts below
+                            the slip onset d* are refused unless slip = 'complete'
     m : int                 the number of folds (m-fold symmetric states)
     d_range : increasing lifts d / h at which states are reported
     settings : Settings     resolution and continuation (default DEFAULTS)
@@ -218,6 +242,7 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
                         "postbuckling.store.read(path)")
     check_problem(problem, m)
     d_range = check_range(d_range)
+    check_slip(problem, d_range)
     if resume is not None:
         same = (resume.problem == problem and resume.m == m
                 and resume.settings == settings and tuple(resume.d_range) == d_range)

@@ -7,7 +7,8 @@ all at the angular collocation points.  The equations, in the toolkit's
 units (docs/derivation.md section 1):
 
     lifted:  grad^4 W - [Phi, W] + 1 = 0,   grad^4 Phi + 6 (1 - nu^2) [W, W] = 0
-    flat:    grad^4 Phi = 0                (W = 0, frictionless: p = 1 > 0)
+    flat:    grad^4 Phi = (1 - nu) f / x   (W = 0, p = 1 > 0; f = tau / A the
+                                           sliding friction, 0 frictionless)
 
 with [a, b] the bracket of Eqs. 4-5 (sigma_rr = Phi_r / r + Phi_tt / r^2,
 sigma_tt = Phi_rr), collocated on the n - 4 first-kind points of each patch
@@ -17,8 +18,10 @@ sigma_tt = Phi_rr), collocated on the n - 4 first-kind points of each patch
                   in the span of the regular punch solutions x^n, x^(n+2) of
                   each harmonic n (the Dirichlet-to-Neumann condition)
     x = R(theta): W = W_x = W_xx = 0 (contact, slope and moment continuous);
-                  Phi, Phi_x, Phi_xx, Phi_xxx continuous (same material)
-    x = A:        Phi = Phi_x = 0 (sigma_rr = sigma_rtheta = 0, gauge).
+                  Phi, Phi_x, Phi_xx, Phi_xxx continuous (same material), up
+                  to the jumps J0..J3 of the friction's potential
+                  (:mod:`postbuckling.friction`; 0 frictionless)
+    x = A:        Phi = 0, Phi_x = f A^2 (sigma_rr = sigma_rtheta = 0, gauge).
 
 The unilateral contact is carried by the topology (lifted inside R(theta),
 resting outside); :mod:`postbuckling.contact` checks the complementarity
@@ -35,6 +38,7 @@ import numpy as np
 
 from basestates import Problem, chebyshev
 
+from . import friction
 from .angular import Sector
 from .dual import act, stack
 from .mapped import Patch, along_s
@@ -62,7 +66,8 @@ class Discretisation:
 
     Parameters
     ----------
-    problem : Problem     frictionless, finite sheet (tau = 0, A < inf)
+    problem : Problem     finite sheet (A < inf); with tau > 0 the contact
+                          region slides everywhere (complete slip)
     m : int               m-fold symmetry (the sector 0 < theta < pi / m)
     n_in, n_out : int     Chebyshev points on the lifted and the flat patch
     n_theta : int         angular points (harmonics 0, m, ..., (n_theta - 1) m);
@@ -201,14 +206,18 @@ def row_blocks(disc, f: Fields, delta, d: Fields | None = None) -> list:
                 lambda C, u: np.tensordot(C, u, axes=(1, 1)))           # (t, 4, ...)
     punch_eqs = act(disc.punch_rows, coeff, lambda P, c: np.einsum("kij,kj...->ik...", P, c))
 
+    fr = 0.0 if lin else pr.friction          # the friction's terms are constant in the fields
     eq_o = outer.biharmonic(Po)
+    if fr:
+        eq_o = eq_o - friction.flat_source(outer.x, fr, pr.nu)
     eq_o = sc_out * along_s(P_out, eq_o)
     jets_out = [Po]
     for _ in range(3):
         jets_out.append(outer.dx(jets_out[-1]))
-    iface = stack([h_in ** j * (jets_in[j][-1] - jets_out[j][0]) for j in range(4)])
+    jumps = friction.jumps(disc.basis, f.R, fr, pr.nu) if fr else [0.0] * 4
+    iface = stack([h_in ** j * (jets_in[j][-1] - jets_out[j][0] - jumps[j]) for j in range(4)])
     h_out = _per_theta(outer.length / 2, W)
-    edge = stack([Po[-1], h_out * jets_out[1][-1]])
+    edge = stack([Po[-1], h_out * (jets_out[1][-1] - friction.edge_slope(pr.A, fr))])
     return [eq_w, w_bc, eq_p, punch_eqs, eq_o, iface, edge]
 
 

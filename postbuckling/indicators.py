@@ -10,7 +10,9 @@ state itself (docs/postbuckling.md section 5).
   exact to O(h^2) (h = 1e-4 delta: 1e-9 relative, below every tolerance).
   The gap |F~ - dE/d delta| / F~ is zero for the exact solution and falls
   with resolution (F~ comes from the shear at the punch, E from integrals
-  over the whole sheet: two independent functionals).
+  over the whole sheet: two independent functionals).  With friction the
+  identity is F~ = dE/d delta + D, D the friction's dissipation rate
+  (:func:`postbuckling.sliding.dissipation`, along the same tangent).
 * Coefficient tails: the Chebyshev (s) x cosine (m theta) coefficients of W
   and Phi on each patch; the radial tail is the largest of the last two
   Chebyshev rows relative to the largest coefficient, the angular tail the
@@ -29,6 +31,7 @@ from pathfollow import tangent
 from .fvk import Discretisation, jacobian
 from .newton import delta_column
 from .observables import energy
+from .sliding import dissipation
 
 __all__ = ["Indicators", "indicators", "energy_slope"]
 
@@ -69,10 +72,16 @@ def energy_slope(disc: Discretisation, q, delta: float, rel: float = 1e-4,
     elsewhere (Newton's last, at the iterate before q) would make the value
     depend on the path that reached q.  ``J``: that Jacobian, when the
     caller has assembled it already."""
+    return _slopes(disc, q, delta, rel, J)[0]
+
+
+def _slopes(disc, q, delta, rel=1e-4, J=None) -> tuple:
+    """(dE/d delta, D) along one tangent (module docstring)."""
     J = jacobian(disc, q, delta) if J is None else J
     t = tangent(J, delta_column(disc))
     h = rel * delta
-    return (energy(disc, q + h * t, delta + h) - energy(disc, q - h * t, delta - h)) / (2 * h)
+    slope = (energy(disc, q + h * t, delta + h) - energy(disc, q - h * t, delta - h)) / (2 * h)
+    return slope, dissipation(disc, q, t)
 
 
 def _tails(disc, values) -> tuple:
@@ -94,5 +103,5 @@ def indicators(disc: Discretisation, q, delta: float, F: float, J=None) -> Indic
     ``J``: the Jacobian at (q, delta) if at hand, see :func:`energy_slope`)."""
     f = disc.unpack(q)
     tails = [_tails(disc, v) for v in (f.W, f.phi_in, f.phi_out)]
-    gap = abs(F - energy_slope(disc, q, delta, J=J)) / abs(F)
+    gap = abs(F - sum(_slopes(disc, q, delta, J=J))) / abs(F)
     return Indicators(float(gap), max(t[0] for t in tails), max(t[1] for t in tails))

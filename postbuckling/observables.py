@@ -9,7 +9,9 @@ Formulas (docs/postbuckling.md section 3):
   F~ = 2 pi x0 <W_xxx + W_xx / x0>_theta + pi x0^2;
 - the wrinkle amplitude: the cos(m theta) coefficient of W and max - min of W
   on the circle r = c <R>, c = Settings.circle;
-- the energy (units B h^2 / l_g^2), whose derivative dE/d delta is F~:
+- the energy (units B h^2 / l_g^2), whose derivative dE/d delta is F~
+  frictionless (with friction, F~ = dE/d delta + the friction's dissipation,
+  :mod:`postbuckling.sliding`):
   bending (1/2)(grad^2 W)^2 - (1 - nu)/2 [W, W], stretching
   (sigma_rr^2 + sigma_tt^2 - 2 nu sigma_rr sigma_tt + 2 (1 + nu) sigma_rt^2)
   / (24 (1 - nu^2)) and gravity W, over the annulus, the flat patch and the
@@ -25,8 +27,8 @@ from basestates import chebyshev
 
 from .fvk import Discretisation, punch_jets
 
-__all__ = ["force", "sample", "amplitude", "energy", "stresses", "circle_values",
-           "contact_line", "contact_extremes"]
+__all__ = ["force", "sample", "amplitude", "energy", "stresses", "flat_stresses",
+           "circle_values", "contact_line", "contact_extremes", "patch_integral"]
 
 
 def force(disc: Discretisation, q) -> float:
@@ -110,12 +112,22 @@ def amplitude(disc: Discretisation, q, circle: float) -> tuple:
     return abs(float(c1)), float(w.max() - w.min())
 
 
-def stresses(patch, phi) -> dict:
-    """sigma_rr, sigma_tt, sigma_rt from the Airy function on a patch."""
+def stresses(patch, phi, potential=0.0) -> dict:
+    """sigma_rr, sigma_tt, sigma_rt from the Airy function on a patch, with the
+    body-force potential V (``potential``, at the patch's nodes) on the normal
+    stresses: sigma_rr = Phi_r / r + Phi_tt / r^2 + V, sigma_tt = Phi_rr + V."""
     d = patch.derivatives(phi)
     x = patch.x
-    return {"rr": d["x"] / x + d["tt"] / x ** 2, "tt": d["xx"],
+    return {"rr": d["x"] / x + d["tt"] / x ** 2 + potential, "tt": d["xx"] + potential,
             "rt": -(d["xt"] / x - d["t"] / x ** 2)}
+
+
+def flat_stresses(disc: Discretisation, q) -> dict:
+    """The stresses on the flat patch of the state q, the friction's potential
+    V = -f x included (docs/postbuckling.md section 9)."""
+    f = disc.unpack(q)
+    _, outer = disc.patches(f.R)
+    return stresses(outer, f.phi_out, -disc.problem.friction * outer.x)
 
 
 def _stretching(sig, nu, kappa):
@@ -123,10 +135,12 @@ def _stretching(sig, nu, kappa):
             + 2 * (1 + nu) * sig["rt"] ** 2) / (2 * kappa)
 
 
-def _patch_integral(disc, patch, density):
+def patch_integral(disc, patch, density) -> float:
+    """The integral of ``density`` (at the patch's nodes) over the patch on
+    the whole disk: 2 pi <int density x dx>_theta (complex for a complex step)."""
     w = chebyshev.quad_weights(patch.n)
     radial = (w[:, None] * density * patch.x).sum(axis=0) * patch.length / 2
-    return 2 * np.pi * float(disc.basis.mean(radial))
+    return 2 * np.pi * disc.basis.mean(radial)
 
 
 def _punch_stretching(disc, phi_in, patch) -> float:
@@ -164,9 +178,8 @@ def energy(disc: Discretisation, q, delta: float) -> float:
     dW = inner.derivatives(f.W)
     lap = dW["xx"] + dW["x"] / inner.x + dW["tt"] / inner.x ** 2
     bend = 0.5 * lap ** 2 - 0.5 * (1 - pr.nu) * inner.bracket(dW, dW, f.W)
-    e = _patch_integral(disc, inner, bend + pr.gravity * f.W
+    e = patch_integral(disc, inner, bend + pr.gravity * f.W
                         + _stretching(stresses(inner, f.phi_in), pr.nu, pr.kappa))
-    e += _patch_integral(disc, outer, _stretching(stresses(outer, f.phi_out), pr.nu,
-                                                  pr.kappa))
+    e += patch_integral(disc, outer, _stretching(flat_stresses(disc, q), pr.nu, pr.kappa))
     e += _punch_stretching(disc, f.phi_in, inner) + pr.gravity * np.pi * pr.x0 ** 2 * delta
     return float(e)

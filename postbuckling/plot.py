@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from .fvk import Discretisation, Fields
-from .observables import contact_extremes, contact_line, sample, stresses
+from .observables import contact_extremes, contact_line, flat_stresses, sample, stresses
 
 __all__ = ["branch_curves", "top_view", "surface_view", "hoop_stress_map", "bloch_curves",
            "bloch_mode"]
@@ -218,7 +218,7 @@ def _hoop_field(disc: Discretisation, q) -> np.ndarray:
     f = disc.unpack(q)
     inner, outer = disc.patches(f.R)
     return disc.pack(Fields(f.W, stresses(inner, f.phi_in)["tt"],
-                            stresses(outer, f.phi_out)["tt"], f.R))
+                            flat_stresses(disc, q)["tt"], f.R))
 
 
 def hoop_stress_map(disc: Discretisation, q, ax=None, n_r: int = 60, n_theta=None, *,

@@ -1,6 +1,7 @@
 """``python -m postbuckling validate``: the README's postbuckling table, recomputed.
 
-Checks 5 and 6 are the Bloch-Floquet stability (docs/postbuckling.md section 7).
+Checks 5 and 6 are the Bloch-Floquet stability (docs/postbuckling.md section 7),
+check 7 friction (section 9).
 
 Every number is computed here: the 2-D solver against ``basestates`` (check 1
 of the issue: the axisymmetric state and its convergence in n_in), against
@@ -15,7 +16,7 @@ from __future__ import annotations
 
 import basestates
 from harness.blas import single_threaded
-from basestates import Problem
+from basestates import Problem, Sheet
 from stability import Settings as StabilitySettings, find_threshold
 from harness.tables import Block, error_cell, markdown_table
 
@@ -23,8 +24,14 @@ from pathfollow import bracketed_root
 
 from .axisymmetric import axisymmetric_branch, spread
 from .bifurcation import locate
+from pathfollow import tangent
+
 from .continuation import discretisation, follow
+from .fvk import jacobian
+from .indicators import indicators
+from .newton import delta_column
 from .observables import force
+from .sliding import dissipation
 from .settings import DEFAULTS
 from .spectra import harmonic_eigenvalue, verdicts
 
@@ -195,6 +202,59 @@ def born_rows(linear):
     return rows
 
 
+#: check 7: the Fig. 2 sheet with its friction (mu = 0.32) and a sheet at tau = 2
+FRICTION_SHEETS = (
+    ("Fig. 2 sheet, mu = 0.32", Sheet.from_material("mold_star_15", h=0.27e-3, a=0.104,
+                                                    r_ind=1e-3, mu=0.32).problem(),
+     (12.0, 18.0)),
+    ("a/l_g = 33.5, x0 = 0.32, tau = 2", Problem(nu=0.47, x0=0.32, A=33.5, tau=2.0),
+     (16.0, 22.0)))
+#: the radial resolutions of check 7
+FRICTION_N_IN = (DEFAULTS.n_in, 96)
+#: and of its bifurcations
+FRICTION_BIF_N_IN = (DEFAULTS.n_in, 80)
+
+
+def friction_rows():
+    """Check 7a: the 2-D axisymmetric states with friction against `basestates`
+    (partial slip, the loading state, and complete slip) above the slip onset d*,
+    with the energy identity F~ = dE/d delta + D."""
+    rows = []
+    for name, pr, lifts in FRICTION_SHEETS:
+        d_star = basestates.slip_onset(pr)
+        ref = {(d, slip): basestates.solve(pr.with_(slip=slip), d, N=160)
+               for d in lifts for slip in ("partial", "complete")}
+        for n in FRICTION_N_IN:
+            one = discretisation(pr, 2, DEFAULTS.with_(n_in=n), 1)
+            for s in axisymmetric_branch(one, lifts):
+                R, F = float(one.unpack(s.q).R[0]), force(one, s.q)
+                gap = indicators(one, s.q, s.delta, F).energy_gap
+                D = dissipation(one, s.q, tangent(jacobian(one, s.q, s.delta),
+                                                  delta_column(one)))
+                cells = [name, f"{d_star:.3f}", f"{s.delta:g}", str(n)]
+                for slip in ("partial", "complete"):
+                    r = ref[(s.delta, slip)]
+                    cells += [_e(abs(R / r.X - 1)), _e(abs(F / r.F - 1))]
+                rows.append(cells + [_indicator(gap), f"{100 * D / F:.1f} %"])
+    return rows
+
+
+def friction_bifurcation_rows():
+    """Check 7b: the 2-D bifurcations with friction against the toolkit's d_w(m)."""
+    rows = []
+    for name, pr, _ in FRICTION_SHEETS:
+        linear = find_threshold(pr, StabilitySettings(table=True))
+        d_w = {mt.m: mt.d_w_over_h for mt in linear.modes}
+        for m in (linear.m, linear.m + 1):
+            cells = [name, str(m), f"{d_w[m]:.5f}"]
+            for n in FRICTION_BIF_N_IN:
+                b = locate(discretisation(pr, m, DEFAULTS.with_(n_in=n), 2),
+                           (0.95 * d_w[m], 1.05 * d_w[m]))
+                cells += [f"{b.delta:.5f}", f"{100 * (b.delta / d_w[m] - 1):+.4f} %"]
+            rows.append(cells)
+    return rows
+
+
 @single_threaded
 def render() -> str:
     linear = find_threshold(FIG2, StabilitySettings(table=True))
@@ -260,5 +320,25 @@ def render() -> str:
         "",
         markdown_table(("m", "d/h", "wrinkled", "lowest eigenvalue per block j (harmonic)",
                         "stable", "converged"), born_rows(linear)),
+        "",
+        "Check 7: friction (docs/postbuckling.md section 9: the contact region slides "
+        "against f = tau / A, complete slip). (a) The axisymmetric 2-D state against "
+        "`basestates` (N = 160) at lifts above the slip onset d* (where the partial-slip "
+        "loading state is the complete-slip one), relative differences of R and F, and "
+        "the energy identity with the friction's dissipation D, |F~ - dE/d delta - D| / "
+        f"F~ (n_out = {d.n_out}).",
+        "",
+        markdown_table(("sheet", "d*/h", "d/h", "n_in", "R, partial", "F, partial",
+                        "R, complete", "F, complete", "energy identity", "D / F~"),
+                       friction_rows()),
+        "",
+        "(b) The zero of the harmonic-m Jacobian on the axisymmetric branch against "
+        "`stability threshold` (coupled model, with the moving line's friction jumps, "
+        "docs/derivation.md section 4), for the toolkit's m* and m* + 1.",
+        "",
+        markdown_table(("sheet", "m", "stability d_w(m)/h",
+                        f"2-D, n_in = {FRICTION_BIF_N_IN[0]}", "difference",
+                        f"2-D, n_in = {FRICTION_BIF_N_IN[1]}", "difference"),
+                       friction_bifurcation_rows()),
         END]
     return "\n".join(parts)

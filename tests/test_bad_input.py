@@ -12,12 +12,13 @@ import json
 import os
 
 import math
+import re
 
 import numpy as np
 import pytest
 
 import basestates as bs
-from basestates import Problem
+from basestates import Problem, slip_onset
 from basestates.cli import main as bs_main
 from stability import Profile, Settings, find_threshold, load_multiplier
 from stability.cli import main as st_main
@@ -53,11 +54,19 @@ def test_an_option_that_would_not_apply_is_refused(main, argv, words, capsys):
         assert w in err
 
 
-def test_the_frictionless_2d_solver_offers_no_slip(capsys):
+def test_the_2d_solver_slip_option_applies(capsys):
+    """--slip decides the lifts below d*: refused by default (partial slip on
+    loading), taken with the complete-slip equations under --slip complete."""
     from postbuckling.cli import main as pb_main
-    code, _, err = run(pb_main, ["follow", "--m", "7", "--slip", "partial",
-                                 "--d-range", "10:12:2"], capsys)
-    assert code == 2 and "--slip" in err
+    argv = ["axisymmetric", "--d-over-h", "5", "--nu", "0.47", "--x0", "0.32",
+            "--a-over-lg", "33.5", "--tau", "2", "--json"]
+    code, _, err = run(pb_main, argv, capsys)
+    assert code == 2 and "below the slip onset" in err and "--slip complete" in err
+    d_star = float(re.search(r"d\*/h = ([0-9.]+)", err).group(1))
+    assert d_star == pytest.approx(slip_onset(Problem(nu=0.47, x0=0.32, A=33.5, tau=2.0)),
+                                   rel=1e-4)
+    code, out, _ = run(pb_main, argv + ["--slip", "complete"], capsys)
+    assert code == 0 and '"converged": true' in out
 
 
 @pytest.mark.parametrize("main, argv, words", [
@@ -556,10 +565,12 @@ def test_a_far_guess_is_dropped_for_a_cold_start():
 
 
 def test_a_resolution_check_failed_by_rounding_says_lower_n(capsys):
-    """N = 170 (3N/2 = 255): the drift is rounding (1e-4, against 1e-8 at
-    N = 96), so the remedy is a lower N, not a higher one; exit 1."""
+    """N = 170 (3N/2 = 255): the drift is rounding (1e-4 to 5e-4 depending on
+    the BLAS build, against 1e-8 at N = 96), so the remedy is a lower N, not a
+    higher one; exit 1."""
     code, _, err = run(st_main, ["threshold", "--N", "170"], capsys)
     assert code == 1 and "lower --N" in err and "raise --N and" not in err, err
-    assert "drift ratio 1" in err and "tolerance 1e-05" in err
+    drift = float(re.search(r"drift ratio ([0-9.e+-]+),", err).group(1))
+    assert 1e-5 < drift < 1e-2 and "tolerance 1e-05" in err, err
     code, _, err = run(st_main, ["threshold", "--N", "171"], capsys)   # was an OverflowError
     assert code == 1 and "lower --N" in err and "Traceback" not in err, err

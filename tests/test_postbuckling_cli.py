@@ -23,8 +23,10 @@ def run(argv, capsys):
 
 
 @pytest.mark.parametrize("argv, words", [
-    (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2[:-1], "0.5"],
-     ["tau = 0.5", "frictionless", "--tau 0"]),
+    (["follow", "--m", "7", "--d-range", "1:20:5", *FIG2[:-1], "0.5"],
+     ["d/h = 1 is below the slip onset", "partly stuck", "--slip complete"]),
+    (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2[:-1], "0.5", "--stability"],
+     ["tau = 0.5", "Bloch stability is built frictionless only", "--tau 0"]),
     (["follow", "--m", "7", "--d-range", "12:20:5", "--a-over-lg", "inf", "--tau", "0"],
      ["a/l_g = inf", "finite sheet", "--a-over-lg"]),
     (["follow", "--m", "1", "--d-range", "12:20:5", *FIG2], ["m = 1", "integer >= 2"]),
@@ -37,8 +39,8 @@ def run(argv, capsys):
      ["n_theta = 0"]),
     (["follow", "--m", "7", "--d-range", "12:20:5", "--nu", "0.7", "--a-over-lg", "33.5"],
      ["nu = 0.7", "(-1, 0.5]"]),
-    (["follow", "--m", "7", "--d-range", "12:20:5", "--material", "mold_star_15", "--h",
-      "2.7e-4", "--a", "0.104"], ["tau", "frictionless", "--mu 0"]),
+    (["follow", "--m", "7", "--d-range", "2:20:5", "--material", "mold_star_15", "--h",
+      "2.7e-4", "--a", "0.104"], ["d/h = 2 is below the slip onset d*/h"]),
     (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--out", "b.csv"],
      ["--out", "*.h5"]),
     (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--resume"],

@@ -121,21 +121,22 @@ def fold(s: float) -> tuple:
 
 def maxwell(s: float) -> tuple:
     """(T_M, Delta_M): where the ruck state's energy equals the flat state's,
-    Delta^2 / (2 s), on the stable (large-ruck, T < T*) branch."""
+    Delta^2 / (2 s), on the stable (large-ruck, T < T*) branch.  At the fold
+    the ruck costs more than the flat state; lowering T (a larger ruck) the
+    gap changes sign once.  Every length scales out: T_M / T* = 0.7955 for
+    any s."""
     T_star, _ = fold(s)
 
     def gap(T):
         return ruck(T).energy(s) - shortening(T, s) ** 2 / (2 * s)
 
-    lo = T_star
-    while gap(lo) <= 0:                  # at the fold the ruck costs more than flat
-        lo *= 0.5                        # (never: the fold's ruck is the costly one)
-    hi = lo
-    while gap(hi) > 0:
-        hi *= 0.7
-        if hi < 1e-12 * T_star:
-            raise RuntimeError(f"s = {s:g}: no Maxwell point below T* = {T_star:g}")
-    T = optimize.brentq(gap, hi, lo, xtol=1e-14 * T_star, rtol=1e-14)
+    hi = T_star
+    lo = 0.7 * hi
+    while gap(lo) > 0:
+        hi, lo = lo, 0.7 * lo
+        if lo < 1e-6 * T_star:
+            raise RuntimeError(f"s = {s:g}: no Maxwell point above 1e-6 T*")
+    T = optimize.brentq(gap, lo, hi, xtol=1e-14 * T_star, rtol=1e-14)
     return T, shortening(T, s)
 
 
@@ -241,7 +242,23 @@ def solve(strip: Strip, T: float, guess=None, tol: float = 1e-9):
     A.destroy()
     if reason < 0:
         raise RuntimeError(f"SNES vinewtonrsls diverged at T = {T:g} (reason {reason})")
+    _check_complementarity(strip, T, w)
     return w, reason
+
+
+def _check_complementarity(strip: Strip, T: float, w, tol: float = 1e-6) -> None:
+    """The discrete complementarity, checked on its own terms: every node
+    either balances (|K w + 1| <= tol, the weight's units) or rests (w <= tol
+    max w), and nowhere pulls (K w + 1 >= -tol); RuntimeError otherwise (e.g.
+    a ruck narrower than the grid, kept as a guess)."""
+    F = _operator(strip, T) @ w + 1.0
+    top = max(float(w.max()), 1e-300)
+    bad = (np.abs(F) > tol) & (w > tol * top)
+    if np.any(bad) or F.min() < -tol or w.min() < 0:
+        raise RuntimeError(
+            f"T = {T:g}: the VI's answer is not a solution of the complementarity problem "
+            f"on this grid ({int(bad.sum())} nodes neither balance nor rest, min reaction "
+            f"{F.min():.1e}); a ruck narrower than a few grid spacings: raise n")
 
 
 def numerical_fold(strip: Strip, s: float, bracket=None, xtol: float = 1e-10) -> tuple:

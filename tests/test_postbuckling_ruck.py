@@ -116,3 +116,43 @@ def test_the_numerical_fold_is_the_closed_form_threshold():
     _, Dn = rk.numerical_fold(rk.Strip(40.0, 800), s)
     assert Dn == pytest.approx(D_star, rel=1e-4)                        # measured 4e-5
     assert Dn < D_star                                                   # and from below
+
+
+@pytest.mark.parametrize("s", [1e-5, 1e-2, 10.0, 300.0])
+def test_the_maxwell_point_is_a_fixed_fraction_of_the_fold(s):
+    """Every length scales out of the closed form: T_M / T* is one number."""
+    T_m, _ = rk.maxwell(s)
+    T_ref, _ = rk.maxwell(1e-3)
+    assert T_m / rk.fold(s)[0] == pytest.approx(T_ref / rk.fold(1e-3)[0], rel=1e-9)
+
+
+def test_valid_small_values_are_accepted():
+    assert rk.ruck(0.5).half_length == pytest.approx(rk.MU / 0.5 ** 0.5)
+    assert rk.Strip(0.5, 8).h == pytest.approx(0.5 / 16)
+    with pytest.raises(ValueError, match="length = 0"):
+        rk.Strip(0.0, 100)
+
+
+@pytest.mark.slepc
+def test_the_vi_finds_the_ruck_from_another_shape():
+    """From the ruck of another compression (longer, taller): SNES moves the
+    contact points and ends on the same discrete complementarity solution."""
+    petsc("petsc4py")
+    st, T = rk.Strip(40.0, 400), 16.0
+    w_exact_guess, _ = rk.solve(st, T)
+    w, _ = rk.solve(st, T, guess=rk.ruck(0.6 * T).w(st.x))
+    np.testing.assert_allclose(w, w_exact_guess, atol=1e-9 * w.max())
+    F = rk._operator(st, T) @ w + 1.0                      # its own complementarity
+    assert np.abs(np.minimum(w / w.max(), F)).max() < 1e-9 and F.min() > -1e-9
+    assert (w > 0).sum() != (rk.ruck(0.6 * T).w(st.x) > 0).sum()      # the active set moved
+
+
+@pytest.mark.slepc
+def test_the_numerical_fold_takes_its_bracket_and_refuses_the_flat_state():
+    petsc("petsc4py")
+    s = 1e-2
+    T_star, _ = rk.fold(s)
+    Tn, _ = rk.numerical_fold(rk.Strip(40.0, 400), s, bracket=(0.9 * T_star, 1.1 * T_star))
+    assert 0.9 * T_star <= Tn <= 1.1 * T_star
+    with pytest.raises(RuntimeError, match="complementarity"):    # rucks below the grid spacing
+        rk.numerical_fold(rk.Strip(40.0, 20), s, bracket=(1e5, 2e5))

@@ -1,7 +1,7 @@
 """``python -m postbuckling validate``: the README's postbuckling table, recomputed.
 
 Checks 5 and 6 are the Bloch-Floquet stability (docs/postbuckling.md section 7),
-check 7 friction (section 9).
+check 7 friction (section 9), check 8 the 1-D ruck benchmark (section 10).
 
 Every number is computed here: the 2-D solver against ``basestates`` (check 1
 of the issue: the axisymmetric state and its convergence in n_in), against
@@ -26,6 +26,7 @@ from .axisymmetric import axisymmetric_branch, spread
 from .bifurcation import locate
 from pathfollow import tangent
 
+from . import ruck
 from .continuation import discretisation, follow
 from .fvk import jacobian
 from .indicators import indicators
@@ -255,6 +256,30 @@ def friction_bifurcation_rows():
     return rows
 
 
+#: check 8: the strip's compliances s and grids of the 1-D ruck benchmark
+RUCK_S = (1e-4, 1e-3, 1e-2)
+RUCK_N = (800, 3200)
+RUCK_LENGTH = 40.0
+
+
+def ruck_rows():
+    """Check 8: the birth of a ruck in a heavy extensible strip (issue 20's 1-D
+    benchmark): the closed-form fold and Maxwell point against the
+    complementarity problem solved by SNES VI on a grid."""
+    rows = []
+    for s in RUCK_S:
+        T_star, D_star = ruck.fold(s)
+        T_m, D_m = ruck.maxwell(s)
+        r = ruck.ruck(T_star)
+        cells = [f"{s:g}", f"{T_star:.4f}", f"{D_star:.6g}", f"{r.half_length:.4f}",
+                 f"{r.height:.4g}", f"{D_m:.6g}"]
+        for n in RUCK_N:
+            _, Dn = ruck.numerical_fold(ruck.Strip(RUCK_LENGTH, n), s)
+            cells += [f"{Dn:.6g}", _e(abs(Dn / D_star - 1))]
+        rows.append(cells)
+    return rows
+
+
 @single_threaded
 def render() -> str:
     linear = find_threshold(FIG2, StabilitySettings(table=True))
@@ -340,5 +365,23 @@ def render() -> str:
                         f"2-D, n_in = {FRICTION_BIF_N_IN[0]}", "difference",
                         f"2-D, n_in = {FRICTION_BIF_N_IN[1]}", "difference"),
                        friction_bifurcation_rows()),
+        "",
+        "Check 8: the birth of a ruck (issue 20's 1-D benchmark, `postbuckling.ruck`, "
+        "docs/postbuckling.md section 10): a heavy extensible strip (plane strain, small "
+        "slopes) on a frictionless plane under end-shortening Delta, lengths over l_ec = "
+        "(B / rho g h)^(1/3), s = (L / l_ec)(h / l_ec)^2 / 12 its compliance. Closed "
+        "form: rucks exist from the fold Delta* = (9/7) s T* on, T* = (35 MU^3 / 12 s)^(2/9), "
+        "MU = 4.4934 (tan MU = MU), and cost less than the flat state from the Maxwell "
+        "point Delta_M on; the lifted half-length and height at the fold. Numerical: "
+        "the complementarity problem w >= 0, p >= 0, p w = 0 on a uniform grid of the "
+        f"strip L = {RUCK_LENGTH:g} l_ec (n intervals on its half), solved by PETSc SNES "
+        "`vinewtonrsls` at fixed compression, Delta(T) minimised by Brent. Lee, Le "
+        "Gouellec & Vella (2015) report that rucks are born at a finite end-shortening "
+        "because of extensibility; their threshold's value is not in the stored copies "
+        "of the paper, so the comparison is with this derivation.",
+        "",
+        markdown_table(("s", "T*", "Delta* / l_ec", "half-length / l_ec", "height / l_ec",
+                        "Delta_M / l_ec", f"VI, n = {RUCK_N[0]}", "difference",
+                        f"VI, n = {RUCK_N[1]}", "difference"), ruck_rows()),
         END]
     return "\n".join(parts)

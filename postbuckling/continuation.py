@@ -79,7 +79,7 @@ def check_settings(settings) -> None:
                          "state (python -m postbuckling axisymmetric)")
 
 
-def check_slip(problem: Problem, d_range) -> None:
+def check_slip(problem: Problem, d_range) -> float | None:
     """Refuse lifts where the contact region is partly stuck.
 
     With friction the 2-D solver slides the whole contact region (complete
@@ -88,10 +88,10 @@ def check_slip(problem: Problem, d_range) -> None:
     d* on (the stick front r* reaches the edge, :func:`basestates.slip_onset`);
     below it the sheet is partly stuck, which the 2-D solver does not model.
     ``slip = 'complete'`` (the paper's Sec. V) takes the complete-slip
-    equations at every lift.
+    equations at every lift.  Returns d*/h (None when it does not apply).
     """
     if problem.friction == 0 or problem.slip == "complete":
-        return
+        return None
     d_star = basestates.slip_onset(problem)
     if min(d_range) < d_star:
         raise ValueError(
@@ -100,6 +100,18 @@ def check_slip(problem: Problem, d_range) -> None:
             "sheet), which the 2-D solver does not model (it slides everywhere); ask for "
             f"lifts d/h >= {d_star:.4f}, or give --slip complete for the paper's "
             "complete slip at every lift")
+    return d_star
+
+
+def _check_onset(d_w: float, d_star: float | None, m: int) -> None:
+    """Refuse a branch that wrinkles before the sheet slides everywhere: its
+    states past d* carry a partial-slip history the 2-D solver cannot give."""
+    if d_star is not None and d_w < d_star:
+        raise ValueError(
+            f"m = {m}: the sheet wrinkles at d_w/h = {d_w:.4f}, before it slides everywhere "
+            f"(slip onset d*/h = {d_star:.4f}): at the threshold the contact region is partly "
+            "stuck, which the 2-D solver does not model (a large sheet; give --slip complete "
+            "for the paper's complete slip at every lift)")
 
 
 def discretisation(problem, m, settings: Settings, n_theta=None) -> Discretisation:
@@ -242,7 +254,7 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
                         "postbuckling.store.read(path)")
     check_problem(problem, m)
     d_range = check_range(d_range)
-    check_slip(problem, d_range)
+    d_star = check_slip(problem, d_range)
     if resume is not None:
         same = (resume.problem == problem and resume.m == m
                 and resume.settings == settings and tuple(resume.d_range) == d_range)
@@ -283,6 +295,7 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
     if bracket is not None:
         try:
             bif = locate(disc, (bracket[0].delta, bracket[1].delta), axi_start=bracket[0])
+            _check_onset(bif.delta, d_star, m)
             d_w = cut = bif.delta
         except (NewtonError, RuntimeError) as exc:
             why = (f"the bifurcation in d/h = [{bracket[0].delta:g}, {bracket[1].delta:g}] was "

@@ -179,3 +179,15 @@ def test_the_lifts_below_the_slip_onset_and_the_bloch_blocks_are_refused_with_fr
     disc = Discretisation(pr, 7, 16, 8, 2)
     with pytest.raises(ValueError, match="frictionless only"):
         block(disc, np.zeros(disc.size), 20.0, 1)
+
+
+def test_a_sheet_that_wrinkles_before_it_slides_everywhere_is_refused():
+    """a/l_g = 100, tau = 1: d*/h = 32.2 above d_w/h ~ 21 (README's per-mode
+    table): the branch would carry a partial-slip history."""
+    from basestates import Problem
+    from postbuckling.continuation import follow
+    from postbuckling.settings import Settings
+
+    pr = Problem(nu=0.47, x0=0.3, A=100.0, tau=1.0)
+    with pytest.raises(ValueError, match="wrinkles at d_w/h = .* before it slides everywhere"):
+        follow(pr, 8, [33.0], Settings(n_in=40, n_out=16, n_theta=4))

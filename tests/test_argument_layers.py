@@ -39,14 +39,14 @@ COMMANDS = {
     "follow": (pb_cli.main, ["follow"], ["--m", "7", "--d-range", "12:14:2", "--a-over-lg",
                                          "33.5", "--tau", "0"],
                PROBLEM + ["--m", "--n-in", "--n-out", "--n-theta", "--energy-tol", "--tail-tol",
-                          "--d-range", "--eigenvalues"]),
+                          "--d-range", "--eigenvalues", "--slip"]),
     "pb-stability": (pb_cli.main, ["stability"], ["--m", "7", "--d-over-h", "17",
                                                   "--a-over-lg", "33.5", "--tau", "0"],
                      PROBLEM + ["--m", "--n-in", "--n-out", "--n-theta", "--d-over-h",
-                                "--eigenvalues", "--backend"]),
+                                "--eigenvalues", "--backend", "--slip"]),
     "axisymmetric": (pb_cli.main, ["axisymmetric"], ["--d-over-h", "8", "--a-over-lg", "33.5",
                                                      "--tau", "0"],
-                     PROBLEM + ["--n-in", "--n-out", "--d-over-h"]),
+                     PROBLEM + ["--n-in", "--n-out", "--d-over-h", "--slip"]),
 }
 #: a value each option accepts (drawn half of the time, so that combinations
 #: reach the computation as well as the refusals)

@@ -29,7 +29,7 @@ from harness.blas import single_threaded
 from pathfollow import Crossings, Found, Point, Projection, SignChange, Stop, arclength, switch
 
 from .axisymmetric import GROWTH, axisymmetric_branch, axisymmetric_path, spread
-from .bifurcation import harmonic_columns, locate, restricted_jacobian
+from .bifurcation import harmonic_columns, locate
 from .branch import Branch, PathPoint, Step
 from .contact import violations
 from .fvk import Discretisation, jacobian
@@ -169,18 +169,10 @@ def _scan_axisymmetric(disc, d_range, events, settings):
     The other harmonics of the sector (2m, 3m, ...) are watched too: one that
     goes unstable first (before m) is an Event appended to ``events``, its
     lift located by Brent's method (postbuckling.sector)."""
-    one, two = disc.with_theta(1), disc.with_theta(2)
+    one = disc.with_theta(1)
     lifts = sorted(set(d_range) | set(_geometric(SCAN_START, d_range[-1])))
-    signs = {}
-
-    def sign(point):
-        if point.p not in signs:
-            J = restricted_jacobian(two, spread(two, point.x), point.p)
-            signs[point.p] = float(np.linalg.slogdet(J)[0])
-        return signs[point.p]
-
-    change = SignChange("det J_1 changes sign", sign, None, stop=True)
-    watch = HarmonicWatch(disc, events, settings)
+    watch = HarmonicWatch(disc, events, settings)     # one sector Jacobian per state
+    change = SignChange("det J_1 changes sign", watch.sign_one, None, stop=True)
     states = []
     try:
         states.append(axisymmetric_branch(one, lifts[:1])[0])

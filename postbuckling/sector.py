@@ -166,7 +166,8 @@ class HarmonicWatch:
     """On the axisymmetric path: the signs of det J_k (the sector Jacobian
     restricted to harmonic k m, k = 2 .. n_theta - 1); a change is located by
     Brent's method on det J_k along the path and recorded as an Event (never
-    stops the path)."""
+    stops the path).  From the same Jacobian, one assembly per state,
+    :meth:`sign_one` gives the sign of det J_1 (the m-fold bifurcation's test)."""
 
     def __init__(self, disc, events, settings):
         self.disc, self.events, self.settings = disc, events, settings
@@ -177,9 +178,16 @@ class HarmonicWatch:
     def _tests(self, point) -> dict:
         if point.p not in self.seen:
             J = jacobian(self.disc, spread(self.disc, point.x), point.p)
-            self.seen[point.p] = {k: det_test(harmonic_rows(
-                self.disc, J @ harmonic_columns(self.disc, k), k)) for k in self.ks}
+            tests = {k: det_test(harmonic_rows(self.disc, J @ harmonic_columns(self.disc, k),
+                                               k)) for k in self.ks}
+            J1 = harmonic_rows(self.disc, J @ harmonic_columns(self.disc, 1), 1)
+            tests[1] = float(np.linalg.slogdet(J1)[0])
+            self.seen[point.p] = tests
         return self.seen[point.p]
+
+    def sign_one(self, point) -> float:
+        """The sign of det J_1 at an axisymmetric point of the path."""
+        return self._tests(point)[1]
 
     def __call__(self, a, b):
         if not self.ks:

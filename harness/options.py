@@ -21,7 +21,7 @@ import numpy as np
 
 __all__ = ["printing_guarded", "MAX_VALUES", "EXIT_OK", "EXIT_NOT_CONVERGED", "EXIT_BAD_INPUT", "EXIT_WRITE",
            "EXIT_INTERRUPTED", "parse_float", "fail", "parse_args", "parse_range",
-           "range_type", "ComputationFailed", "computing"]
+           "range_type", "ComputationFailed", "Refused", "computing"]
 
 #: exit codes of every command line of the toolkit (README, "Exit codes")
 EXIT_OK = 0
@@ -196,12 +196,20 @@ def printing_guarded(main):
     return guarded
 
 
+class Refused(ValueError):
+    """A refusal that only the computation can find (an input outside the
+    model, seen on the way): exit 2 like any refusal, not a failed computation."""
+
+
 @contextlib.contextmanager
 def computing():
     """The computing phase of a command: everything before it validates the
     input (a ValueError there is a refusal, exit 2), a ValueError raised
-    inside it is a failed computation (:class:`ComputationFailed`, exit 1)."""
+    inside it is a failed computation (:class:`ComputationFailed`, exit 1),
+    unless it is :class:`Refused`."""
     try:
         yield
+    except Refused:
+        raise
     except ValueError as exc:
         raise ComputationFailed(str(exc)) from exc

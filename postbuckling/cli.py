@@ -263,7 +263,7 @@ def _follow(args) -> int:
     settings = _settings(args)
     check_problem(problem, args.m)
     check_settings(settings)
-    check_range(args.d_range)
+    check_slip(problem, check_range(args.d_range))
     _check_bloch(args, problem)
     resume = None
     if args.resume:
@@ -360,7 +360,7 @@ def _stability(args) -> int:
     check_settings(settings)
     if not (math.isfinite(args.d_over_h) and args.d_over_h > 0):
         raise ValueError(f"--d-over-h {args.d_over_h:g}: the lift must be finite and > 0")
-    _check_bloch(args, problem)
+    _check_bloch(args, problem)                 # friction refused: no slip onset to check
     with computing():
         branch = follow(problem, args.m, [args.d_over_h], settings)
         if not branch.steps:

@@ -26,6 +26,7 @@ import numpy as np
 import basestates
 from basestates import Problem, chebyshev
 from harness.blas import single_threaded
+from harness.options import Refused
 from pathfollow import Crossings, Found, Point, Projection, SignChange, Stop, arclength, switch
 
 from .axisymmetric import GROWTH, axisymmetric_branch, axisymmetric_path, spread
@@ -107,7 +108,7 @@ def _check_onset(d_w: float, d_star: float | None, m: int) -> None:
     """Refuse a branch that wrinkles before the sheet slides everywhere: its
     states past d* carry a partial-slip history the 2-D solver cannot give."""
     if d_star is not None and d_w < d_star:
-        raise ValueError(
+        raise Refused(
             f"m = {m}: the sheet wrinkles at d_w/h = {d_w:.4f}, before it slides everywhere "
             f"(slip onset d*/h = {d_star:.4f}): at the threshold the contact region is partly "
             "stuck, which the 2-D solver does not model (a large sheet; give --slip complete "

@@ -321,3 +321,14 @@ def test_stability_with_slepc_gives_scipy_s_verdict(capsys, slepc):
     a, b = json.loads(out), json.loads(out2)
     assert b["backend"] == "slepc" and a["bloch_harmonic"] == b["bloch_harmonic"]
     assert a["bloch_min"] == pytest.approx(b["bloch_min"], abs=1e-6)
+
+
+def test_a_branch_that_wrinkles_before_it_slides_everywhere_exits_2(capsys, tmp_path,
+                                                                      monkeypatch):
+    """Found while computing (the scan locates d_w below d*), refused like bad
+    input (harness.options.Refused passes through computing())."""
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run(["follow", "--m", "8", "--nu", "0.47", "--x0", "0.3", "--a-over-lg",
+                        "100", "--tau", "1", "--d-range", "33:34:2", "--n-in", "40", "--n-out",
+                        "16", "--n-theta", "4", "--no-progress"], capsys)
+    assert code == 2 and "before it slides everywhere" in err and "--slip complete" in err

@@ -26,7 +26,7 @@ __all__ = ["printing_guarded", "MAX_VALUES", "EXIT_OK", "EXIT_NOT_CONVERGED", "E
 #: exit codes of every command line of the toolkit (README, "Exit codes")
 EXIT_OK = 0
 EXIT_NOT_CONVERGED = 1          # computed, but not converged (or some scan points failed)
-EXIT_BAD_INPUT = 2              # refused before computing: bad input, options, files
+EXIT_BAD_INPUT = 2              # refused: bad input, options, files (or Refused on the way)
 EXIT_WRITE = 3                  # computed, but the output file could not be written
 EXIT_INTERRUPTED = 130          # Ctrl-C
 

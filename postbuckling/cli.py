@@ -42,7 +42,8 @@ from . import store
 __all__ = ["main"]
 
 EXIT_CODES = ("exit codes: 0 done, 1 computed but not converged (the path stopped early "
-              "or a step failed), 2 bad input (refused before computing), 3 the file could "
+              "or a step failed), 2 bad input (refused before computing, or a problem outside "
+              "the model found on the way), 3 the file could "
               "not be written (the result is printed instead), 130 interrupted (the file "
               "keeps the steps done; --resume continues it)")
 

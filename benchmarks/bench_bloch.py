@@ -12,7 +12,10 @@ resolved there, so this measures the cost, not a result), split between the
 branch and the eigenproblems; (c) the states at d/h = 20, 22, 24 on the
 finer grid (n_in, n_out, n_theta) = (80, 24, 16), their indicators and the
 lowest eigenvalue of each block (docs/postbuckling.md section 7; about
-20 min).  Nothing is asserted: a missed target is printed MISSED.
+20 min); (d) the first secondary instability of the 6-fold branch of a
+smaller sheet, a/l_g = 20: every block at d/h = 16.4 and 16.9 on the grids
+(80, 24, 12) and (80, 24, 16) (about 25 min).  Nothing is asserted: a missed
+target is printed MISSED.
 
 Run: ``.venv/bin/python benchmarks/bench_bloch.py [--quick]``; writes
 ``benchmarks/results/bench_bloch.json``.
@@ -38,6 +41,10 @@ N_THETA = (4, 6, 8, 10)
 #: part (c): the finer grid and its lifts
 FINE = dict(n_in=80, n_out=24, n_theta=16)
 FINE_LIFTS = (20.0, 22.0, 24.0)
+#: part (d): the sheet, its lifts and grids
+SMALL = FIG2.with_(A=20.0)
+SMALL_LIFTS = (16.4, 16.9)
+SMALL_THETA = (12, 16)
 
 
 def main():
@@ -99,6 +106,20 @@ def main():
                                               energy_gap=s.energy_gap,
                                               angular_tail=s.angular_tail, seconds=t_v,
                                               blocks=[b.to_dict() for b in v]))
+        out["small"] = []
+        for n_theta in SMALL_THETA:
+            grid = DEFAULTS.with_(n_in=80, n_theta=n_theta)
+            small = follow(SMALL, 6, SMALL_LIFTS, grid)
+            print(f"(d) a/l_g = 20, m = 6 on the grid (80, 24, {n_theta}):")
+            for s in small.steps:
+                v = verdicts(small.grid(s), s.q, s.d_over_h)
+                print(f"  d/h = {s.d_over_h:g}: converged {s.converged} (energy gap "
+                      f"{s.energy_gap:.1e}, angular tail {s.angular_tail:.1e}); lowest per "
+                      "block " + ", ".join(f"{b.lowest:.5f} ({b.harmonic})" for b in v))
+                out["small"].append(dict(n_theta=n_theta, d_over_h=s.d_over_h,
+                                         converged=s.converged, energy_gap=s.energy_gap,
+                                         angular_tail=s.angular_tail,
+                                         blocks=[b.to_dict() for b in v]))
     C.write_json(NAME, out, args.out)
 
 

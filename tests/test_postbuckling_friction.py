@@ -191,3 +191,21 @@ def test_a_sheet_that_wrinkles_before_it_slides_everywhere_is_refused():
     pr = Problem(nu=0.47, x0=0.3, A=100.0, tau=1.0)
     with pytest.raises(ValueError, match="wrinkles at d_w/h = .* before it slides everywhere"):
         follow(pr, 8, [33.0], Settings(n_in=40, n_out=16, n_theta=4))
+
+
+@pytest.mark.parametrize("m", [2, 5, 9])
+def test_the_toolkits_line_jumps_are_the_linearised_2d_jumps(m):
+    """stability.operator.line_jumps (linearised by hand) against the complex-
+    step derivative of friction.jumps along R = X + eps cos(m theta), plus the
+    base state's jumps of the next derivative carried to the moved line
+    ([Phi0'''' ] = (1 - nu) f / X from the field equations at X)."""
+    from stability.operator import line_jumps
+
+    basis = Sector(m, 6)
+    X, h = 7.3, 1e-30
+    c = np.cos(m * basis.points)
+    J = friction.jumps(basis, X + 1j * h * c, F, NU)
+    dJ = [basis.harmonic(np.imag(j) / h, 1) for j in J]          # cos(m theta) parts
+    base_next = [-F * X ** 2, -F * X, -(1 - NU) * F, (1 - NU) * F / X]
+    expected = [dJ[k] - base_next[k] for k in range(4)]
+    np.testing.assert_allclose(line_jumps(m, X, F, NU), expected, rtol=1e-10, atol=1e-14)

@@ -139,3 +139,20 @@ def test_harmonic_rows_take_the_cosine_coefficient_of_value_rows_only():
     matrix = np.concatenate(rows)[:, None]
     got = harmonic_rows(disc, matrix)
     assert np.allclose(got[:, 0], expect, atol=1e-12)
+
+
+@pytest.mark.parametrize("tau", [0.0, 2.0])
+def test_the_sheet_touches_the_plane_flat_at_the_detachment_line(tau):
+    """W = W_x = W_xx = 0 at x = R(theta) on a converged state, to rounding
+    (a condition imposed one node inside R would leave W(R) ~ 1e-8 at
+    n_in = 64: mutmut on fvk.row_blocks)."""
+    pr = FIG2.with_(tau=tau, slip="complete")
+    disc = Discretisation(pr, 7, 48, 16, 1)
+    s = axisymmetric_branch(disc, [12.0])[0]
+    f = disc.unpack(s.q)
+    inner, _ = disc.patches(f.R)
+    Wx = inner.dx(f.W)
+    scale = s.delta
+    assert abs(f.W[-1, 0]) < 1e-12 * scale
+    assert abs(Wx[-1, 0]) * f.R[0] < 1e-10 * scale
+    assert abs(inner.dx(Wx)[-1, 0]) * f.R[0] ** 2 < 1e-9 * scale

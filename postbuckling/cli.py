@@ -361,7 +361,8 @@ def _stability(args) -> int:
     check_settings(settings)
     if not (math.isfinite(args.d_over_h) and args.d_over_h > 0):
         raise ValueError(f"--d-over-h {args.d_over_h:g}: the lift must be finite and > 0")
-    _check_bloch(args, problem)                 # friction refused: no slip onset to check
+    _check_bloch(args, problem)
+    check_slip(problem, [args.d_over_h])
     with computing():
         branch = follow(problem, args.m, [args.d_over_h], settings)
         if not branch.steps:

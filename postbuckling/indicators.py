@@ -33,7 +33,7 @@ from .newton import delta_column
 from .observables import energy
 from .sliding import dissipation
 
-__all__ = ["Indicators", "indicators", "energy_slope"]
+__all__ = ["Indicators", "indicators", "energy_slope", "EnergyBalance", "energy_balance"]
 
 
 @dataclass(frozen=True)
@@ -65,23 +65,39 @@ class Indicators:
         return asdict(self)
 
 
-def energy_slope(disc: Discretisation, q, delta: float, rel: float = 1e-4,
-                 J=None) -> float:
-    """dE/d delta along the branch's tangent (see the module docstring), the
+@dataclass(frozen=True)
+class EnergyBalance:
+    """The two slopes along one tangent of the branch at a state.
+
+    slope : dE/d delta, the energy's derivative along the tangent
+    dissipation : D, the friction's dissipation rate along it (0 frictionless)
+    """
+    slope: float
+    dissipation: float
+
+    def gap(self, F: float) -> float:
+        """|F~ - dE/d delta - D| / F~, zero for the exact equilibrium."""
+        return float(abs(F - self.slope - self.dissipation) / abs(F))
+
+
+def energy_balance(disc: Discretisation, q, delta: float, rel: float = 1e-4,
+                   J=None) -> EnergyBalance:
+    """dE/d delta and D along the branch's tangent (module docstring), the
     tangent solved with the Jacobian at (q, delta) itself: a Jacobian from
     elsewhere (Newton's last, at the iterate before q) would make the value
     depend on the path that reached q.  ``J``: that Jacobian, when the
     caller has assembled it already."""
-    return _slopes(disc, q, delta, rel, J)[0]
-
-
-def _slopes(disc, q, delta, rel=1e-4, J=None) -> tuple:
-    """(dE/d delta, D) along one tangent (module docstring)."""
     J = jacobian(disc, q, delta) if J is None else J
     t = tangent(J, delta_column(disc))
     h = rel * delta
     slope = (energy(disc, q + h * t, delta + h) - energy(disc, q - h * t, delta - h)) / (2 * h)
-    return slope, dissipation(disc, q, t)
+    return EnergyBalance(float(slope), float(dissipation(disc, q, t)))
+
+
+def energy_slope(disc: Discretisation, q, delta: float, rel: float = 1e-4,
+                 J=None) -> float:
+    """dE/d delta alone (:func:`energy_balance`)."""
+    return energy_balance(disc, q, delta, rel, J).slope
 
 
 def _tails(disc, values) -> tuple:
@@ -103,5 +119,5 @@ def indicators(disc: Discretisation, q, delta: float, F: float, J=None) -> Indic
     ``J``: the Jacobian at (q, delta) if at hand, see :func:`energy_slope`)."""
     f = disc.unpack(q)
     tails = [_tails(disc, v) for v in (f.W, f.phi_in, f.phi_out)]
-    gap = abs(F - sum(_slopes(disc, q, delta, J=J))) / abs(F)
-    return Indicators(float(gap), max(t[0] for t in tails), max(t[1] for t in tails))
+    gap = energy_balance(disc, q, delta, J=J).gap(F)
+    return Indicators(gap, max(t[0] for t in tails), max(t[1] for t in tails))

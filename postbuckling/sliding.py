@@ -77,8 +77,10 @@ def dissipation(disc: Discretisation, q, t) -> float:
     fr = disc.problem.friction
     if not fr:
         return 0.0
-    slope = float(np.imag(displacement_integral(disc, q + 1j * _STEP * t)) / _STEP)
+    qc = q + 1j * _STEP * t
+    u = radial_displacement(disc, qc)          # its real part is u_r at q itself
+    _, outer = disc.patches(disc.unpack(qc).R)
+    slope = float(np.imag(patch_integral(disc, outer, u)) / _STEP)
     R, R_dot = disc.unpack(q).R, disc.unpack(t).R
-    u_line = radial_displacement(disc, q)[0]
-    flux = 2 * np.pi * float(disc.basis.mean(u_line * R * R_dot))
+    flux = 2 * np.pi * float(disc.basis.mean(u[0].real * R * R_dot))
     return -fr * (slope + flux)

@@ -24,15 +24,11 @@ from pathfollow import bracketed_root
 
 from .axisymmetric import axisymmetric_branch, spread
 from .bifurcation import locate
-from pathfollow import tangent
 
 from . import ruck
 from .continuation import discretisation, follow
-from .fvk import jacobian
-from .indicators import indicators
-from .newton import delta_column
+from .indicators import energy_balance
 from .observables import force
-from .sliding import dissipation
 from .settings import DEFAULTS
 from .spectra import harmonic_eigenvalue, verdicts
 
@@ -229,9 +225,8 @@ def friction_rows():
             one = discretisation(pr, 2, DEFAULTS.with_(n_in=n), 1)
             for s in axisymmetric_branch(one, lifts):
                 R, F = float(one.unpack(s.q).R[0]), force(one, s.q)
-                gap = indicators(one, s.q, s.delta, F).energy_gap
-                D = dissipation(one, s.q, tangent(jacobian(one, s.q, s.delta),
-                                                  delta_column(one)))
+                balance = energy_balance(one, s.q, s.delta)
+                gap, D = balance.gap(F), balance.dissipation
                 cells = [name, f"{d_star:.3f}", f"{s.delta:g}", str(n)]
                 for slip in ("partial", "complete"):
                     r = ref[(s.delta, slip)]

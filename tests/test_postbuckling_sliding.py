@@ -8,7 +8,7 @@ from basestates import Problem
 from postbuckling import sliding
 from postbuckling.axisymmetric import axisymmetric_branch
 from postbuckling.fvk import Discretisation, Fields
-from postbuckling.indicators import _slopes
+from postbuckling.indicators import energy_balance
 from postbuckling.observables import force
 
 PR = Problem(nu=0.47, x0=0.32, A=33.5, tau=2.0, slip="complete")
@@ -48,7 +48,9 @@ def test_the_energy_identity_holds_with_friction_and_fails_without_the_dissipati
     disc = Discretisation(PR, M, 64, 24, 1)
     s = axisymmetric_branch(disc, [8.0])[0]
     F = force(disc, s.q)
-    dE, D = _slopes(disc, s.q, s.delta)
+    b = energy_balance(disc, s.q, s.delta)
+    dE, D = b.slope, b.dissipation
+    assert b.gap(F) == pytest.approx(abs(F - dE - D) / F, rel=1e-12)
     assert abs(F - dE - D) / F < 2e-6                 # measured 5e-7 (n_in = 64)
     assert D > 0.1 * F                                # the friction dissipates: it matters
 

@@ -13,6 +13,10 @@ applied by :func:`act`.
 
 Plain arrays broadcast against the value; against the changes they get the
 trailing batch axis.
+
+:data:`ZERO` is a direction known to be zero (a field block the Jacobian's
+columns do not move): every linear operation of it is ZERO at no cost, and
+:func:`stack` and :func:`materialise` give it its shape only at the end.
 """
 from __future__ import annotations
 
@@ -20,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Dual", "Pair", "act", "stack"]
+__all__ = ["Dual", "Pair", "act", "stack", "ZERO", "materialise"]
 
 
 @dataclass(frozen=True)
@@ -29,6 +33,54 @@ class Pair:
 
     base: object
     tangent: object
+
+
+class _Zero:
+    """The zero direction: sums drop it, products and linear maps of it are
+    itself.  Dividing by it, or any non-linear use, is an error."""
+
+    __array_ufunc__ = None          # ndarray (op) ZERO defers to the operators below
+    ndim = 2                        # broadcasts like a field without batch axes
+
+    def __add__(self, other):
+        return self if _is_zero(other) else other
+
+    __radd__ = __add__
+
+    def __sub__(self, other):
+        return self if _is_zero(other) else -other
+
+    def __rsub__(self, other):
+        return other
+
+    def __neg__(self):
+        return self
+
+    def __mul__(self, other):
+        return self
+
+    __rmul__ = __mul__
+
+    def __truediv__(self, other):
+        return self
+
+    def __getitem__(self, key):
+        return self
+
+    def __repr__(self):
+        return "ZERO"
+
+
+ZERO = _Zero()
+
+
+def _is_zero(x) -> bool:
+    return x is ZERO or (np.isscalar(x) and x == 0)
+
+
+def materialise(x, shape) -> np.ndarray:
+    """x itself, or zeros of ``shape`` if x is :data:`ZERO`."""
+    return np.zeros(shape) if x is ZERO else x
 
 
 def _split(x):
@@ -116,6 +168,8 @@ def act(M, u, apply):
     """``apply(M, u)`` for a linear ``apply``; on a Dual, M's ``base`` (or M
     itself) acts on the value and its ``tangent`` on the changes, whose
     trailing batch axis ``apply`` must carry along."""
+    if u is ZERO:
+        return ZERO
     if not isinstance(u, Dual):
         return apply(M.base if isinstance(M, Pair) else M, u)
     base, tangent = (M.base, M.tangent) if isinstance(M, Pair) else (M, M)
@@ -124,7 +178,13 @@ def act(M, u, apply):
 
 def stack(items):
     """np.stack along a new first axis of arrays and Duals (a plain array: no
-    changes)."""
+    changes; :data:`ZERO` items take the others' shape, all ZERO: ZERO)."""
+    arrays = [x for x in items if x is not ZERO]
+    if not arrays:
+        return ZERO
+    if len(arrays) < len(items):
+        shape = np.shape(arrays[0].b if isinstance(arrays[0], Dual) else arrays[0])
+        items = [np.zeros(shape) if x is ZERO else x for x in items]
     duals = [x for x in items if isinstance(x, Dual)]
     if not duals:
         return np.stack(items)

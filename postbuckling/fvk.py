@@ -40,7 +40,7 @@ from basestates import Problem, chebyshev
 
 from . import friction
 from .angular import Sector
-from .dual import act, stack
+from .dual import ZERO, act, materialise, stack
 from .mapped import Patch, along_s
 
 __all__ = ["Discretisation", "Fields", "residual", "jacobian", "harmonic_rows", "punch_jets",
@@ -165,33 +165,36 @@ def _per_theta(a, like):
 
 def row_blocks(disc, f: Fields, delta, d: Fields | None = None) -> list:
     """The row blocks: the residual at f (d None), or its linearisation at f
-    in the field directions d (batched, R held fixed).  With f's arrays
-    :class:`~postbuckling.dual.Dual`, the residual and its changes
+    in the field directions d (batched, R held fixed; a field of d may be
+    :data:`~postbuckling.dual.ZERO`, whose terms then cost nothing).  With
+    f's arrays :class:`~postbuckling.dual.Dual`, the residual and its changes
     (postbuckling.bloch)."""
     pr = disc.problem
     inner, outer = disc.patches(f.R)
     ww = pr.kappa / 2          # 6 (1 - nu^2): the coefficient of [W, W] in compatibility
     lin = d is not None
     W, Pi, Po = (d.W, d.phi_in, d.phi_out) if lin else (f.W, f.phi_in, f.phi_out)
-    sc_in = _per_theta((inner.length / 2) ** 4, W)
-    sc_out = _per_theta((outer.length / 2) ** 4, W)
+    like = next(a for a in (W, Pi, Po) if a is not ZERO)      # the batch's shape
+    sc_in = _per_theta((inner.length / 2) ** 4, like)
+    sc_out = _per_theta((outer.length / 2) ** 4, like)
     P_in, P_out = projection(disc.n_in), projection(disc.n_out)
 
     dW0 = inner.derivatives(f.W)
     dP0 = inner.derivatives(f.phi_in)
     if lin:
-        dW0 = {k: _batch(v, W) for k, v in dW0.items()}
-        dP0 = {k: _batch(v, W) for k, v in dP0.items()}
+        dW0 = {k: _batch(v, like) for k, v in dW0.items()}
+        dP0 = {k: _batch(v, like) for k, v in dP0.items()}
         dW, dP = inner.derivatives(W), inner.derivatives(Pi)
-        eq_w = inner.biharmonic(W) - inner.bracket(dP0, dW, W) - inner.bracket(dP, dW0, W)
-        eq_p = inner.biharmonic(Pi) + 2 * ww * inner.bracket(dW0, dW, W)
+        eq_w = inner.biharmonic(W, dW) - inner.bracket(dP0, dW, like) \
+            - inner.bracket(dP, dW0, like)
+        eq_p = inner.biharmonic(Pi, dP) + 2 * ww * inner.bracket(dW0, dW, like)
     else:
-        eq_w = inner.biharmonic(W) - inner.bracket(dP0, dW0, W) + pr.gravity
-        eq_p = inner.biharmonic(Pi) + ww * inner.bracket(dW0, dW0, W)
+        eq_w = inner.biharmonic(W, dW0) - inner.bracket(dP0, dW0, W) + pr.gravity
+        eq_p = inner.biharmonic(Pi, dP0) + ww * inner.bracket(dW0, dW0, W)
     eq_w = sc_in * along_s(P_in, eq_w)
     eq_p = sc_in * along_s(P_in, eq_p)
 
-    h_in = _per_theta(inner.length / 2, W)
+    h_in = _per_theta(inner.length / 2, like)
     Wx = inner.dx(W)
     Wxx = inner.dx(Wx)
     w_bc = stack([W[0] - (0 if lin else delta), h_in * Wx[0], W[-1], h_in * Wx[-1],
@@ -216,36 +219,38 @@ def row_blocks(disc, f: Fields, delta, d: Fields | None = None) -> list:
         jets_out.append(outer.dx(jets_out[-1]))
     jumps = friction.jumps(disc.basis, f.R, fr, pr.nu) if fr else [0.0] * 4
     iface = stack([h_in ** j * (jets_in[j][-1] - jets_out[j][0] - jumps[j]) for j in range(4)])
-    h_out = _per_theta(outer.length / 2, W)
+    h_out = _per_theta(outer.length / 2, like)
     edge = stack([Po[-1], h_out * (jets_out[1][-1] - friction.edge_slope(pr.A, fr))])
     return [eq_w, w_bc, eq_p, punch_eqs, eq_o, iface, edge]
 
 
-def _flat(blocks, batch: bool):
+def _flat(blocks, batch: int | None = None, disc=None):
+    """The rows in order; ``batch``: the number of columns (then ZERO blocks
+    are zeros of their row count, from ``disc``)."""
     if batch:
-        return np.concatenate([b.reshape(-1, b.shape[-1]) for b in blocks])
+        t = disc.n_theta
+        return np.concatenate([materialise(b, (count, t, batch)).reshape(-1, batch)
+                               for b, (count, _) in zip(blocks, disc.row_spaces)])
     return np.concatenate([np.ravel(b) for b in blocks])
 
 
 def residual(disc: Discretisation, q, delta: float) -> np.ndarray:
     """The residual G(q; delta) of the discrete equations (module docstring)."""
-    return _flat(row_blocks(disc, disc.unpack(q), delta), False)
+    return _flat(row_blocks(disc, disc.unpack(q), delta))
 
 
 def jacobian(disc: Discretisation, q, delta: float) -> np.ndarray:
     """dG/dq: analytic in the fields, complex step in R(theta)."""
     f = disc.unpack(q)
     inner, outer = disc.patches(f.R)
-    t = disc.n_theta
     n_w, n_p, n_o, n_r = disc.sizes
-    shapes = [(disc.n_in, t), (disc.n_in, t), (disc.n_out, t)]
     cols = []
     for k, patch in enumerate((inner, inner, outer)):       # one field block at a time
         eye = patch.identity()
-        parts = [np.zeros(shape + eye.shape[-1:]) for shape in shapes]
+        parts = [ZERO] * 3
         parts[k] = eye
         d = Fields(parts[0], parts[1], parts[2], None)
-        cols.append(_flat(row_blocks(disc, f, delta, d), True))
+        cols.append(_flat(row_blocks(disc, f, delta, d), eye.shape[-1], disc))
     J = np.hstack(cols + [np.zeros((disc.size, n_r))])
     start = n_w + n_p + n_o
     for j in range(n_r):

@@ -127,13 +127,15 @@ class Patch:
         return {"u": u, "x": ux, "t": ut, "xx": self.dx(ux), "xt": self.dx(ut),
                 "tt": self.dtheta(ut, "odd")}
 
-    def laplacian(self, u):
-        d = self.derivatives(u)
+    def laplacian(self, u, d: dict | None = None):
+        """grad^2 u = u_xx + u_x / x + u_tt / x^2 (``d``: u's derivatives, if at hand)."""
+        d = self.derivatives(u) if d is None else d
         x = self._b(self.x, u)
         return d["xx"] + d["x"] / x + d["tt"] / x ** 2
 
-    def biharmonic(self, u):
-        return self.laplacian(self.laplacian(u))
+    def biharmonic(self, u, d: dict | None = None):
+        """grad^4 u (``d``: u's derivatives, if at hand)."""
+        return self.laplacian(self.laplacian(u, d))
 
     def bracket(self, da: dict, db: dict, u_like):
         """[a, b] of Eq. 4-5 (polar form) from two derivative dicts."""

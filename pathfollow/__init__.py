@@ -13,9 +13,11 @@ from .nonlinear import NewtonError, NewtonResult, Tolerances, newton
 from .roots import (NoRoot, Root, ScalarRoot, bracketed_root, narrow, quadratic_enough,
                     safeguard, safeguarded_newton)
 from .continuation import (Crossings, Found, Path, Point, Projection, SignChange, Stop,
-                           arclength, bordered, natural, natural_path, secant, switch, tangent)
+                           arclength, bordered, lagrange_weights, natural, natural_path,
+                           secant, switch, tangent)
 
 __all__ = ["Factors", "SingularMatrix", "NewtonError", "NewtonResult", "Tolerances", "newton",
            "Root", "bracketed_root", "narrow", "safeguard", "quadratic_enough",
            "safeguarded_newton", "ScalarRoot", "NoRoot", "Point", "natural", "natural_path", "Projection", "Path",
-           "arclength", "bordered", "secant", "switch", "tangent", "Crossings", "Stop", "SignChange", "Found"]
+           "arclength", "bordered", "secant", "switch", "tangent", "Crossings", "Stop", "SignChange", "Found",
+           "lagrange_weights"]

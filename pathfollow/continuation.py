@@ -12,7 +12,8 @@ events and branch switching.
   checked on every accepted step; :func:`natural`: its points at the targets.
 * :func:`arclength`: pseudo-arclength in a projection of the solution,
   c(x, p) = C x + c p (e.g. (delta, amplitude)); predictor along the secant
-  t of the last two points, corrector on G = 0 and t . (c(x, p) - c_pred) = 0,
+  t of the last two points (the guess on the quadratic through the last three),
+  corrector on G = 0 and t . (c(x, p) - c_pred) = 0,
   the step halved on failure and grown by 3/2 after an easy corrector;
   events checked on every accepted step.
 * :func:`switch`: branch switching at a bifurcation (x_b, p_b) along its
@@ -35,7 +36,7 @@ from .nonlinear import NewtonError, Tolerances, newton
 from .roots import bracketed_root
 
 __all__ = ["Point", "natural", "natural_path", "Projection", "Path", "arclength", "switch", "Crossings",
-           "Stop", "SignChange", "Found", "bordered", "tangent", "secant"]
+           "Stop", "SignChange", "Found", "bordered", "tangent", "secant", "lagrange_weights"]
 
 
 @dataclass(frozen=True)
@@ -62,7 +63,7 @@ def tangent(jacobian, dp, equilibrate: bool = True) -> np.ndarray:
 
 
 def bordered(residual, jacobian, dp, tolerances: Tolerances = Tolerances(), *, scale=None,
-             what: str = "", remedy: str = ""):
+             settle: float = 0.0, what: str = "", remedy: str = ""):
     """The bordered corrector of a problem G(x, p) = 0 (for :func:`arclength`
     and :func:`switch`): Newton on z = (x, p) for
 
@@ -72,7 +73,7 @@ def bordered(residual, jacobian, dp, tolerances: Tolerances = Tolerances(), *, s
     ``jacobian(x, p)`` (G_x) and ``dp(x, p)`` (G_p) are the problem's; the
     scale of p in the update is max(1, |p|).  Returns ``correct(guess_x,
     guess_p, row_x, row_p, target) -> Point`` whose ``result`` is the
-    NewtonResult on z."""
+    NewtonResult on z; ``settle``: as in :func:`pathfollow.newton`."""
     def correct(guess_x, guess_p, row_x, row_p, target):
         n = len(guess_x)
         row_x = np.asarray(row_x, dtype=float)
@@ -88,8 +89,8 @@ def bordered(residual, jacobian, dp, tolerances: Tolerances = Tolerances(), *, s
             inner = scale(z[:n]) if scale is not None else max(1.0, float(np.abs(z[:n]).max()))
             return np.append(np.broadcast_to(inner, (n,)), max(1.0, abs(z[n])))
 
-        res = newton(F, K, np.append(guess_x, guess_p), tolerances, scale=size, what=what,
-                     remedy=remedy)
+        res = newton(F, K, np.append(guess_x, guess_p), tolerances, scale=size,
+                     settle=settle, what=what, remedy=remedy)
         return Point(float(res.x[n]), res.x[:n], res)
     return correct
 
@@ -102,6 +103,18 @@ def secant(p: float, near: Point, far: Point, log: bool = True) -> np.ndarray:
     else:
         w = (p - near.p) / (near.p - far.p)
     return near.x + w * (near.x - far.x)
+
+
+def lagrange_weights(nodes, at: float) -> np.ndarray:
+    """The weights w_i of the interpolating polynomial through ``nodes`` at
+    ``at``: f(at) ~ sum_i w_i f(nodes_i) (extrapolation allowed)."""
+    nodes = np.asarray(nodes, dtype=float)
+    w = np.ones(len(nodes))
+    for i, si in enumerate(nodes):
+        for j, sj in enumerate(nodes):
+            if j != i:
+                w[i] *= (at - sj) / (si - sj)
+    return w
 
 
 def _events(events, a: Point, b: Point, found: list):
@@ -243,21 +256,36 @@ class Found:
 
 class Crossings:
     """Report the solution at each value of ``values`` that the path crosses:
-    ``solve(guess, p)`` at that p from the linear interpolation of the
-    step's two points, handed to ``emit(point)``.  A failed solve stops the path."""
+    ``solve(guess, p)`` at that p, handed to ``emit(point)``.  The guess is
+    the quadratic in p through the step's two points and the point before
+    them (the previous step's start, when p is monotone over the three and
+    the states are of one size), else the linear interpolation of the
+    step's two points.  A failed solve stops the path."""
 
     name = "crossing"
 
     def __init__(self, values, solve, emit, label: str = "p"):
         self.pending = sorted(float(v) for v in values)
         self.solve, self.emit, self.label = solve, emit, label
+        self._last = None               # the previous step (a, b)
+
+    @staticmethod
+    def _guess(before, a: Point, b: Point, v: float) -> np.ndarray:
+        if before is not None and before.x.shape == a.x.shape \
+                and (before.p - a.p) * (a.p - b.p) > 0:
+            w = lagrange_weights((before.p, a.p, b.p), v)
+            return w[0] * before.x + w[1] * a.x + w[2] * b.x
+        w = (v - a.p) / (b.p - a.p)
+        return a.x + w * (b.x - a.x)
 
     def __call__(self, a: Point, b: Point):
+        before = self._last[0] if self._last is not None and self._last[1] is a else None
+        self._last = (a, b)
         crossed = [v for v in self.pending if (a.p < v <= b.p) or (b.p <= v < a.p)]
         for v in sorted(crossed, reverse=b.p < a.p):
-            w = (v - a.p) / (b.p - a.p)
+            guess = self._guess(before, a, b, v)
             try:
-                point = self.solve(a.x + w * (b.x - a.x), v)
+                point = self.solve(guess, v)
             except NewtonError as exc:
                 return Found("stop", v, None,
                              f"no converged state at {self.label} = {v:g}: {exc}", True)
@@ -329,6 +357,24 @@ class Path:
     error: Exception | None = None
 
 
+def _predict(points, projection, ds: float) -> tuple:
+    """The predictor (x, p) a chord ds (in the projection) past the last
+    point: the quadratic through the last three points, parametrised by
+    their chord lengths (O(ds^3)), or, with two points (or states of
+    different sizes), the secant (O(ds^2))."""
+    a, b = points[-2], points[-1]
+    ca, cb = projection(a.x, a.p), projection(b.x, b.p)
+    l2 = float(np.linalg.norm(cb - ca))
+    if len(points) >= 3 and points[-3].x.shape == b.x.shape:
+        z = points[-3]
+        l1 = float(np.linalg.norm(ca - projection(z.x, z.p)))
+        if l1 > 0:
+            w = lagrange_weights((-l1, 0.0, l2), l2 + ds)
+            return w[0] * z.x + w[1] * a.x + w[2] * b.x, float(w @ (z.p, a.p, b.p))
+    f = ds / l2
+    return b.x + f * (b.x - a.x), b.p + f * (b.p - a.p)
+
+
 def arclength(correct, a: Point, b: Point, projection: Projection, *, step: float,
               min_step: float, max_steps: int, easy: int = 4, events=(),
               done=lambda: False, on_point=None, label: str = "p",
@@ -385,10 +431,9 @@ def arclength(correct, a: Point, b: Point, projection: Projection, *, step: floa
         length = float(np.linalg.norm(chord))
         t = chord / length
         target_c = cb + ds * t
-        f = ds / length
-        guess = b.x + f * (b.x - a.x)
+        guess, guess_p = _predict(points, projection, ds)
         try:
-            new = correct(guess, b.p + f * (b.p - a.p), t @ projection.C,
+            new = correct(guess, guess_p, t @ projection.C,
                           float(t @ projection.c), float(t @ target_c))
         except NewtonError as exc:
             ds /= 2

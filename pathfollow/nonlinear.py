@@ -12,7 +12,11 @@ update ``s_k = max_i |dx_i| / scale_i`` of a full step,
 
 otherwise, after ``max_iter`` iterations, :class:`NewtonError`.  Options:
 ``chord`` reuses the LU factors while a step contracts the residual tenfold
-(a chord step, the common case from a continuation predictor), ``damping``
+(a chord step, the common case from a continuation predictor),
+``settle`` keeps them once a full Newton step is below that scaled size and
+while the chord steps shrink the update tenfold (the last iterations of a
+quadratically converging solve, where a fresh Jacobian buys nothing),
+``damping``
 halves a step whose residual does not decrease, ``admissible`` refuses
 iterates outside the problem's domain (a trial step is shortened, a
 converged one is a failure).
@@ -68,8 +72,11 @@ class NewtonResult:
     converged : bool      the rule of :class:`Tolerances` was met
     reason : str          'update below tol', 'rounding floor', or why it stopped
     tolerances : Tolerances
-    jacobian : ndarray    the last Jacobian evaluated (at the iterate before x)
+    jacobian : ndarray    the last Jacobian evaluated (at the iterate before x,
+                          unless ``jacobian_age`` says otherwise)
     factors : Factors     its LU factors (the tangent is one more solve)
+    jacobian_age : int    the steps from that Jacobian's iterate to x (1: the
+                          iterate before x; more after ``settle``'s chord steps)
     """
 
     x: np.ndarray
@@ -81,6 +88,7 @@ class NewtonResult:
     tolerances: Tolerances
     jacobian: np.ndarray | None = None
     factors: Factors | None = None
+    jacobian_age: int = 1
 
 
 class NewtonError(RuntimeError):
@@ -96,7 +104,8 @@ def _default_scale(x):
 
 
 def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, scale=None,
-           chord: bool = False, damping: bool = False, admissible=None,
+           chord: bool = False, settle: float = 0.0, damping: bool = False,
+           admissible=None,
            equilibrate: bool = True, what: str = "", remedy: str = "") -> NewtonResult:
     """Solve ``residual(x) = 0`` by Newton's method from ``x0``.
 
@@ -114,6 +123,11 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
         ``max(1, max |x|)`` for all).
     chord : bool
         Reuse the LU factors while a step contracts the residual tenfold.
+    settle : float
+        Reuse the LU factors after a full step whose scaled update is at most
+        ``settle``, while each chord step's update is at most a tenth of the
+        one before (0: never).  The solution is the same to within the
+        tolerance; fewer Jacobians are assembled.
     damping : bool
         Halve a step (down to 1e-3) whose residual does not decrease.
     admissible : callable(x) -> bool, optional
@@ -138,12 +152,14 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
     previous = np.inf
     factors = J = None
     size = np.inf
+    age = 0
     reason = "the iterations ran out"
     it = 0
     for it in range(1, tolerances.max_iter + 1):
         s = scale(x)
         fresh = factors is None
         if fresh:
+            age = 0
             J = np.asarray(jacobian(x), dtype=float)
             try:
                 factors = Factors.of(J, equilibrate)
@@ -181,8 +197,14 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
             factors_next = None             # a fresh Jacobian next
         else:
             factors_next = factors
-        x, F, norm = trial, Ft, nt
-        size = float(np.max(np.abs(step * dx) / s))
+        new_size = float(np.max(np.abs(step * dx) / s))
+        if settle and not fresh and not chord and new_size > 0.1 * size:
+            factors = None                  # the chord step did not shrink: refresh J
+            continue
+        x, F, norm, size = trial, Ft, nt, new_size
+        age += 1
+        if settle and step == 1.0 and size <= settle:
+            factors_next = factors          # settled: a chord step is as good
         if step == 1.0 and size <= tolerances.tol:
             reason = "update below tol"
         elif step == 1.0 and tolerances.tol < size < tolerances.floor and size > previous / 3:
@@ -194,8 +216,8 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
         if admissible is not None and not admissible(x):
             reason = "converged outside the domain"
             break
-        return NewtonResult(x, it, norm, size, True, reason, tolerances, J, factors)
-    last = NewtonResult(x, it, norm, size, False, reason, tolerances, J, factors)
+        return NewtonResult(x, it, norm, size, True, reason, tolerances, J, factors, age)
+    last = NewtonResult(x, it, norm, size, False, reason, tolerances, J, factors, age)
     raise NewtonError(f"Newton did not converge{' ' + what if what else ''}: {reason} after "
                       f"{it} iterations (last update {size:.2e} of the unknowns' size, "
                       f"residual {norm:.2e})" + (f". {remedy}" if remedy else ""), last)

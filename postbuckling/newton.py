@@ -35,7 +35,9 @@ STAGNATION = 1e-7
 @dataclass(frozen=True)
 class Solution:
     """A converged state: the unknowns q at the lift delta, Newton's
-    iterations, its residual (max norm) and the Jacobian dG/dq there."""
+    iterations, its residual (max norm) and the Jacobian dG/dq at the
+    iterate before q (None when Newton's last Jacobian is older, after its
+    settled chord steps: assemble it at q where it is needed)."""
     q: np.ndarray
     delta: float
     iterations: int
@@ -64,6 +66,11 @@ def delta_column(disc) -> np.ndarray:
     return g
 
 
+def _last_jacobian(result):
+    """Newton's last Jacobian if it was taken at the iterate before x."""
+    return result.jacobian if result.jacobian_age <= 1 else None
+
+
 def _accepted(disc, q, delta, iterations, res, J) -> Solution:
     """The Solution of a converged Newton, if its detachment line lies in the annulus."""
     pr, R = disc.problem, disc.unpack(q).R
@@ -79,15 +86,18 @@ def _accepted(disc, q, delta, iterations, res, J) -> Solution:
 
 
 _REMEDY = "reduce the step or raise the resolution"
+#: below this scaled update Newton keeps its LU factors while the chord steps
+#: shrink tenfold (pathfollow.newton's ``settle``)
+SETTLE = 1e-3
 
 
 def solve(disc: Discretisation, q0, delta: float, tol: float = 1e-10,
           max_iter: int = 12) -> Solution:
     """Newton at fixed delta from q0."""
     r = newton(lambda q: residual(disc, q, delta), lambda q: jacobian(disc, q, delta), q0,
-               _tolerances(tol, max_iter), scale=lambda q: _scale(disc, q),
+               _tolerances(tol, max_iter), scale=lambda q: _scale(disc, q), settle=SETTLE,
                what=f"near d/h = {delta:.6g}", remedy=_REMEDY)
-    return _accepted(disc, r.x, delta, r.iterations, r.residual, r.jacobian)
+    return _accepted(disc, r.x, delta, r.iterations, r.residual, _last_jacobian(r))
 
 
 def corrector(disc: Discretisation, tol: float = 1e-10, max_iter: int = 12):
@@ -96,14 +106,14 @@ def corrector(disc: Discretisation, tol: float = 1e-10, max_iter: int = 12):
     ``result`` is the :class:`Solution`."""
     raw = bordered(lambda q, d: residual(disc, q, d), lambda q, d: jacobian(disc, q, d),
                    lambda q, d: delta_column(disc), _tolerances(tol, max_iter),
-                   scale=lambda q: _scale(disc, q), what="(continuation step)",
+                   scale=lambda q: _scale(disc, q), settle=SETTLE, what="(continuation step)",
                    remedy=_REMEDY)
 
     def correct(q, delta, row_q, row_delta, target) -> Point:
         p = raw(q, delta, row_q, row_delta, target)
         n = disc.size
         sol = _accepted(disc, p.x, p.p, p.result.iterations, p.result.residual,
-                        p.result.jacobian[:n, :n])
+                        None if p.result.jacobian_age > 1 else p.result.jacobian[:n, :n])
         return Point(sol.delta, sol.q, sol)
     return correct
 
@@ -118,4 +128,5 @@ def solve_bordered(disc: Discretisation, q0, delta0: float, row, row_delta: floa
 def tangent(disc: Discretisation, sol: Solution) -> np.ndarray:
     """dq/d delta at a converged solution: J dq = -dG/d delta = e (the rows
     W(x0) - delta)."""
-    return pathfollow_tangent(sol.jacobian, delta_column(disc))
+    J = sol.jacobian if sol.jacobian is not None else jacobian(disc, sol.q, sol.delta)
+    return pathfollow_tangent(J, delta_column(disc))

@@ -379,3 +379,82 @@ def test_safeguarded_newton_converges_by_its_bracket_where_newton_cycles():
     # singular root (the step is 3 |x - 2|, not |x - 2|^2): 1e-6, not 1e-12
     assert abs(root.x - 2.0) < 1e-5 and 10 < root.iterations <= 60
     assert root.data == root.at and abs(root.at - 2.0) < 1e-5
+
+
+def test_lagrange_weights_reproduce_a_quadratic_and_extrapolate_it():
+    nodes, f = (-0.7, 0.0, 0.4), (lambda s: 3 - 2 * s + 5 * s ** 2)
+    for at in (0.2, 0.9, -1.3):
+        w = pf.lagrange_weights(nodes, at)
+        assert w @ [f(s) for s in nodes] == pytest.approx(f(at), rel=1e-13)
+        assert w.sum() == pytest.approx(1.0, rel=1e-13)
+
+
+def test_the_quadratic_predictor_is_third_order_and_the_secant_second():
+    """On the circle (x, p) = (-cos s, sin s) with unequal chord lengths: the
+    predictor's error a chord ds past the last point falls like ds^3 from
+    three points and like ds^2 from two (the first step of a path)."""
+    from pathfollow.continuation import _predict
+    proj = pf.Projection(np.array([[0.0], [1.0]]), np.array([1.0, 0.0]))    # the (p, x) plane
+    errors = {2: [], 3: []}
+    for h in (0.08, 0.04, 0.02):
+        s = np.array([0.3 - 1.5 * h, 0.3 - h, 0.3])
+        pts = [pf.Point(math.sin(t), np.array([-math.cos(t)])) for t in s]
+        # the exact point a chord ds = h past the last one on the circle
+        ds = h
+        t_new = s[-1] + 2 * math.asin(ds / 2)
+        exact = np.array([math.sin(t_new), -math.cos(t_new)])
+        for k in (2, 3):
+            x, p = _predict(pts[-k:], proj, ds)
+            errors[k].append(float(np.hypot(p - exact[0], x[0] - exact[1])))
+    for k, order in ((2, 2), (3, 3)):
+        rates = np.log2(np.array(errors[k][:-1]) / np.array(errors[k][1:]))
+        assert np.all(np.abs(rates - order) < 0.3), (k, rates)
+    assert errors[3][-1] < 0.1 * errors[2][-1]
+
+
+def test_a_crossing_is_guessed_on_the_quadratic_through_the_point_before():
+    """On the parabola x = p^2 the guess at a crossing is exact once the
+    previous step's start is known (three points), linear before."""
+    guesses = []
+    crossings = pf.Crossings([1.5, 2.5], lambda g, p: guesses.append((p, g[0])) or
+                             pf.Point(p, np.array([p * p])), lambda point: None)
+    pts = [pf.Point(p, np.array([p * p])) for p in (1.0, 2.0, 3.0)]
+    crossings(pts[0], pts[1])
+    crossings(pts[1], pts[2])
+    assert guesses[0] == (1.5, pytest.approx(2.5))           # linear: 1 + 0.5 (4 - 1)
+    assert guesses[1] == (2.5, pytest.approx(6.25, rel=1e-13))
+
+
+def test_settle_reuses_the_factors_near_the_root_and_reaches_the_same_root():
+    calls = []
+    F = lambda x: np.array([x[0] ** 3 - 8.0 + 0.1 * x[1] ** 2, x[1] - x[0] ** 2])
+
+    def J(x):
+        calls.append(1)
+        return np.array([[3 * x[0] ** 2, 0.2 * x[1]], [-2 * x[0], 1.0]])
+    tol = pf.Tolerances(tol=1e-13, floor=1e-8, max_iter=40)
+    plain = pf.newton(F, J, [2.3, 4.4], tol)
+    n_plain = len(calls)
+    calls.clear()
+    settled = pf.newton(F, J, [2.3, 4.4], tol, settle=1e-2)
+    assert settled.converged and np.allclose(settled.x, plain.x, rtol=1e-12)
+    assert len(calls) < n_plain and settled.jacobian_age > 1 and plain.jacobian_age == 1
+
+
+def test_a_settle_chord_step_that_does_not_shrink_is_refused_for_a_fresh_jacobian():
+    """A chord step whose update is not a tenth of the last is not taken: the
+    solve never costs more Jacobians than plain Newton (here settle applies
+    from the first step, where the chord steps cannot contract tenfold)."""
+    calls = []
+    F = lambda x: np.array([np.arctan(x[0]) - 0.5])
+
+    def J(x):
+        calls.append(1)
+        return np.array([[1 / (1 + x[0] ** 2)]])
+    tol = pf.Tolerances(tol=1e-13, floor=1e-8, max_iter=40)
+    plain = pf.newton(F, J, [1.0], tol)
+    n_plain = len(calls)
+    calls.clear()
+    settled = pf.newton(F, J, [1.0], tol, settle=1.0)
+    assert settled.x[0] == pytest.approx(math.tan(0.5), rel=1e-13)
+    assert len(calls) <= n_plain

@@ -73,3 +73,13 @@ class Factors:
         scale = self.r if b.ndim == 1 else self.r[:, None]
         x = sla.lu_solve(self.lu, scale * b, check_finite=False)
         return (self.c if b.ndim == 1 else self.c[:, None]) * x
+
+    def slogdet(self) -> tuple:
+        """(sign, log |det A|) of the factored matrix (real A), from the
+        pivots: det A = det(D_r A D_c) / (prod r prod c), the scalings > 0."""
+        lu, piv = self.lu
+        u = np.diag(lu)
+        swaps = int(np.count_nonzero(piv != np.arange(len(piv))))
+        sign = float(np.prod(np.sign(u))) * (-1.0) ** swaps
+        return sign, float(np.log(np.abs(u)).sum() - np.log(self.r).sum() - np.log(self.c).sum())
+

@@ -27,7 +27,8 @@ import basestates
 from basestates import Problem, chebyshev
 from harness.blas import single_threaded
 from harness.options import Refused
-from pathfollow import Crossings, Found, Point, Projection, SignChange, Stop, arclength, switch
+from pathfollow import (Crossings, Factors, Found, Point, Projection, SignChange, Stop, arclength,
+                        switch)
 
 from .axisymmetric import GROWTH, axisymmetric_branch, axisymmetric_path, spread
 from .bifurcation import harmonic_columns, locate
@@ -147,8 +148,8 @@ def _step(disc, sol, wrinkled, settings, F_axi, reference) -> Step:
     own = disc if wrinkled else disc.with_theta(1)
     F = force(own, sol.q)
     q = sol.q if wrinkled else spread(disc, sol.q)
-    J = jacobian(disc, q, delta)            # at the state: the parity, and the identity's
-    ind = indicators(own, sol.q, delta, F, J if wrinkled else None)   # tangent (own = disc)
+    J = Factors.of(jacobian(disc, q, delta))    # at the state: the parity, and the
+    ind = indicators(own, sol.q, delta, F, J if wrinkled else None)   # identity's tangent
     stable = bool(np.sign(det_test(J)) == reference)
     a, p2p = amplitude(disc, q, settings.circle) if wrinkled else (0.0, 0.0)
     v = violations(disc, q, delta)

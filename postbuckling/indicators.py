@@ -85,8 +85,8 @@ def energy_balance(disc: Discretisation, q, delta: float, rel: float = 1e-4,
     """dE/d delta and D along the branch's tangent (module docstring), the
     tangent solved with the Jacobian at (q, delta) itself: a Jacobian from
     elsewhere (Newton's last, at the iterate before q) would make the value
-    depend on the path that reached q.  ``J``: that Jacobian, when the
-    caller has assembled it already."""
+    depend on the path that reached q.  ``J``: that Jacobian (or its
+    :class:`pathfollow.Factors`), when the caller has it already."""
     J = jacobian(disc, q, delta) if J is None else J
     t = tangent(J, delta_column(disc))
     h = rel * delta

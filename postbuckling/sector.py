@@ -87,9 +87,15 @@ class Event:
 
 def det_test(J) -> float:
     """g = sign(det J) |det J|^(1/n): continuous in the state, zero where J is
-    singular (slogdet: no overflow)."""
-    sign, logdet = np.linalg.slogdet(J)
-    return float(sign * np.exp(logdet / J.shape[0])) if sign != 0 else 0.0
+    singular (slogdet: no overflow).  ``J``: the matrix, or its
+    :class:`pathfollow.Factors` (no second factorisation)."""
+    if isinstance(J, Factors):
+        sign, logdet = J.slogdet()
+        n = len(J.r)
+    else:
+        sign, logdet = np.linalg.slogdet(J)
+        n = J.shape[0]
+    return float(sign * np.exp(logdet / n)) if sign != 0 else 0.0
 
 
 def bordered_sign(J, dp, row_q, row_p: float) -> float:

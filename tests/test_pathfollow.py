@@ -458,3 +458,14 @@ def test_a_settle_chord_step_that_does_not_shrink_is_refused_for_a_fresh_jacobia
     settled = pf.newton(F, J, [1.0], tol, settle=1.0)
     assert settled.x[0] == pytest.approx(math.tan(0.5), rel=1e-13)
     assert len(calls) <= n_plain
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 3])
+def test_the_factors_give_numpys_log_determinant_after_equilibration(seed):
+    rng = np.random.default_rng(seed)
+    A = rng.standard_normal((25, 25)) * 10.0 ** rng.uniform(-6, 6, (25, 1))
+    sign, log = np.linalg.slogdet(A)
+    got = pf.Factors.of(A).slogdet()
+    assert got[0] == sign and got[1] == pytest.approx(log, rel=1e-12, abs=1e-9)
+    swapped = A[[1, 0] + list(range(2, 25))]                 # one row swap flips the sign
+    assert pf.Factors.of(swapped).slogdet()[0] == -sign

@@ -206,7 +206,8 @@ def _wave_discretisation(disc: Discretisation, j: int) -> WaveDiscretisation:
         raise ValueError(FRICTION_REFUSED)
     if not 0 <= j <= disc.m // 2:
         raise ValueError(f"j = {j}: the Bloch index runs over 0 .. floor(m / 2) = {disc.m // 2}")
-    return WaveDiscretisation(disc.problem, disc.m, disc.n_in, disc.n_out, 2 * disc.n_theta, j)
+    return WaveDiscretisation(disc.problem, disc.m, disc.n_in, disc.n_out, 2 * disc.n_theta,
+                              j=j)
 
 
 def wave_jacobian(disc: Discretisation, q, delta: float, j: int) -> tuple:

@@ -173,7 +173,8 @@ class Branch:
     def grid(self, point):
         """The Discretisation of a Step or PathPoint of this branch (its own grid)."""
         from .fvk import Discretisation
-        return Discretisation(self.problem, self.m, point.n_in, point.n_out, point.n_theta)
+        return Discretisation(self.problem, self.m, point.n_in, point.n_out, point.n_theta,
+                              self.settings.dealias)
 
     def column(self, key: str) -> np.ndarray:
         return np.array([getattr(s, key) for s in self.steps], dtype=float)

@@ -62,10 +62,15 @@ def _resolution(p, names=RESOLUTION + TOLERANCES + ADAPT) -> None:
         g.add_argument("--" + name.replace("_", "-"),
                        type=int if name in RESOLUTION + ADAPT else parse_float, default=default,
                        help=HELP[name] + ("" if default is None else f" (default {default})"))
+    if "n_theta" in names:                      # the angular form: only with angular points
+        g.add_argument("--dealias", action="store_true",
+                       help=HELP["dealias"] + " (the 3/2 rule; the Bloch blocks stay "
+                            "collocated)")
 
 
 def _settings(args) -> Settings:
-    return Settings(**{name: getattr(args, name) for name in RESOLUTION + TOLERANCES + ADAPT
+    return Settings(**{name: getattr(args, name)
+                       for name in RESOLUTION + TOLERANCES + ADAPT + ("dealias",)
                        if hasattr(args, name)})
 
 

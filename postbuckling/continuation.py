@@ -119,7 +119,7 @@ def _check_onset(d_w: float, d_star: float | None, m: int) -> None:
 def discretisation(problem, m, settings: Settings, n_theta=None) -> Discretisation:
     """The Discretisation of ``settings`` (n_theta: another angular count)."""
     return Discretisation(problem, int(m), settings.n_in, settings.n_out,
-                          settings.n_theta if n_theta is None else n_theta)
+                          settings.n_theta if n_theta is None else n_theta, settings.dealias)
 
 
 def check_range(d_range) -> tuple:
@@ -423,7 +423,7 @@ def _grown(disc, step, settings):
         n_theta = min(n_theta + 2, t_max)
     else:
         return None
-    return Discretisation(disc.problem, disc.m, n_in, n_out, n_theta)
+    return Discretisation(disc.problem, disc.m, n_in, n_out, n_theta, disc.dealias)
 
 
 class _Grid:

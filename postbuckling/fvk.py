@@ -72,6 +72,11 @@ class Discretisation:
     n_in, n_out : int     Chebyshev points on the lifted and the flat patch
     n_theta : int         angular points (harmonics 0, m, ..., (n_theta - 1) m);
                           1 is the axisymmetric problem
+    dealias : bool        the angular Galerkin form with the 3/2 rule
+                          (:func:`residual`): the equations are evaluated on
+                          ceil(3 n_theta / 2) angular points and projected on
+                          the n_theta harmonics; False: collocation at the
+                          n_theta points
     """
 
     problem: Problem
@@ -79,10 +84,25 @@ class Discretisation:
     n_in: int
     n_out: int
     n_theta: int
+    dealias: bool = False
 
     def with_theta(self, n_theta: int) -> "Discretisation":
         """The same problem and radial resolution with n_theta angular points."""
-        return Discretisation(self.problem, self.m, self.n_in, self.n_out, n_theta)
+        return Discretisation(self.problem, self.m, self.n_in, self.n_out, n_theta,
+                              self.dealias)
+
+    @cached_property
+    def quadrature(self) -> tuple:
+        """(fine, I, P) of the dealiased form: the collocation Discretisation on
+        ceil(3 n_theta / 2) points, the interpolation I (fine points <- the
+        n_theta values of an even function) and the projection P (n_theta
+        values of the truncated cosine series <- fine values)."""
+        fine = Discretisation(self.problem, self.m, self.n_in, self.n_out,
+                              -(-3 * self.n_theta // 2))
+        k = np.arange(self.n_theta)
+        I = np.cos(np.outer(fine.basis.phi, k)) @ self.basis.to_coefficients
+        P = np.cos(np.outer(self.basis.phi, k)) @ fine.basis.to_coefficients[:self.n_theta]
+        return fine, I, P
 
     @cached_property
     def basis(self) -> Sector:
@@ -234,23 +254,61 @@ def _flat(blocks, batch: int | None = None, disc=None):
     return np.concatenate([np.ravel(b) for b in blocks])
 
 
+def _along_theta(M, u):
+    """M applied along the second (theta) axis of u."""
+    return np.moveaxis(np.tensordot(M, u, axes=(1, 1)), 0, 1)
+
+
+def _projected(disc, blocks, P) -> list:
+    """The fine grid's row blocks projected on disc's harmonics: value rows
+    through P, coefficient rows truncated."""
+    return [b if b is ZERO else _along_theta(P, b) if space == "value" else b[:, :disc.n_theta]
+            for b, (_, space) in zip(blocks, disc.row_spaces)]
+
+
+def _on_fine(disc, f: Fields, I) -> Fields:
+    """f's cosine series at the fine grid's points (ZERO and None kept)."""
+    def fine(v):
+        return v if v is None or v is ZERO else I @ v if v.ndim == 1 else _along_theta(I, v)
+    return Fields(fine(f.W), fine(f.phi_in), fine(f.phi_out), fine(f.R))
+
+
 def residual(disc: Discretisation, q, delta: float) -> np.ndarray:
-    """The residual G(q; delta) of the discrete equations (module docstring)."""
-    return _flat(row_blocks(disc, disc.unpack(q), delta))
+    """The residual G(q; delta) of the discrete equations (module docstring).
+
+    With ``disc.dealias`` the angular Galerkin form: the fields' cosine
+    series (and R's) evaluated on the finer grid of ``disc.quadrature``, the
+    equations there, and their cosine coefficients 0 .. n_theta - 1 by that
+    grid's transform (the 3/2 rule: exact for the quadratic bracket of two
+    resolved fields), as values at the n_theta points."""
+    f = disc.unpack(q)
+    if disc.dealias and disc.n_theta > 1:
+        fine, I, P = disc.quadrature
+        return _flat(_projected(disc, row_blocks(fine, _on_fine(disc, f, I), delta), P))
+    return _flat(row_blocks(disc, f, delta))
 
 
 def jacobian(disc: Discretisation, q, delta: float) -> np.ndarray:
-    """dG/dq: analytic in the fields, complex step in R(theta)."""
+    """dG/dq: analytic in the fields, complex step in R(theta) (the same
+    form as :func:`residual`, collocated or dealiased)."""
     f = disc.unpack(q)
     inner, outer = disc.patches(f.R)
     n_w, n_p, n_o, n_r = disc.sizes
     cols = []
+    dealias = disc.dealias and disc.n_theta > 1
+    if dealias:
+        fine, I, P = disc.quadrature
+        state = _on_fine(disc, f, I)
     for k, patch in enumerate((inner, inner, outer)):       # one field block at a time
         eye = patch.identity()
         parts = [ZERO] * 3
         parts[k] = eye
         d = Fields(parts[0], parts[1], parts[2], None)
-        cols.append(_flat(row_blocks(disc, f, delta, d), eye.shape[-1], disc))
+        if dealias:
+            blocks = _projected(disc, row_blocks(fine, state, delta, _on_fine(disc, d, I)), P)
+        else:
+            blocks = row_blocks(disc, f, delta, d)
+        cols.append(_flat(blocks, eye.shape[-1], disc))
     J = np.hstack(cols + [np.zeros((disc.size, n_r))])
     start = n_w + n_p + n_o
     for j in range(n_r):

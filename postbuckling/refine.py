@@ -48,7 +48,7 @@ def finer(disc: Discretisation) -> Discretisation:
         return int(min(by(n), LIMITS[name][1]))
     return Discretisation(disc.problem, disc.m, up(disc.n_in, "n_in", lambda n: 3 * n // 2),
                           up(disc.n_out, "n_out", lambda n: 3 * n // 2),
-                          up(disc.n_theta, "n_theta", lambda n: n + 4))
+                          up(disc.n_theta, "n_theta", lambda n: n + 4), disc.dealias)
 
 
 #: the changes a resolved state keeps within (F~ and R_max relative, the

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from harness.settings import ValidatedSettings
 
 __all__ = ["Settings", "DEFAULTS", "LIMITS", "INTEGERS", "HELP"]
@@ -53,6 +55,7 @@ HELP = {
     "tail_tol": "tolerance of the radial and angular coefficient tails",
     "n_theta_max": "largest n_theta the branch may adapt to (default: n_theta, no adaptation)",
     "n_in_max": "largest n_in the branch may adapt to (default: n_in, no adaptation)",
+    "dealias": "the angular Galerkin form with the 3/2 rule instead of collocation",
 }
 
 
@@ -80,6 +83,11 @@ class Settings(ValidatedSettings):
                         finer grid (n_theta + 2 for the angular tail, n_in and
                         n_out x 5/4 for the radial tail), up to these; None: the
                         starting value (no adaptation)
+    dealias : bool      the angular Galerkin form with the 3/2 rule
+                        (postbuckling.fvk.residual): the equations evaluated on
+                        3/2 the angular points and projected on the n_theta
+                        harmonics, so that the top harmonics carry no aliasing
+                        (docs/postbuckling.md section 5); False: collocation
     """
 
     n_in: int = 64
@@ -96,12 +104,17 @@ class Settings(ValidatedSettings):
     tail_tol: float = 1e-4
     n_theta_max: int | None = None
     n_in_max: int | None = None
+    dealias: bool = False
 
     LIMITS = LIMITS
     INTEGERS = INTEGERS
     HELP = HELP
 
     def _check_rules(self) -> None:
+        if not isinstance(self.dealias, (bool, np.bool_)):
+            raise ValueError(f"dealias = {self.dealias!r}: must be True or False "
+                             f"({HELP['dealias']})")
+        self._set("dealias", bool(self.dealias))
         if self.min_step > self.step:
             raise ValueError(f"min_step = {self.min_step:g} exceeds step = {self.step:g}")
         for name, start in (("n_theta_max", "n_theta"), ("n_in_max", "n_in")):

@@ -202,7 +202,7 @@ def _valid(mod, name):
     return {"model": st.sampled_from(sb.MODELS), "backend": st.sampled_from(sb.BACKENDS),
             "method": st.sampled_from(sb.METHODS),
             "modes": st.lists(st.integers(2, 30), min_size=1, max_size=6, unique=True),
-            "check": st.booleans(), "table": st.booleans()}[name]
+            "check": st.booleans(), "table": st.booleans(), "dealias": st.booleans()}[name]
 
 
 def _in_limits(s, mod):
@@ -219,7 +219,7 @@ def _in_limits(s, mod):
         assert s.modes == tuple(sorted(s.modes)) and all(type(m) is int for m in s.modes)
         assert s.modes[0] >= sb.MIN_MODE[s.model] and type(s.check) is bool
     else:
-        assert s.min_step <= s.step
+        assert s.min_step <= s.step and type(s.dealias) is bool
         assert (s.n_theta_max or s.n_theta) >= s.n_theta and (s.n_in_max or s.n_in) >= s.n_in
 
 

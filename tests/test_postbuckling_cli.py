@@ -59,6 +59,8 @@ def run(argv, capsys):
       "--out", "b.h5"], ["--resume continues FILE, --overwrite replaces it"]),
     (["axisymmetric", "--d-over-h", "8", *FIG2, "--n-theta", "4"],
      ["unrecognized arguments: --n-theta"]),
+    (["axisymmetric", "--d-over-h", "8", *FIG2, "--dealias"],
+     ["unrecognized arguments: --dealias"]),
     (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--eigenvalues", "8"],
      ["--eigenvalues applies to the Bloch stability", "add --stability"]),
     (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--backend", "slepc"],
@@ -332,3 +334,12 @@ def test_a_branch_that_wrinkles_before_it_slides_everywhere_exits_2(capsys, tmp_
                         "100", "--tau", "1", "--d-range", "33:34:2", "--n-in", "40", "--n-out",
                         "16", "--n-theta", "4", "--no-progress"], capsys)
     assert code == 2 and "before it slides everywhere" in err and "--slip complete" in err
+
+
+@pytest.mark.parametrize("command", [["follow", "--d-range", "12:20:5"],
+                                     ["stability", "--d-over-h", "17"]])
+def test_dealias_reaches_the_settings_of_follow_and_stability(command):
+    from postbuckling.cli import _parser, _settings
+    args = _parser().parse_args(command + ["--m", "7", *FIG2, "--dealias"])
+    assert _settings(args).dealias is True
+    assert _settings(_parser().parse_args(command + ["--m", "7", *FIG2])).dealias is False

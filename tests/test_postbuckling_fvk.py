@@ -9,14 +9,15 @@ import pytest
 import basestates
 from basestates import Problem
 from postbuckling.axisymmetric import axisymmetric_branch, spread
-from postbuckling.fvk import Discretisation, harmonic_rows, jacobian, residual
+from postbuckling.fvk import Discretisation, Fields, harmonic_rows, jacobian, residual, row_blocks
 from postbuckling.observables import energy, force
 
 FIG2 = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0)
 
 
-def test_jacobian_equals_finite_differences_column_by_column():
-    d = Discretisation(FIG2, 7, 14, 10, 3)
+@pytest.mark.parametrize("dealias", [False, True])
+def test_jacobian_equals_finite_differences_column_by_column(dealias):
+    d = Discretisation(FIG2.with_(tau=1.0) if dealias else FIG2, 7, 14, 10, 3, dealias)
     rng = np.random.default_rng(0)
     q = rng.normal(size=d.size) * 0.1
     q[-3:] = 8 + 0.3 * np.cos(d.basis.phi) + 0.1 * np.cos(2 * d.basis.phi)
@@ -156,3 +157,54 @@ def test_the_sheet_touches_the_plane_flat_at_the_detachment_line(tau):
     assert abs(f.W[-1, 0]) < 1e-12 * scale
     assert abs(Wx[-1, 0]) * f.R[0] < 1e-10 * scale
     assert abs(inner.dx(Wx)[-1, 0]) * f.R[0] ** 2 < 1e-9 * scale
+
+
+def _band_limited(disc, R0=6.0):
+    """Random fields of the grid's n_theta harmonics on a circle R = R0."""
+    rng = np.random.default_rng(3)
+    q = rng.normal(size=disc.size)
+    q[-disc.n_theta:] = R0
+    return q
+
+
+@pytest.mark.parametrize("tau", [0.0, 1.0])
+def test_dealiased_rows_are_the_exact_galerkin_projection_of_the_residual(tau):
+    """On a circle the equations are quadratic in band-limited fields
+    (harmonics < n): the 3/2 rule projects their residual exactly.  The
+    reference is the projection computed on four times the points; the
+    collocated residual differs from it by the aliasing."""
+    pr = Problem(nu=0.47, x0=0.32, A=12.0, tau=tau)
+    n = 4
+    disc = Discretisation(pr, 5, 14, 10, n, True)
+    colloc = Discretisation(pr, 5, 14, 10, n)
+    wide = Discretisation(pr, 5, 14, 10, 4 * n)
+    q = _band_limited(disc)
+    f = disc.unpack(q)
+    k = np.arange(n)
+    I = np.cos(np.outer(wide.basis.phi, k)) @ disc.basis.to_coefficients
+    P = np.cos(np.outer(disc.basis.phi, k)) @ wide.basis.to_coefficients[:n]
+    on_wide = Fields(f.W @ I.T, f.phi_in @ I.T, f.phi_out @ I.T, I @ f.R)
+    rows = []
+    for b, (_, space) in zip(row_blocks(wide, on_wide, 2.0), disc.row_spaces):
+        rows.append(np.ravel(b @ P.T if space == "value" else b[:, :n]))
+    exact = np.concatenate(rows)
+    got = residual(disc, q, 2.0)
+    scale = np.abs(exact).max()
+    assert np.abs(got - exact).max() < 1e-11 * scale
+    assert np.abs(residual(colloc, q, 2.0) - exact).max() > 1e-3 * scale
+
+
+def test_dealiasing_leaves_an_axisymmetric_state_and_its_bifurcation_alone():
+    """theta-independent fields have no aliasing: the two forms agree, and so
+    does the harmonic-m Jacobian on which the bifurcation is found."""
+    disc, colloc = (Discretisation(FIG2, 7, 40, 16, 4, d) for d in (True, False))
+    one = Discretisation(FIG2, 7, 40, 16, 1)
+    s = axisymmetric_branch(one, [14.0])[0]
+    q = spread(disc, s.q * 1.01)               # off the solution: a residual of size
+    J, Jc = jacobian(disc, q, 14.0), jacobian(colloc, q, 14.0)
+    # rows of collocated fourth derivatives: the two evaluations differ by
+    # rounding (measured 4e-8 of the largest row); an angular error is O(1)
+    ref = residual(colloc, q, 14.0)
+    np.testing.assert_allclose(residual(disc, q, 14.0), ref, atol=1e-6 * np.abs(ref).max())
+    np.testing.assert_allclose(harmonic_rows(disc, J), harmonic_rows(colloc, Jc),
+                               atol=1e-9 * np.abs(Jc).max())

@@ -73,10 +73,17 @@ def bordered(residual, jacobian, dp, tolerances: Tolerances = Tolerances(), *, s
     ``jacobian(x, p)`` (G_x) and ``dp(x, p)`` (G_p) are the problem's; the
     scale of p in the update is max(1, |p|).  Returns ``correct(guess_x,
     guess_p, row_x, row_p, target) -> Point`` whose ``result`` is the
-    NewtonResult on z; ``settle``: as in :func:`pathfollow.newton`."""
+    NewtonResult on z; ``settle``: as in :func:`pathfollow.newton`.  A row
+    that fixes p alone (row_x = 0) is the natural corrector: Newton on x at
+    p = target / row_p exactly (the point's p is that value, bit for bit)."""
     def correct(guess_x, guess_p, row_x, row_p, target):
         n = len(guess_x)
         row_x = np.asarray(row_x, dtype=float)
+        if row_p and not np.any(row_x):
+            p = float(target / row_p)
+            res = newton(lambda x: residual(x, p), lambda x: jacobian(x, p), guess_x,
+                         tolerances, scale=scale, settle=settle, what=what, remedy=remedy)
+            return Point(p, res.x, res)
 
         def F(z):
             return np.append(residual(z[:n], z[n]), row_x @ z[:n] + row_p * z[n] - target)
@@ -278,11 +285,22 @@ class Crossings:
         w = (v - a.p) / (b.p - a.p)
         return a.x + w * (b.x - a.x)
 
+    def aim(self, p_from: float, p_to: float):
+        """The first pending value a step from p_from towards p_to reaches
+        (p_from excluded, p_to included), or None: :func:`arclength` lands
+        its step there, and the crossing is that point (no second solve)."""
+        ahead = [v for v in self.pending if (p_from < v <= p_to) or (p_to <= v < p_from)]
+        return (min(ahead) if p_to > p_from else max(ahead)) if ahead else None
+
     def __call__(self, a: Point, b: Point):
         before = self._last[0] if self._last is not None and self._last[1] is a else None
         self._last = (a, b)
         crossed = [v for v in self.pending if (a.p < v <= b.p) or (b.p <= v < a.p)]
         for v in sorted(crossed, reverse=b.p < a.p):
+            if v == b.p:                    # the step landed on it
+                self.emit(b)
+                self.pending.remove(v)
+                continue
             guess = self._guess(before, a, b, v)
             try:
                 point = self.solve(guess, v)
@@ -378,7 +396,7 @@ def _predict(points, projection, ds: float) -> tuple:
 def arclength(correct, a: Point, b: Point, projection: Projection, *, step: float,
               min_step: float, max_steps: int, easy: int = 4, events=(),
               done=lambda: False, on_point=None, label: str = "p",
-              max_turn: float = 1.0) -> Path:
+              max_turn: float = 1.0, aim=None) -> Path:
     """Pseudo-arclength continuation from the last two points a, b.
 
     Parameters
@@ -412,6 +430,10 @@ def arclength(correct, a: Point, b: Point, projection: Projection, *, step: floa
         refused and halved.  A path that cannot go on without jumping stops
         with a 'snap' event (the last point and the state the corrector
         jumped to).
+    aim : callable(p_from, p_to) -> float | None, optional
+        A value of p the predicted step would reach (e.g.
+        :meth:`Crossings.aim`): the step is shortened to land on it, its
+        corrector at that p (the natural step); None: the arclength step.
 
     Returns
     -------
@@ -432,9 +454,17 @@ def arclength(correct, a: Point, b: Point, projection: Projection, *, step: floa
         t = chord / length
         target_c = cb + ds * t
         guess, guess_p = _predict(points, projection, ds)
+        row_x, row_p, target = t @ projection.C, float(t @ projection.c), float(t @ target_c)
+        length_of_step = ds
+        land = aim(b.p, guess_p) if aim is not None else None
+        if land is not None:                # shorten the step to land on it
+            length_of_step = ds * (land - b.p) / (guess_p - b.p)
+            guess, _ = _predict(points, projection, length_of_step)
+            guess_p = land
+            row_x, row_p, target = np.zeros_like(row_x), 1.0, land
+            target_c = projection(guess, land)
         try:
-            new = correct(guess, guess_p, t @ projection.C,
-                          float(t @ projection.c), float(t @ target_c))
+            new = correct(guess, guess_p, row_x, row_p, target)
         except NewtonError as exc:
             ds /= 2
             if ds < min_step:
@@ -442,7 +472,7 @@ def arclength(correct, a: Point, b: Point, projection: Projection, *, step: floa
                             f"the arclength step fell below min_step = {min_step:g} near "
                             f"{label} = {b.p:.4g} (last corrector: {exc})", n, exc)
             continue
-        off = float(np.linalg.norm(projection(new.x, new.p) - target_c)) / ds
+        off = float(np.linalg.norm(projection(new.x, new.p) - target_c)) / length_of_step
         scale = max(1.0, float(np.abs(guess).max()))
         moved = float(np.abs(guess - b.x).max()) / scale
         off_state = float(np.abs(new.x - guess).max()) / scale / max(moved, 1e-300)

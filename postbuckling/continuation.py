@@ -379,7 +379,7 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
                               min_step=settings.min_step, max_steps=settings.max_steps,
                               easy=EASY, events=[Stop(G.contact_ok), G.watch(events),
                                                  crossings, hand_over],
-                              done=lambda: crossings.done,
+                              done=lambda: crossings.done, aim=crossings.aim,
                               on_point=lambda p, G=G: path.append(G.path_point(p)),
                               label="d/h")
             if not finer:

@@ -469,3 +469,43 @@ def test_the_factors_give_numpys_log_determinant_after_equilibration(seed):
     assert got[0] == sign and got[1] == pytest.approx(log, rel=1e-12, abs=1e-9)
     swapped = A[[1, 0] + list(range(2, 25))]                 # one row swap flips the sign
     assert pf.Factors.of(swapped).slogdet()[0] == -sign
+
+
+def test_arclength_lands_its_steps_on_the_crossings_it_aims_at():
+    """With aim = Crossings.aim, the steps that would pass a pending value
+    end on it (a natural step, p exact): the crossing is that path point,
+    with no second solve, and the values are the same as landed afterwards."""
+    correct = pf.bordered(**CIRCLE, tolerances=pf.Tolerances(tol=1e-13, floor=1e-8))
+    solves = []
+
+    def fixed(guess, p):
+        solves.append(p)
+        return pf.Point(p, pf.newton(lambda x: CIRCLE["residual"](x, p),
+                                     lambda x: CIRCLE["jacobian"](x, p), guess).x)
+    values = [0.2, 0.35, 0.5, 0.65]
+    proj = pf.Projection(np.array([[0.0], [1.0]]), np.array([1.0, 0.0]))
+    runs = {}
+    for aiming in (False, True):
+        got = []
+        crossings = pf.Crossings(values, fixed, got.append)
+        a, b = _circle_start()
+        path = pf.arclength(correct, a, b, proj, step=0.1, min_step=1e-6, max_steps=200,
+                            events=[crossings], done=lambda: crossings.done,
+                            aim=crossings.aim if aiming else None)
+        assert path.complete
+        runs[aiming] = (got, path, list(solves))
+        solves.clear()
+    got, path, n_solves = runs[True]
+    assert [pt.p for pt in got] == values and n_solves == []
+    assert all(any(pt.p == v for pt in path.points) for v in values)
+    for x, y in zip(runs[False][0], got):
+        assert x.p == y.p and y.x[0] == pytest.approx(x.x[0], abs=1e-12)
+        assert y.x[0] == pytest.approx(-math.sqrt(1 - y.p ** 2), abs=1e-12)
+    assert len(runs[False][2]) == len(values)
+
+
+def test_a_bordered_row_on_p_alone_is_the_natural_corrector():
+    correct = pf.bordered(**CIRCLE, tolerances=pf.Tolerances(tol=1e-13, floor=1e-8))
+    pt = correct(np.array([-0.9]), 0.4, np.zeros(1), 2.0, 0.8)
+    assert pt.p == 0.4 and pt.x[0] == pytest.approx(-math.sqrt(0.84), abs=1e-13)
+    assert pt.result.jacobian.shape == (1, 1)            # on x alone: p is not an unknown

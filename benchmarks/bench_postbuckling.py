@@ -8,7 +8,8 @@ docs/postbuckling.md section 5); (c) the same branch at n_theta = 10, the
 resolution whose state at 1.5 d_w nearly passes the resolution check
 (postbuckling.refine), against issue 17's target of 2 minutes, and that check
 at 1.5 d_w; (d) the same branch with adaptive resolution (n_theta up to 16,
-n_in up to 96) against the same target, and the check at 1.5 d_w.  Nothing
+n_in up to 96) against the same target, and the check at 1.5 d_w; (e) the
+same in the angular Galerkin form with the 3/2 rule (``dealias``).  Nothing
 is asserted: a missed target is printed MISSED.
 
 Run: ``.venv/bin/python benchmarks/bench_postbuckling.py [--quick]``; writes
@@ -88,24 +89,27 @@ def main():
                                       converged_steps=sum(x.converged for x in b10.steps),
                                       steps=len(b10.steps), check=check.to_dict(),
                                       check_seconds=t_check)
-    if not args.quick:
-        s = DEFAULTS.with_(n_theta_max=16, n_in_max=96)
+    for part, dealias in (("d", False), ("e", True)):
+        if args.quick:
+            break
+        s = DEFAULTS.with_(n_theta_max=16, n_in_max=96, dealias=dealias)
         t0 = time.perf_counter()
         ba = follow(FIG2, 7, lifts, s)
         wall_a = time.perf_counter() - t0
         last = ba.steps[-1]
         check = resolution_check(ba.grid(last), last.q, last.d_over_h, s)
         grids = sorted({(x.n_in, x.n_theta) for x in ba.steps})
-        print(f"(d) the adaptive branch (n_theta <= 16, n_in <= 96): {wall_a:.1f} s "
-              f"({C.verdict(wall_a, TARGET_RESOLVED_SECONDS)} target "
+        form = "the 3/2 rule" if dealias else "collocated"
+        print(f"({part}) the adaptive branch (n_theta <= 16, n_in <= 96, {form}): "
+              f"{wall_a:.1f} s ({C.verdict(wall_a, TARGET_RESOLVED_SECONDS)} target "
               f"{TARGET_RESOLVED_SECONDS:.0f} s), steps converged "
               f"{sum(x.converged for x in ba.steps)}/{len(ba.steps)}, grids (n_in, n_theta) "
               f"{grids}; resolution check at d/h = {last.d_over_h:.4g}: {check.to_dict()}, "
               f"missed {[name for name, *_ in check.failed()]}")
-        out["adaptive_branch"] = dict(seconds=wall_a, target_seconds=TARGET_RESOLVED_SECONDS,
-                                      converged_steps=sum(x.converged for x in ba.steps),
-                                      steps=len(ba.steps), grids=grids, check=check.to_dict(),
-                                      F_tilde_last=last.F_tilde)
+        out["adaptive_branch" + ("_dealiased" if dealias else "")] = dict(
+            seconds=wall_a, target_seconds=TARGET_RESOLVED_SECONDS, dealias=dealias,
+            converged_steps=sum(x.converged for x in ba.steps), steps=len(ba.steps),
+            grids=grids, check=check.to_dict(), F_tilde_last=last.F_tilde)
     C.write_json(NAME, out, args.out)
 
 

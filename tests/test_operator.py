@@ -111,3 +111,52 @@ def test_unconverged_base_state_is_refused():
 def test_coupled_profile_needs_curvature():
     with pytest.raises(ValueError, match="slope"):
         assemble(Profile(np.linspace(0.3, 5, 4), 1.0, -1.0, nu=0.4), 7, model="coupled")
+
+
+def _jets(p, x):
+    """(g, g', g'', g''') of g = x^p at x."""
+    return np.array([x ** p, p * x ** (p - 1), p * (p - 1) * x ** (p - 2),
+                     p * (p - 1) * (p - 2) * x ** (p - 3)])
+
+
+@pytest.mark.parametrize("m", [2, 3, 7])
+@pytest.mark.parametrize("A_over_X", [1.05, 1.5, 4.0, np.inf])
+def test_outer_rows_are_the_free_edge_michell_fields(m, A_over_X):
+    """The flat region's phi = g(r) cos(m theta), g a combination of r^m,
+    r^-m, r^(m+2), r^(2-m) (biharmonic), with sigma_rr = g'/r - m^2 g/r^2 = 0
+    and sigma_rtheta = m (g/r)' = 0 at the free edge r = A (decaying at
+    A = inf): the rows annihilate exactly these fields' jets at X, and no
+    other (the regular inner field r^m is refused)."""
+    from scipy.linalg import null_space
+
+    from stability import operator as op
+    X = 12.0
+    A = X * A_over_X
+    if np.isinf(A):
+        fields = [(_jets(p, X), np.abs(_jets(p, X))) for p in (-m, 2 - m)]
+    else:
+        # g = sum c_p (r / A)^p; at the edge sigma_rr A^2 = sum c_p (p - m^2) and
+        # (g / r)' A^2 = sum c_p (p - 1)
+        powers = [m, -m, m + 2, 2 - m]
+        E = np.array([[p - m * m for p in powers], [p - 1.0 for p in powers]])
+        terms = [[c * _jets(p, X) / A ** p for c, p in zip(col, powers)]
+                 for col in null_space(E).T]
+        fields = [(sum(t), sum(np.abs(x) for x in t)) for t in terms]
+    rows = op._phi_outer_rows(m, X, A)
+    assert rows.shape == (2, 4)
+    for g, size in fields:              # zero to the rounding of the terms' sum
+        assert np.abs(rows @ g).max() < 1e-13 * np.abs(rows).max() * size.max()
+    inner = _jets(m, X)
+    assert np.abs(rows @ inner).max() > 1e-3 * np.abs(rows).max() * np.abs(inner).max()
+
+
+@pytest.mark.parametrize("m", [2, 3, 7])
+def test_inner_rows_are_the_regular_michell_fields(m):
+    from stability import operator as op
+    x0 = 0.3
+    rows = op._phi_inner_rows(m, x0)
+    for p in (m, m + 2):
+        g = _jets(p, x0)
+        assert np.abs(rows @ g).max() < 1e-12 * np.abs(rows).max() * np.abs(g).max()
+    g = _jets(-m, x0)                                        # singular at the centre
+    assert np.abs(rows @ g).max() > 1e-3 * np.abs(rows).max() * np.abs(g).max()

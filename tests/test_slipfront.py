@@ -164,10 +164,18 @@ def _explicit_annulus_lambda(base, m, N):
     return vals
 
 
-def test_stuck_front_condition_by_a_second_discretisation():
-    base = bs.solve(LARGE, 20.0)
+#: strong friction: the stuck front close to the line (x* / X = 1.67 at d/h = 20)
+NEAR_FRONT = Problem(nu=0.47, x0=0.3, A=100.0, tau=30.0)
+
+
+@pytest.mark.parametrize("problem, modes", [(LARGE, (2, 6, 8)), (NEAR_FRONT, (2, 3, 5))])
+def test_stuck_front_condition_by_a_second_discretisation(problem, modes):
+    """The front enters with the weight (X / x*)^(2m - 2): e^-20 for m = 6, 8
+    on LARGE (x* / X = 5.1), O(1) for m = 2, 3 near the front, where every
+    term of the stuck rows moves lambda."""
+    base = bs.solve(problem, 20.0)
     assert not base.complete_slip
-    for m in (6, 8):
+    for m in modes:
         lam = smallest(base, m).value
         vals = _explicit_annulus_lambda(base, m, 48)
         nearest = vals[np.argmin(np.abs(vals - lam))]

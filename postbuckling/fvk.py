@@ -47,6 +47,8 @@ __all__ = ["Discretisation", "Fields", "residual", "jacobian", "harmonic_rows", 
            "punch_rows", "row_blocks", "projection"]
 
 _STEP = 1e-30          # complex step in R
+#: the entries (points x columns) of one batch of the Jacobian's field columns
+_CHUNK = 1_500_000
 
 
 @dataclass(frozen=True)
@@ -299,16 +301,21 @@ def jacobian(disc: Discretisation, q, delta: float) -> np.ndarray:
     if dealias:
         fine, I, P = disc.quadrature
         state = _on_fine(disc, f, I)
+    t_eval = fine.n_theta if dealias else disc.n_theta
     for k, patch in enumerate((inner, inner, outer)):       # one field block at a time
         eye = patch.identity()
-        parts = [ZERO] * 3
-        parts[k] = eye
-        d = Fields(parts[0], parts[1], parts[2], None)
-        if dealias:
-            blocks = _projected(disc, row_blocks(fine, state, delta, _on_fine(disc, d, I)), P)
-        else:
-            blocks = row_blocks(disc, f, delta, d)
-        cols.append(_flat(blocks, eye.shape[-1], disc))
+        size = eye.shape[-1]
+        width = max(1, _CHUNK // (patch.n * t_eval))        # columns per pass: bounded memory
+        for c0 in range(0, size, width):
+            parts = [ZERO] * 3
+            parts[k] = eye[..., c0:c0 + width]
+            d = Fields(parts[0], parts[1], parts[2], None)
+            if dealias:
+                blocks = _projected(disc, row_blocks(fine, state, delta, _on_fine(disc, d, I)),
+                                    P)
+            else:
+                blocks = row_blocks(disc, f, delta, d)
+            cols.append(_flat(blocks, parts[k].shape[-1], disc))
     J = np.hstack(cols + [np.zeros((disc.size, n_r))])
     start = n_w + n_p + n_o
     for j in range(n_r):

@@ -208,3 +208,18 @@ def test_dealiasing_leaves_an_axisymmetric_state_and_its_bifurcation_alone():
     np.testing.assert_allclose(residual(disc, q, 14.0), ref, atol=1e-6 * np.abs(ref).max())
     np.testing.assert_allclose(harmonic_rows(disc, J), harmonic_rows(colloc, Jc),
                                atol=1e-9 * np.abs(Jc).max())
+
+
+@pytest.mark.parametrize("dealias", [False, True])
+def test_the_jacobian_in_column_batches_is_the_jacobian(dealias, monkeypatch):
+    """Memory is bounded by assembling the field columns in batches (fvk._CHUNK):
+    the same matrix whatever the batch."""
+    import postbuckling.fvk as fvk
+    d = Discretisation(FIG2.with_(tau=1.0), 7, 14, 10, 3, dealias)
+    rng = np.random.default_rng(2)
+    q = rng.normal(size=d.size) * 0.1
+    q[-3:] = 8 + 0.3 * np.cos(d.basis.phi)
+    whole = jacobian(d, q, 3.0)
+    monkeypatch.setattr(fvk, "_CHUNK", 14 * 5 * 7)          # 7 columns a batch
+    np.testing.assert_allclose(jacobian(d, q, 3.0), whole, rtol=0,
+                               atol=1e-13 * np.abs(whole).max())

@@ -127,7 +127,9 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
         Reuse the LU factors after a full step whose scaled update is at most
         ``settle``, while each chord step's update is at most a tenth of the
         one before (0: never).  The solution is the same to within the
-        tolerance; fewer Jacobians are assembled.
+        tolerance; fewer Jacobians are assembled.  Those chord steps do not
+        count against ``max_iter`` (a refused one is not a step at all);
+        they are bounded by 4 max_iter steps in all.
     damping : bool
         Halve a step (down to 1e-3) whose residual does not decrease.
     admissible : callable(x) -> bool, optional
@@ -154,8 +156,10 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
     size = np.inf
     age = 0
     reason = "the iterations ran out"
-    it = 0
-    for it in range(1, tolerances.max_iter + 1):
+    it = spent = 0          # steps taken; steps that count against max_iter
+    while spent < tolerances.max_iter and it < 4 * tolerances.max_iter:
+        it += 1
+        spent += 1
         s = scale(x)
         fresh = factors is None
         if fresh:
@@ -198,9 +202,14 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
         else:
             factors_next = factors
         new_size = float(np.max(np.abs(step * dx) / s))
-        if settle and not fresh and not chord and new_size > 0.1 * size:
-            factors = None                  # the chord step did not shrink: refresh J
+        settled_step = settle and not fresh and not chord
+        if settled_step and new_size > 0.1 * size:
+            factors = None                  # the chord step did not shrink: refresh J;
+            it -= 1                         # not a step (a fresh one follows)
+            spent -= 1
             continue
+        if settled_step:
+            spent -= 1                      # a settled chord step is free: it shrinks tenfold
         x, F, norm, size = trial, Ft, nt, new_size
         age += 1
         if settle and step == 1.0 and size <= settle:

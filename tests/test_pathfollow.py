@@ -509,3 +509,107 @@ def test_a_bordered_row_on_p_alone_is_the_natural_corrector():
     pt = correct(np.array([-0.9]), 0.4, np.zeros(1), 2.0, 0.8)
     assert pt.p == 0.4 and pt.x[0] == pytest.approx(-math.sqrt(0.84), abs=1e-13)
     assert pt.result.jacobian.shape == (1, 1)            # on x alone: p is not an unknown
+
+
+def _counting(F, J):
+    calls = []
+
+    def jac(x):
+        calls.append(1)
+        return J(x)
+    return jac, calls
+
+
+def test_settle_costs_no_iterations_of_its_own():
+    """A refused chord step is not an iteration: where plain Newton converges
+    within max_iter, so does settle (x^3 + x/2 = 1 from 3, settle = 0.5,
+    where chord steps are tried early and refused), and near the root the
+    chord steps do not lengthen the solve by more than their count."""
+    F = lambda x: x ** 3 + 0.5 * x - 1
+    jac, calls = _counting(F, lambda x: np.array([[3 * x[0] ** 2 + 0.5]]))
+    tol = pf.Tolerances(tol=1e-13, floor=1e-8, max_iter=12)
+    plain = pf.newton(F, jac, [3.0], tol)
+    n_plain, calls[:] = len(calls), []
+    settled = pf.newton(F, jac, [3.0], tol, settle=0.5)
+    assert settled.converged and settled.x[0] == pytest.approx(plain.x[0], abs=1e-13)
+    assert len(calls) <= n_plain and settled.iterations > plain.iterations   # chord steps
+    F2 = lambda x: x ** 2 - 2
+    jac, calls = _counting(F2, lambda x: np.array([[2 * x[0]]]))
+    plain = pf.newton(F2, jac, [10.0], tol)
+    n_plain, calls[:] = len(calls), []
+    settled = pf.newton(F2, jac, [10.0], tol, settle=1e-3)
+    assert settled.x[0] == pytest.approx(math.sqrt(2), abs=1e-14)
+    assert len(calls) < n_plain and settled.iterations <= plain.iterations + 2
+
+
+def test_the_natural_corrector_keeps_the_solve_options():
+    """bordered's row on p alone passes its tolerances, scale and settle to
+    Newton: a loose tolerance stops earlier, max_iter is enforced, settle
+    saves Jacobians."""
+    G = dict(residual=lambda x, p: np.array([x[0] ** 3 + p * x[0] - 1]),
+             jacobian=lambda x, p: np.array([[3 * x[0] ** 2 + p]]),
+             dp=lambda x, p: np.array([x[0]]))
+    tight = pf.bordered(**G, tolerances=pf.Tolerances(tol=1e-13, floor=1e-8))
+    loose = pf.bordered(**G, tolerances=pf.Tolerances(tol=1e-3, floor=1e-3))
+    a = tight(np.array([3.0]), 0.5, np.zeros(1), 1.0, 0.5)
+    b = loose(np.array([3.0]), 0.5, np.zeros(1), 1.0, 0.5)
+    assert b.result.iterations < a.result.iterations and a.p == b.p == 0.5
+    with pytest.raises(pf.NewtonError):
+        pf.bordered(**G, tolerances=pf.Tolerances(max_iter=3))(np.array([3.0]), 0.5,
+                                                              np.zeros(1), 1.0, 0.5)
+    big = pf.bordered(**G, tolerances=pf.Tolerances(tol=1e-3, floor=1e-3),
+                      scale=lambda x: 1e6)        # updates measured against 1e6: at once
+    assert big(np.array([3.0]), 0.5, np.zeros(1), 1.0, 0.5).result.iterations == 1
+    calls = []
+    counted = dict(G, jacobian=lambda x, p: calls.append(1) or G["jacobian"](x, p))
+    pf.bordered(**counted, tolerances=pf.Tolerances(tol=1e-13, floor=1e-8))(
+        np.array([3.0]), 0.5, np.zeros(1), 1.0, 0.5)
+    n_plain, calls[:] = len(calls), []
+    pf.bordered(**counted, tolerances=pf.Tolerances(tol=1e-13, floor=1e-8), settle=1e-2)(
+        np.array([3.0]), 0.5, np.zeros(1), 1.0, 0.5)
+    assert len(calls) < n_plain
+
+
+@pytest.mark.parametrize("p_from, p_to, expect", [
+    (1.0, 2.0, 1.5), (1.0, 1.5, 1.5), (1.5, 2.0, 1.8), (2.0, 1.0, 1.8), (1.8, 0.0, 1.5),
+    (1.0, 1.2, None), (0.5, 0.2, None), (2.0, 3.0, None)])
+def test_aim_is_the_first_pending_value_ahead(p_from, p_to, expect):
+    crossings = pf.Crossings([0.5, 1.0, 1.5, 1.8], None, None)
+    crossings.pending = [0.5, 1.0, 1.5, 1.8]
+    assert crossings.aim(p_from, p_to) == expect
+
+
+def test_landed_values_are_emitted_in_the_path_order_without_a_solve():
+    """Descending: a step that lands on a value emits that point; one that
+    passes two emits them high to low, each solved."""
+    got, solved = [], []
+    crossings = pf.Crossings([0.8, 1.2, 1.5], lambda g, p: solved.append(p) or pf.Point(p, g),
+                             got.append)
+    b = pf.Point(1.5, np.array([7.0]))
+    crossings(pf.Point(2.0, np.array([8.0])), b)
+    assert got == [b] and solved == []
+    crossings(b, pf.Point(0.5, np.array([5.0])))
+    assert [pt.p for pt in got] == [1.5, 1.2, 0.8] and solved == [1.2, 0.8]
+    assert crossings.done
+
+
+def test_the_crossing_guess_is_quadratic_for_any_spacing():
+    """x = p^2 through p = 2, 2.5, 3.5 (unequal steps, x far from 1): the
+    guess at 3 is exact."""
+    guesses = []
+    crossings = pf.Crossings([3.0], lambda g, p: guesses.append(g[0]) or pf.Point(p, g),
+                             lambda point: None)
+    pts = [pf.Point(p, np.array([p * p])) for p in (2.0, 2.5, 3.5)]
+    crossings(pts[0], pts[1])
+    crossings(pts[1], pts[2])
+    assert guesses == [pytest.approx(9.0, rel=1e-13)]
+
+
+def test_a_repeated_point_gives_the_secant_predictor_not_a_nan():
+    from pathfollow.continuation import _predict
+    proj = pf.Projection(np.array([[0.0], [1.0]]), np.array([1.0, 0.0]))
+    a = pf.Point(0.0, np.array([-1.0]))
+    b = pf.Point(0.1, np.array([-0.99]))
+    x, p = _predict([a, a, b], proj, 0.05)
+    xs, ps = _predict([a, b], proj, 0.05)
+    assert np.all(np.isfinite(x)) and x == pytest.approx(xs) and p == pytest.approx(ps)

@@ -212,6 +212,14 @@ FRICTION_N_IN = (DEFAULTS.n_in, 96)
 FRICTION_BIF_N_IN = (DEFAULTS.n_in, 80)
 
 
+#: check 7a's floors.  Newton stops at an update of 1e-10 of the unknowns;
+#: the punch force (third derivatives) carries that into F at n_in = 96 as a
+#: few 1e-8 (the same states by two Newton paths: 1.4e-8 and 3.1e-8 against
+#: basestates), and into the energy identity as up to 2e-6 (3e-7 and 6e-7)
+FRICTION_FLOOR = 1e-7
+IDENTITY_FLOOR = 3e-6
+
+
 def friction_rows():
     """Check 7a: the 2-D axisymmetric states with friction against `basestates`
     (partial slip, the loading state, and complete slip) above the slip onset d*,
@@ -230,8 +238,10 @@ def friction_rows():
                 cells = [name, f"{d_star:.3f}", f"{s.delta:g}", str(n)]
                 for slip in ("partial", "complete"):
                     r = ref[(s.delta, slip)]
-                    cells += [_e(abs(R / r.X - 1)), _e(abs(F / r.F - 1))]
-                rows.append(cells + [_indicator(gap), f"{100 * D / F:.1f} %"])
+                    cells += [error_cell(abs(x), FRICTION_FLOOR, digits=2)
+                              for x in (R / r.X - 1, F / r.F - 1)]
+                rows.append(cells + [error_cell(gap, IDENTITY_FLOOR, digits=1),
+                                     f"{100 * D / F:.1f} %"])
     return rows
 
 
@@ -346,7 +356,9 @@ def render() -> str:
         "`basestates` (N = 160) at lifts above the slip onset d* (where the partial-slip "
         "loading state is the complete-slip one), relative differences of R and F, and "
         "the energy identity with the friction's dissipation D, |F~ - dE/d delta - D| / "
-        f"F~ (n_out = {d.n_out}).",
+        f"F~ (n_out = {d.n_out}; below {FRICTION_FLOOR:.0e} and {IDENTITY_FLOOR:.0e} "
+        "they are Newton's tolerance carried by the punch force's third derivatives, "
+        "printed as bounds).",
         "",
         markdown_table(("sheet", "d*/h", "d/h", "n_in", "R, partial", "F, partial",
                         "R, complete", "F, complete", "energy identity", "D / F~"),

@@ -613,3 +613,53 @@ def test_a_repeated_point_gives_the_secant_predictor_not_a_nan():
     x, p = _predict([a, a, b], proj, 0.05)
     xs, ps = _predict([a, b], proj, 0.05)
     assert np.all(np.isfinite(x)) and x == pytest.approx(xs) and p == pytest.approx(ps)
+
+
+# ---- inputs mutmut showed untested (helper run of 2026-12-20) ----
+
+@pytest.mark.parametrize("kw, ok", [(dict(floor=1.0), False), (dict(floor=0.999), True),
+                                    (dict(max_iter=1), True), (dict(max_iter=0), False)])
+def test_tolerances_bounds_are_the_documented_ones(kw, ok):
+    if ok:
+        pf.Tolerances(**kw)
+    else:
+        with pytest.raises(ValueError):
+            pf.Tolerances(**kw)
+
+
+def test_secant_off_unit_values():
+    near, far = pf.Point(2.0, np.array([5.0])), pf.Point(1.5, np.array([4.0]))
+    assert pf.secant(3.0, near, far, log=False)[0] == pytest.approx(5.0 + 2.0)
+    w = math.log(3.0 / 2.0) / math.log(2.0 / 1.5)
+    assert pf.secant(3.0, near, far)[0] == pytest.approx(5.0 + w)
+
+
+@pytest.mark.parametrize("kw, match", [
+    (dict(max_ratio=1.0), "max_ratio"), (dict(targets=[-1.0]), "finite and > 0"),
+    (dict(targets=[math.inf]), "finite and > 0"), (dict(targets=[0.0]), "finite and > 0"),
+    (dict(targets=[2.0, 2.0]), "increase strictly"),
+    (dict(targets=[0.5, 0.5]), "decrease strictly")])
+def test_natural_path_refuses_bad_targets_and_ratios(kw, match):
+    args = dict(max_ratio=1.5, targets=[2.0])
+    args.update(kw)
+    with pytest.raises(ValueError, match=match):
+        pf.natural_path(lambda g, p: pf.Point(p, g), pf.Point(1.0, np.array([1.0])),
+                        args.pop("targets"), **args)
+
+
+@pytest.mark.parametrize("ta, tb, found", [(1.0, -1.0, True), (-2.0, 3.0, True),
+                                           (0.0, 1.0, False), (1.0, 0.0, False),
+                                           (1.0, 2.0, False), (-1.0, -2.0, False)])
+def test_sign_change_is_a_strict_change_of_sign(ta, tb, found):
+    a, b = pf.Point(0.0, np.array([ta])), pf.Point(1.0, np.array([tb]))
+    event = pf.SignChange("g", lambda pt: pt.x[0], None)
+    hit = event(a, b)
+    assert (hit is not None) == found
+    if found:
+        assert hit.name == "g" and hit.p == 1.0 and hit.bracket == (a, b) and not hit.stop
+
+
+def test_a_nan_residual_is_a_newton_error_not_a_result():
+    with pytest.raises(pf.NewtonError, match="non-finite"):
+        pf.newton(lambda x: np.array([np.nan if x[0] < 2.2 else x[0] - 2.0]),
+                  lambda x: np.array([[1.0]]), [2.5], pf.Tolerances(max_iter=5))

@@ -82,4 +82,3 @@ class Factors:
         swaps = int(np.count_nonzero(piv != np.arange(len(piv))))
         sign = float(np.prod(np.sign(u))) * (-1.0) ** swaps
         return sign, float(np.log(np.abs(u)).sum() - np.log(self.r).sum() - np.log(self.c).sum())
-

@@ -41,7 +41,7 @@ from basestates import Problem, chebyshev
 from . import friction
 from .angular import Sector
 from .dual import ZERO, act, materialise, stack
-from .mapped import Patch, along_s
+from .mapped import Patch, along_s, along_theta
 
 __all__ = ["Discretisation", "Fields", "residual", "jacobian", "harmonic_rows", "punch_jets",
            "punch_rows", "row_blocks", "projection"]
@@ -101,9 +101,8 @@ class Discretisation:
         values of the truncated cosine series <- fine values)."""
         fine = Discretisation(self.problem, self.m, self.n_in, self.n_out,
                               -(-3 * self.n_theta // 2))
-        k = np.arange(self.n_theta)
-        I = np.cos(np.outer(fine.basis.phi, k)) @ self.basis.to_coefficients
-        P = np.cos(np.outer(self.basis.phi, k)) @ fine.basis.to_coefficients[:self.n_theta]
+        I = self.basis.evaluate(self.basis.to_coefficients, fine.basis.points)
+        P = self.basis.evaluate(fine.basis.to_coefficients[:self.n_theta], self.basis.points)
         return fine, I, P
 
     @cached_property
@@ -256,22 +255,17 @@ def _flat(blocks, batch: int | None = None, disc=None):
     return np.concatenate([np.ravel(b) for b in blocks])
 
 
-def _along_theta(M, u):
-    """M applied along the second (theta) axis of u."""
-    return np.moveaxis(np.tensordot(M, u, axes=(1, 1)), 0, 1)
-
-
 def _projected(disc, blocks, P) -> list:
     """The fine grid's row blocks projected on disc's harmonics: value rows
     through P, coefficient rows truncated."""
-    return [b if b is ZERO else _along_theta(P, b) if space == "value" else b[:, :disc.n_theta]
+    return [b if b is ZERO else along_theta(P, b) if space == "value" else b[:, :disc.n_theta]
             for b, (_, space) in zip(blocks, disc.row_spaces)]
 
 
-def _on_fine(disc, f: Fields, I) -> Fields:
+def _on_fine(f: Fields, I) -> Fields:
     """f's cosine series at the fine grid's points (ZERO and None kept)."""
     def fine(v):
-        return v if v is None or v is ZERO else I @ v if v.ndim == 1 else _along_theta(I, v)
+        return v if v is None or v is ZERO else I @ v if v.ndim == 1 else along_theta(I, v)
     return Fields(fine(f.W), fine(f.phi_in), fine(f.phi_out), fine(f.R))
 
 
@@ -286,7 +280,7 @@ def residual(disc: Discretisation, q, delta: float) -> np.ndarray:
     f = disc.unpack(q)
     if disc.dealias and disc.n_theta > 1:
         fine, I, P = disc.quadrature
-        return _flat(_projected(disc, row_blocks(fine, _on_fine(disc, f, I), delta), P))
+        return _flat(_projected(disc, row_blocks(fine, _on_fine(f, I), delta), P))
     return _flat(row_blocks(disc, f, delta))
 
 
@@ -300,7 +294,7 @@ def jacobian(disc: Discretisation, q, delta: float) -> np.ndarray:
     dealias = disc.dealias and disc.n_theta > 1
     if dealias:
         fine, I, P = disc.quadrature
-        state = _on_fine(disc, f, I)
+        state = _on_fine(f, I)
     t_eval = fine.n_theta if dealias else disc.n_theta
     for k, patch in enumerate((inner, inner, outer)):       # one field block at a time
         eye = patch.identity()
@@ -311,7 +305,7 @@ def jacobian(disc: Discretisation, q, delta: float) -> np.ndarray:
             parts[k] = eye[..., c0:c0 + width]
             d = Fields(parts[0], parts[1], parts[2], None)
             if dealias:
-                blocks = _projected(disc, row_blocks(fine, state, delta, _on_fine(disc, d, I)),
+                blocks = _projected(disc, row_blocks(fine, state, delta, _on_fine(d, I)),
                                     P)
             else:
                 blocks = row_blocks(disc, f, delta, d)

@@ -33,7 +33,7 @@ from .newton import delta_column
 from .observables import energy
 from .sliding import dissipation
 
-__all__ = ["Indicators", "indicators", "energy_slope", "EnergyBalance", "energy_balance"]
+__all__ = ["Indicators", "indicators", "EnergyBalance", "energy_balance"]
 
 
 @dataclass(frozen=True)
@@ -94,12 +94,6 @@ def energy_balance(disc: Discretisation, q, delta: float, rel: float = 1e-4,
     return EnergyBalance(float(slope), float(dissipation(disc, q, t)))
 
 
-def energy_slope(disc: Discretisation, q, delta: float, rel: float = 1e-4,
-                 J=None) -> float:
-    """dE/d delta alone (:func:`energy_balance`)."""
-    return energy_balance(disc, q, delta, rel, J).slope
-
-
 def _tails(disc, values) -> tuple:
     """(radial, angular) tails of a field's coefficients on a patch."""
     c = np.abs(chebyshev.coefficients(values) @ disc.basis.to_coefficients.T)
@@ -116,7 +110,7 @@ def _tails(disc, values) -> tuple:
 
 def indicators(disc: Discretisation, q, delta: float, F: float, J=None) -> Indicators:
     """The :class:`Indicators` of the converged state q at ``delta`` (force F;
-    ``J``: the Jacobian at (q, delta) if at hand, see :func:`energy_slope`)."""
+    ``J``: the Jacobian at (q, delta) if at hand, see :func:`energy_balance`)."""
     f = disc.unpack(q)
     tails = [_tails(disc, v) for v in (f.W, f.phi_in, f.phi_out)]
     gap = energy_balance(disc, q, delta, J=J).gap(F)

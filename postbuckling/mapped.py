@@ -32,7 +32,7 @@ from basestates import chebyshev
 
 from .dual import Dual, act
 
-__all__ = ["Patch", "along_s"]
+__all__ = ["Patch", "along_s", "along_theta"]
 
 
 def _s(D, u):
@@ -48,7 +48,8 @@ def along_s(D, u):
     return act(D, u, _s)
 
 
-def _along_theta(D, u):
+def along_theta(D, u):
+    """D applied along the second (theta) axis of u (an array or a Dual)."""
     return act(D, u, _theta)
 
 
@@ -118,7 +119,7 @@ class Patch:
     def dtheta(self, u, parity: str = "even"):
         """d/dtheta at fixed x of an even ('even') or odd ('odd') function."""
         D = self.basis.d_even if parity == "even" else self.basis.d_odd
-        return _along_theta(D, u) - self._b(self.beta, u) * self.ds(u)
+        return along_theta(D, u) - self._b(self.beta, u) * self.ds(u)
 
     def derivatives(self, u) -> dict:
         """The polar derivatives of an even field up to second order."""

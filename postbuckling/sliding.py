@@ -37,7 +37,7 @@ from basestates import chebyshev
 from .fvk import Discretisation
 from .observables import flat_stresses, patch_integral
 
-__all__ = ["radial_displacement", "displacement_integral", "dissipation"]
+__all__ = ["radial_displacement", "dissipation"]
 
 _STEP = 1e-30          # the complex step along the tangent
 
@@ -63,12 +63,6 @@ def radial_displacement(disc: Discretisation, q) -> np.ndarray:
     Q = chebyshev.antiderivative(disc.n_out)
     inward = (Q[-1] - Q) @ e_rr                              # int_s^1 e_rr ds'
     return u_edge[None, :] - (outer.length / 2)[None, :] * inward
-
-
-def displacement_integral(disc: Discretisation, q):
-    """int_Omega u_r dA over the contact region (the whole disk; holomorphic in q)."""
-    _, outer = disc.patches(disc.unpack(q).R)
-    return patch_integral(disc, outer, radial_displacement(disc, q))
 
 
 def dissipation(disc: Discretisation, q, t) -> float:

@@ -1,16 +1,15 @@
-"""Benchmark: the nonlinear 2-D branch (issue 11).
+"""Benchmark: the nonlinear 2-D branch (issues 11, 17).
 
 (a) the m = 7 branch of the Fig. 2 sheet, frictionless, from 0.8 d_w to
-1.5 d_w (28 lifts) at the default resolution: wall time against the target
-of 10 minutes, Newton iterations, arclength points; (b) the convergence of
-F, the amplitude and R_max at d = 1.3 d_w in n_in and n_theta (the study of
-docs/postbuckling.md section 5); (c) the same branch at n_theta = 10, the
-resolution whose state at 1.5 d_w nearly passes the resolution check
-(postbuckling.refine), against issue 17's target of 2 minutes, and that check
-at 1.5 d_w; (d) the same branch with adaptive resolution (n_theta up to 16,
-n_in up to 96) against the same target, and the check at 1.5 d_w; (e) the
-same in the angular Galerkin form with the 3/2 rule (``dealias``).  Nothing
-is asserted: a missed target is printed MISSED.
+1.5 d_w (28 lifts) at the default settings (adaptive resolution from (64,
+24, 6), the angular Galerkin form with the 3/2 rule): wall time against
+issue 17's target of 2 minutes, steps converged, the grids, and the
+resolution check (postbuckling.refine) at 1.5 d_w; (b) the convergence of
+F, the amplitude and R_max at d = 1.3 d_w in n_in and n_theta on fixed
+collocated grids (the study of docs/postbuckling.md section 5); (c) the
+same branch on the fixed starting grid (the 3/2 rule), against issue 11's
+target of 10 minutes; (d) the adaptive branch collocated (``dealias``
+False).  Nothing is asserted: a missed target is printed MISSED.
 
 Run: ``.venv/bin/python benchmarks/bench_postbuckling.py [--quick]``; writes
 ``benchmarks/results/bench_postbuckling.json``.
@@ -36,27 +35,39 @@ TARGET_RESOLVED_SECONDS = 120.0
 RESOLUTIONS = [(48, 6), (56, 6), (64, 6), (80, 6), (64, 4), (64, 8), (64, 10)]
 
 
+def _adaptive(part, lifts, settings, label, out, key):
+    t0 = time.perf_counter()
+    b = follow(FIG2, 7, lifts, settings)
+    wall = time.perf_counter() - t0
+    last = b.steps[-1]
+    t0 = time.perf_counter()
+    check = resolution_check(b.grid(last), last.q, last.d_over_h, settings)
+    t_check = time.perf_counter() - t0
+    grids = sorted({(x.n_in, x.n_out, x.n_theta) for x in b.steps})
+    done = sum(x.converged for x in b.steps)
+    print(f"({part}) m = 7 branch 0.8-1.5 d_w, {len(lifts)} lifts, {label}: {wall:.1f} s "
+          f"({C.verdict(wall, TARGET_RESOLVED_SECONDS)} target {TARGET_RESOLVED_SECONDS:.0f} s), "
+          f"{len(b.path)} arclength points, steps converged {done}/{len(b.steps)}, "
+          f"d_w/h {b.d_w_over_h:.5f}, grids {grids}, events {[e.to_dict() for e in b.events]}; "
+          f"resolution check at d/h = {last.d_over_h:.4g} ({t_check:.1f} s): "
+          f"{check.to_dict()}, missed {[name for name, *_ in check.failed()]}")
+    out[key] = dict(seconds=wall, target_seconds=TARGET_RESOLVED_SECONDS,
+                    dealias=settings.dealias, converged_steps=done, steps=len(b.steps),
+                    path=len(b.path), d_w_over_h=b.d_w_over_h, grids=grids,
+                    check=check.to_dict(), check_seconds=t_check,
+                    branch=[x.to_dict() for x in b.steps])
+
+
 def main():
     args = C.parser(__doc__.splitlines()[0]).parse_args()
     d_w = find_threshold(FIG2).d_w_over_h
     lifts = np.linspace(0.8 * d_w, 1.5 * d_w, 28)
-    t0 = time.perf_counter()
-    b = follow(FIG2, 7, lifts, DEFAULTS if not args.quick else DEFAULTS.with_(n_in=40))
-    wall = time.perf_counter() - t0
-    its = sum(s.iterations for s in b.steps)
-    print(f"(a) m = 7 branch 0.8-1.5 d_w, {len(lifts)} lifts, {len(b.path)} arclength points: "
-          f"{wall:.1f} s ({C.verdict(wall, TARGET_SECONDS)} target {TARGET_SECONDS:.0f} s), "
-          f"converged {b.converged}, d_w/h {b.d_w_over_h:.5f} (linear {d_w:.5f}), "
-          f"{its} landing iterations")
-    out = dict(env=C.environment(), target_seconds=TARGET_SECONDS,
-               branch=dict(seconds=wall, lifts=len(lifts), path=len(b.path),
-                           converged=b.converged, d_w_over_h=b.d_w_over_h,
-                           linear_d_w_over_h=d_w, supercritical=b.supercritical,
-                           amplitude_coefficient=b.amplitude_coefficient,
-                           steps=[s.to_dict() for s in b.steps]))
+    out = dict(env=C.environment(), linear_d_w_over_h=d_w)
+    if not args.quick:
+        _adaptive("a", lifts, DEFAULTS, "default settings", out, "default_branch")
     rows, conv = [], []
     for n_in, n_theta in (RESOLUTIONS[:2] if args.quick else RESOLUTIONS):
-        s = DEFAULTS.with_(n_in=n_in, n_theta=n_theta)
+        s = DEFAULTS.with_(n_in=n_in, n_theta=n_theta, dealias=False).fixed()
         t0 = time.perf_counter()
         st = follow(FIG2, 7, [1.1 * d_w, 1.3 * d_w], s).steps[-1]
         t = time.perf_counter() - t0
@@ -65,51 +76,24 @@ def main():
         conv.append(dict(n_in=n_in, n_theta=n_theta, F_tilde=st.F_tilde,
                          amplitude_over_h=st.amplitude_over_h, R_max=st.R_max_over_lg,
                          seconds=t))
-    print(f"(b) convergence at d = 1.3 d_w = {1.3 * d_w:.4f} h (n_out = {DEFAULTS.n_out})")
+    print(f"(b) convergence at d = 1.3 d_w = {1.3 * d_w:.4f} h (n_out = {DEFAULTS.n_out}, "
+          "fixed collocated grids)")
     print(C.table(rows, ["n_in", "n_theta", "F~", "a/h", "R_max/l_g", "s"]))
     out["convergence"] = conv
+    start = DEFAULTS.fixed() if not args.quick else DEFAULTS.with_(n_in=40).fixed()
+    t0 = time.perf_counter()
+    b = follow(FIG2, 7, lifts, start)
+    wall = time.perf_counter() - t0
+    print(f"(c) the same branch on the fixed starting grid ({start.n_in}, {start.n_out}, "
+          f"{start.n_theta}): {wall:.1f} s ({C.verdict(wall, TARGET_SECONDS)} target "
+          f"{TARGET_SECONDS:.0f} s), {len(b.path)} arclength points, steps converged "
+          f"{sum(x.converged for x in b.steps)}/{len(b.steps)}")
+    out["fixed_branch"] = dict(seconds=wall, target_seconds=TARGET_SECONDS, path=len(b.path),
+                               converged_steps=sum(x.converged for x in b.steps),
+                               steps=[x.to_dict() for x in b.steps])
     if not args.quick:
-        s = DEFAULTS.with_(n_theta=10)
-        t0 = time.perf_counter()
-        b10 = follow(FIG2, 7, lifts, s)
-        wall10 = time.perf_counter() - t0
-        last = b10.steps[-1]
-        t0 = time.perf_counter()
-        check = resolution_check(discretisation(FIG2, 7, s), last.q, last.d_over_h, s)
-        t_check = time.perf_counter() - t0
-        print(f"(c) the branch at n_theta = 10: {wall10:.1f} s "
-              f"({C.verdict(wall10, TARGET_RESOLVED_SECONDS)} target "
-              f"{TARGET_RESOLVED_SECONDS:.0f} s), steps converged "
-              f"{sum(x.converged for x in b10.steps)}/{len(b10.steps)}; resolution check at "
-              f"d/h = {last.d_over_h:.4g} against {check.n_in}, {check.n_out}, "
-              f"{check.n_theta} ({t_check:.1f} s): {check.to_dict()}, missed "
-              f"{[name for name, *_ in check.failed()]}")
-        out["resolved_branch"] = dict(seconds=wall10, n_theta=10,
-                                      target_seconds=TARGET_RESOLVED_SECONDS,
-                                      converged_steps=sum(x.converged for x in b10.steps),
-                                      steps=len(b10.steps), check=check.to_dict(),
-                                      check_seconds=t_check)
-    for part, dealias in (("d", False), ("e", True)):
-        if args.quick:
-            break
-        s = DEFAULTS.with_(n_theta_max=16, n_in_max=96, dealias=dealias)
-        t0 = time.perf_counter()
-        ba = follow(FIG2, 7, lifts, s)
-        wall_a = time.perf_counter() - t0
-        last = ba.steps[-1]
-        check = resolution_check(ba.grid(last), last.q, last.d_over_h, s)
-        grids = sorted({(x.n_in, x.n_theta) for x in ba.steps})
-        form = "the 3/2 rule" if dealias else "collocated"
-        print(f"({part}) the adaptive branch (n_theta <= 16, n_in <= 96, {form}): "
-              f"{wall_a:.1f} s ({C.verdict(wall_a, TARGET_RESOLVED_SECONDS)} target "
-              f"{TARGET_RESOLVED_SECONDS:.0f} s), steps converged "
-              f"{sum(x.converged for x in ba.steps)}/{len(ba.steps)}, grids (n_in, n_theta) "
-              f"{grids}; resolution check at d/h = {last.d_over_h:.4g}: {check.to_dict()}, "
-              f"missed {[name for name, *_ in check.failed()]}")
-        out["adaptive_branch" + ("_dealiased" if dealias else "")] = dict(
-            seconds=wall_a, target_seconds=TARGET_RESOLVED_SECONDS, dealias=dealias,
-            converged_steps=sum(x.converged for x in ba.steps), steps=len(ba.steps),
-            grids=grids, check=check.to_dict(), F_tilde_last=last.F_tilde)
+        _adaptive("d", lifts, DEFAULTS.with_(dealias=False), "adaptive, collocated", out,
+                  "collocated_branch")
     C.write_json(NAME, out, args.out)
 
 

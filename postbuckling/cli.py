@@ -63,15 +63,30 @@ def _resolution(p, names=RESOLUTION + TOLERANCES + ADAPT) -> None:
                        type=int if name in RESOLUTION + ADAPT else parse_float, default=default,
                        help=HELP[name] + ("" if default is None else f" (default {default})"))
     if "n_theta" in names:                      # the angular form: only with angular points
-        g.add_argument("--dealias", action="store_true",
-                       help=HELP["dealias"] + " (the 3/2 rule; the Bloch blocks stay "
-                            "collocated)")
+        form = g.add_mutually_exclusive_group()
+        form.add_argument("--dealias", dest="dealias", action="store_true", default=True,
+                          help=HELP["dealias"] + " (the default; the Bloch blocks stay "
+                               "collocated)")
+        form.add_argument("--collocate", dest="dealias", action="store_false",
+                          help="collocation on the n_theta angular points instead of the "
+                               "3/2 rule")
+    if "n_theta_max" in names:
+        g.add_argument("--fixed-grid", action="store_true",
+                       help="no adaptive resolution: every state on n_in, n_out, n_theta "
+                            "(not with --n-theta-max, --n-in-max)")
 
 
 def _settings(args) -> Settings:
-    return Settings(**{name: getattr(args, name)
-                       for name in RESOLUTION + TOLERANCES + ADAPT + ("dealias",)
-                       if hasattr(args, name)})
+    given = {name: getattr(args, name) for name in RESOLUTION + TOLERANCES + ADAPT + ("dealias",)
+             if hasattr(args, name)}
+    if getattr(args, "fixed_grid", False):
+        clash = [name for name in ADAPT if given.get(name) is not None]
+        if clash:
+            raise ValueError("--fixed-grid keeps the grid: it does not go with "
+                             + ", ".join("--" + n.replace("_", "-") for n in clash)
+                             + " (give one or the other)")
+        return Settings(**given).fixed()
+    return Settings(**given)
 
 
 def _parser() -> argparse.ArgumentParser:

@@ -35,14 +35,12 @@ from .bifurcation import harmonic_columns, locate
 from .branch import Branch, PathPoint, Step
 from .contact import violations
 from .fvk import Discretisation, jacobian
-from .indicators import Indicators
+from .indicators import Indicators, indicators, length_for, spectra
 from .refine import transfer
-from .settings import LIMITS
 from .newton import LiftOff, NewtonError, corrector, solve
-from .sector import HarmonicWatch, SectorWatch, det_test
-from .indicators import indicators
+from .sector import HarmonicWatch, SectorWatch, log_det
 from .observables import amplitude, contact_extremes, energy, force
-from .settings import DEFAULTS, Settings
+from .settings import DEFAULTS, LIMITS, Settings
 
 __all__ = ["follow", "check_problem", "check_settings", "check_range", "check_slip",
            "discretisation"]
@@ -150,7 +148,7 @@ def _step(disc, sol, wrinkled, settings, F_axi, reference) -> Step:
     q = sol.q if wrinkled else spread(disc, sol.q)
     J = Factors.of(jacobian(disc, q, delta))    # at the state: the parity, and the
     ind = indicators(own, sol.q, delta, F, J if wrinkled else None)   # identity's tangent
-    stable = bool(np.sign(det_test(J)) == reference)
+    stable = bool(log_det(J)[0] == reference)
     a, p2p = amplitude(disc, q, settings.circle) if wrinkled else (0.0, 0.0)
     v = violations(disc, q, delta)
     R = disc.unpack(q).R
@@ -282,8 +280,8 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
     events += [e for e in (resume.events if resume is not None else ()) if e not in events]
     by_delta = {s.delta: s for s in states}
     # det J's sign on the stable start (the first axisymmetric state, in the sector)
-    reference = (float(np.sign(det_test(jacobian(disc, spread(disc, states[0].q),
-                                                 states[0].delta)))) if states else None)
+    reference = (log_det(jacobian(disc, spread(disc, states[0].q), states[0].delta))[0]
+                 if states else None)
     cut = None                              # the axisymmetric path is reported below it
     F_axi = {d: force(one, by_delta[d].q) for d in d_range if d in by_delta}
     if bracket is not None:
@@ -326,8 +324,7 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
         key = (g.n_in, g.n_out, g.n_theta)
         if key not in references:
             q0 = transfer(one, states[0].q, g.with_theta(1))
-            references[key] = float(np.sign(det_test(jacobian(g, spread(g, q0),
-                                                              states[0].delta))))
+            references[key] = log_det(jacobian(g, spread(g, q0), states[0].delta))[0]
         return references[key]
 
     grid = disc if len(path) < 2 else resume.grid(path[-1])
@@ -401,24 +398,46 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
     return _branch(crossings.done and not message, message)
 
 
+#: adaptive resolution aims the predicted tail at this fraction of tail_tol
+#: (the fit's error and the sharpening of the state ahead of the step)
+AIM = 0.1
+#: and grows a grid by at most these in one pass (n_theta + , n_in x)
+MOST_HARMONICS, MOST_RADIAL = 6, 1.5
+
+
 def _grown(disc, step, settings):
     """The finer grid for an unresolved wrinkled step (None when it may not
-    grow): n_theta + 2 for the angular tail, n_in and n_out x 5/4 for the
-    radial tail or an energy identity whose angular tail is met (measured:
-    past 1.2 d_w the identity is limited by n_in once the angular tail is;
-    n_theta when n_in is at its maximum); within Settings.n_theta_max,
-    n_in_max."""
+    grow), within Settings.largest_n_theta, largest_n_in:
+
+    * the angular tail: n_theta to where the decay of the harmonics puts the
+      last one at AIM tail_tol (postbuckling.indicators.length_for), at
+      least + 2 and at most + MOST_HARMONICS;
+    * the radial tail: n_in (and n_out) to where the Chebyshev decay puts
+      the last rows at AIM tail_tol, at least x 5/4 and at most x
+      MOST_RADIAL;
+    * an energy identity whose tails are met (measured: past 1.2 d_w the
+      identity is limited by n_in once the angular tail is): n_in and n_out
+      x 5/4 (the decay does not say how far);
+    * n_theta + 2 when n_in is at its largest."""
     failed = {name for name, *_ in Indicators(step.energy_gap, step.radial_tail,
                                               step.angular_tail).failed(settings)}
-    t_max = settings.n_theta_max or settings.n_theta
-    i_max = settings.n_in_max or settings.n_in
+    t_max, i_max = settings.largest_n_theta, settings.largest_n_in
     n_in, n_out, n_theta = disc.n_in, disc.n_out, disc.n_theta
-    angular = "angular_tail" in failed
-    if angular and n_theta < t_max:
-        n_theta = min(n_theta + 2, t_max)
+    sp = spectra(disc, step.q)
+    aim = AIM * settings.tail_tol
+
+    def harmonics(at_least):
+        want = length_for(sp.angular, aim) or 0
+        return min(max(want, n_theta + at_least), n_theta + MOST_HARMONICS, t_max)
+
+    def radial(n, spectrum, most):
+        want = (length_for(spectrum, aim) or 0) if "radial_tail" in failed else 0
+        return min(max(want, 5 * n // 4), int(MOST_RADIAL * n), most)
+    if "angular_tail" in failed and n_theta < t_max:
+        n_theta = harmonics(2)
     elif failed - {"angular_tail"} and n_in < i_max:
-        n_in = min(5 * n_in // 4, i_max)
-        n_out = min(5 * n_out // 4, LIMITS["n_out"][1])
+        n_in = radial(n_in, sp.lifted, i_max)
+        n_out = radial(n_out, sp.flat, LIMITS["n_out"][1])
     elif failed and n_theta < t_max:
         n_theta = min(n_theta + 2, t_max)
     else:

@@ -18,6 +18,11 @@ state itself (docs/postbuckling.md section 5).
   Chebyshev rows relative to the largest coefficient, the angular tail the
   largest coefficient of the last harmonic relative to that of the first
   (cos(m theta)), 0 for an axisymmetric state.
+* The decay of the same coefficients (:func:`spectra`, :func:`length_for`):
+  the envelope of each spectrum (its largest entry from k on) falls
+  geometrically for a smooth state, e_k ~ e_K rho^(k - K); the fit over its
+  last third tells how many terms bring the last one to a tolerance, which
+  is how far adaptive resolution grows a grid in one pass.
 """
 from __future__ import annotations
 
@@ -33,7 +38,8 @@ from .newton import delta_column
 from .observables import energy
 from .sliding import dissipation
 
-__all__ = ["Indicators", "indicators", "EnergyBalance", "energy_balance"]
+__all__ = ["Indicators", "indicators", "EnergyBalance", "energy_balance", "Spectra",
+           "spectra", "length_for"]
 
 
 @dataclass(frozen=True)
@@ -115,3 +121,58 @@ def indicators(disc: Discretisation, q, delta: float, F: float, J=None) -> Indic
     tails = [_tails(disc, v) for v in (f.W, f.phi_in, f.phi_out)]
     gap = energy_balance(disc, q, delta, J=J).gap(F)
     return Indicators(gap, max(t[0] for t in tails), max(t[1] for t in tails))
+
+
+@dataclass(frozen=True)
+class Spectra:
+    """The coefficient magnitudes of a state, each relative to its reference.
+
+    lifted : the largest |c| of each Chebyshev row of W and Phi on the lifted
+        patch (over harmonics), relative to each field's largest (n_in rows)
+    flat : the same of Phi on the flat patch (n_out rows)
+    angular : the largest |c| of each harmonic k = 0 .. n_theta - 1 over rows
+        and the three fields, relative to that of harmonic 1 (the reference
+        of the angular tail; zeros for an axisymmetric state)
+    """
+    lifted: np.ndarray
+    flat: np.ndarray
+    angular: np.ndarray
+
+
+def spectra(disc: Discretisation, q) -> Spectra:
+    """The :class:`Spectra` of the state q (the coefficients :func:`indicators`'
+    tails are read from)."""
+    f = disc.unpack(q)
+    rows, angular = [], np.zeros(disc.n_theta)
+    for values in (f.W, f.phi_in, f.phi_out):
+        c = np.abs(chebyshev.coefficients(values) @ disc.basis.to_coefficients.T)
+        top = c.max()
+        rows.append(c.max(axis=1) / top if top > 0 else np.zeros(c.shape[0]))
+        if top > 0 and c.shape[1] > 1 and c[:, 1].max() > 1e-10 * top:
+            k = c.max(axis=0)
+            angular = np.maximum(angular, k / k[1])
+    return Spectra(np.maximum(rows[0], rows[1]), rows[2], angular)
+
+
+def length_for(spectrum, tol: float, start: int = 1) -> int | None:
+    """The length n whose last entry the geometric decay of ``spectrum``
+    puts at ``tol``: with e_k = max_{j >= k} |spectrum_j| (the envelope) and
+    log e_k ~ a + b k fitted by least squares over the last third of
+    k = start .. K (at least three entries),
+
+        n = K + 1 + ceil((log tol - log e_K) / b),
+
+    never below the present length.  None when the envelope does not decay
+    (b >= 0) or is too short to fit: the decay says nothing."""
+    e = np.maximum.accumulate(np.abs(np.asarray(spectrum, float))[::-1])[::-1]
+    K = len(e) - 1
+    k = np.arange(start, K + 1)
+    k = k[len(k) - max(3, len(k) // 3):] if len(k) >= 3 else k
+    if len(k) < 3 or e[K] <= 0:
+        return None
+    if e[K] <= tol:
+        return len(e)
+    b = np.polyfit(k, np.log(np.maximum(e[k], 1e-300)), 1)[0]
+    if not b < 0:
+        return None
+    return int(K + 1 + np.ceil((np.log(tol) - np.log(e[K])) / b))

@@ -6,10 +6,12 @@ is singular exactly where the branch has a fold in delta (a limit point) or
 meets another branch (a secondary bifurcation, e.g. the 2m harmonic of a
 5-fold state); between such points det J keeps its sign.  So
 
-* the test function g = sign(det J) |det J|^(1/n) (continuous, zero where J
-  is singular; n the number of unknowns) is watched along the path, and a
-  sign change is located on the step by Brent's method (a
-  ``pathfollow.SignChange`` event);
+* the sign of det J is watched along the path, and a sign change is located
+  on the step by Brent's method (a ``pathfollow.SignChange`` event) on the
+  ratio g = det J / |det J_a| to the step's start a: near a simple zero it
+  is linear in the eigenvalue that crosses (the others hardly change over a
+  step), so Brent converges superlinearly (a normalised |det J|^(1/n) is a
+  step function for n in the thousands, and Brent bisects);
 * a fold and a branch point are told apart by the bordered Jacobian of the
   arclength step, K = [[J, G_delta], [t_q, t_delta]] with t the step's unit
   chord: K is regular at a fold (det K keeps its sign across it) and
@@ -42,10 +44,12 @@ from .indicators import indicators
 from .newton import delta_column, solve
 from .observables import force
 
-__all__ = ["Event", "det_test", "null_wavenumber", "bordered_sign", "EVENT_KINDS",
+__all__ = ["Event", "log_det", "det_ratio", "null_wavenumber", "bordered_sign", "EVENT_KINDS",
            "SectorWatch", "HarmonicWatch"]
 
 EVENT_KINDS = ("fold", "bifurcation")
+#: an event is located to this fraction of its arclength step (about 1e-6 h)
+XTOL = 1e-6
 
 
 @dataclass(frozen=True)
@@ -85,17 +89,21 @@ class Event:
                 "wavenumber": self.wavenumber, "resolved": self.resolved}
 
 
-def det_test(J) -> float:
-    """g = sign(det J) |det J|^(1/n): continuous in the state, zero where J is
-    singular (slogdet: no overflow).  ``J``: the matrix, or its
-    :class:`pathfollow.Factors` (no second factorisation)."""
+def log_det(J) -> tuple:
+    """(sign, log |det J|) of the matrix J or of its :class:`pathfollow.Factors`
+    (no second factorisation; slogdet: no overflow)."""
     if isinstance(J, Factors):
         sign, logdet = J.slogdet()
-        n = len(J.r)
     else:
         sign, logdet = np.linalg.slogdet(J)
-        n = J.shape[0]
-    return float(sign * np.exp(logdet / n)) if sign != 0 else 0.0
+    return float(sign), float(logdet)
+
+
+def det_ratio(J, log_ref: float) -> float:
+    """g = sign(det J) exp(log |det J| - log_ref): det J relative to a
+    reference |det| (the step's start), continuous and zero where J is singular."""
+    sign, logdet = log_det(J)
+    return sign * float(np.exp(min(logdet - log_ref, 700.0))) if sign != 0 else 0.0
 
 
 def bordered_sign(J, dp, row_q, row_p: float) -> float:
@@ -130,14 +138,16 @@ class SectorWatch:
     def __init__(self, disc, correct, projection, row, events, settings):
         self.disc, self.correct, self.projection, self.row = disc, correct, projection, row
         self.events, self.settings = events, settings
-        self.change = SignChange("det J", self._test, self._between, xtol=1e-8)
+        self._last = None                   # (point, log_det): b of a step is a of the next
 
     def _J(self, point):
         J = getattr(point.result, "jacobian", None)     # Newton's last: at the iterate
         return J if J is not None else jacobian(self.disc, point.x, point.p)  # before x
 
-    def _test(self, point):
-        return det_test(self._J(point))
+    def _log_det(self, point) -> tuple:
+        if self._last is None or self._last[0] is not point:
+            self._last = (point, log_det(self._J(point)))
+        return self._last[1]
 
     def _chord(self, a, b):
         ca, cb = (self.projection(p.x, p.p) for p in (a, b))
@@ -151,7 +161,12 @@ class SectorWatch:
                             float(t @ (ca + w * (cb - ca))))
 
     def __call__(self, a, b):
-        hit = self.change(a, b)
+        (sa, ref), (sb, _) = self._log_det(a), self._log_det(b)
+        if sa == 0 or sb == 0 or sa == sb:
+            return None
+        change = SignChange("det J", lambda p: det_ratio(self._J(p), ref), self._between,
+                            xtol=XTOL)
+        hit = change(a, b)
         if hit is None:
             return None
         _, _, t = self._chord(a, b)
@@ -184,29 +199,28 @@ class HarmonicWatch:
     def _tests(self, point) -> dict:
         if point.p not in self.seen:
             J = jacobian(self.disc, spread(self.disc, point.x), point.p)
-            tests = {k: det_test(harmonic_rows(self.disc, J @ harmonic_columns(self.disc, k),
-                                               k)) for k in self.ks}
-            J1 = harmonic_rows(self.disc, J @ harmonic_columns(self.disc, 1), 1)
-            tests[1] = float(np.linalg.slogdet(J1)[0])
-            self.seen[point.p] = tests
+            self.seen[point.p] = {k: log_det(self._block(J, k)) for k in (1, *self.ks)}
         return self.seen[point.p]
+
+    def _block(self, J, k):
+        return harmonic_rows(self.disc, J @ harmonic_columns(self.disc, k), k)
 
     def sign_one(self, point) -> float:
         """The sign of det J_1 at an axisymmetric point of the path."""
-        return self._tests(point)[1]
+        return self._tests(point)[1][0]
 
     def __call__(self, a, b):
         if not self.ks:
             return None
         ta, tb = self._tests(a), self._tests(b)
         for k in self.ks:
-            if (ta[k] > 0) == (tb[k] > 0):
+            if ta[k][0] == tb[k][0]:
                 continue
 
-            def g(d, k=k):
+            def g(d, k=k, ref=ta[k][1]):
                 st = solve(self.one, a.x + (d - a.p) / (b.p - a.p) * (b.x - a.x), d)
                 J = jacobian(self.disc, spread(self.disc, st.q), d)
-                return det_test(harmonic_rows(self.disc, J @ harmonic_columns(self.disc, k), k))
+                return det_ratio(self._block(J, k), ref)
             d_k = bracketed_root(g, a.p, b.p, xtol=1e-6 * b.p).x
             st = solve(self.one, a.x + (d_k - a.p) / (b.p - a.p) * (b.x - a.x), d_k)
             ind = indicators(self.one, st.q, d_k, force(self.one, st.q))

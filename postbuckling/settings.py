@@ -17,7 +17,7 @@ import numpy as np
 
 from harness.settings import ValidatedSettings
 
-__all__ = ["Settings", "DEFAULTS", "LIMITS", "INTEGERS", "HELP"]
+__all__ = ["Settings", "DEFAULTS", "LIMITS", "INTEGERS", "HELP", "CEILINGS"]
 
 #: (low, high) of every setting, both included; integers for the counts
 LIMITS = {
@@ -33,9 +33,14 @@ LIMITS = {
     "circle": (0.2, 0.999),   # amplitude circle, as a fraction of the mean R
     "energy_tol": (1e-10, 1.0),   # |F~ - dE/d delta| / F~ of a converged step
     "tail_tol": (1e-12, 1.0),     # coefficient tails of a converged step
-    "n_theta_max": (1, 32),   # adaptive resolution: the largest n_theta (None: n_theta)
-    "n_in_max": (16, 160),    # ... and n_in (None: n_in)
+    "n_theta_max": (1, 32),   # adaptive resolution: the largest n_theta (None: CEILINGS)
+    "n_in_max": (16, 160),    # ... and n_in
 }
+#: the largest grid a branch adapts to when Settings.n_theta_max, n_in_max are
+#: None (each at least the start): what the m = 7 branch of the Fig. 2 sheet
+#: needs to meet the default tolerances up to 1.85 d_w (docs/postbuckling.md
+#: section 5)
+CEILINGS = {"n_theta_max": 24, "n_in_max": 128}
 #: the counts (int or numpy integer); the others are finite numbers
 INTEGERS = frozenset(("n_in", "n_out", "n_theta", "max_iter", "max_steps", "n_theta_max",
                       "n_in_max"))
@@ -53,8 +58,10 @@ HELP = {
     "circle": "amplitude circle as a fraction of the mean detachment radius",
     "energy_tol": "tolerance of the energy identity |F - dE/d delta| / F",
     "tail_tol": "tolerance of the radial and angular coefficient tails",
-    "n_theta_max": "largest n_theta the branch may adapt to (default: n_theta, no adaptation)",
-    "n_in_max": "largest n_in the branch may adapt to (default: n_in, no adaptation)",
+    "n_theta_max": (f"largest n_theta the branch may adapt to (default: the larger of "
+                    f"{CEILINGS['n_theta_max']} and n_theta; n_theta: a fixed grid)"),
+    "n_in_max": (f"largest n_in the branch may adapt to (default: the larger of "
+                 f"{CEILINGS['n_in_max']} and n_in; n_in: a fixed grid)"),
     "dealias": "the angular Galerkin form with the 3/2 rule instead of collocation",
 }
 
@@ -80,14 +87,16 @@ class Settings(ValidatedSettings):
                         (postbuckling.indicators)
     n_theta_max, n_in_max : int or None  adaptive resolution: where a reported
                         wrinkled step misses a tolerance, the branch goes on on a
-                        finer grid (n_theta + 2 for the angular tail, n_in and
-                        n_out x 5/4 for the radial tail), up to these; None: the
-                        starting value (no adaptation)
-    dealias : bool      the angular Galerkin form with the 3/2 rule
-                        (postbuckling.fvk.residual): the equations evaluated on
-                        3/2 the angular points and projected on the n_theta
-                        harmonics, so that the top harmonics carry no aliasing
-                        (docs/postbuckling.md section 5); False: collocation
+                        finer grid (postbuckling.continuation: n_theta and n_in
+                        from the decay of the coefficients), up to these; None:
+                        the larger of CEILINGS and the start; the start itself:
+                        a fixed grid (:meth:`fixed`)
+    dealias : bool      the angular Galerkin form with the 3/2 rule (the
+                        default; postbuckling.fvk.residual): the equations
+                        evaluated on 3/2 the angular points and projected on
+                        the n_theta harmonics, so that the top harmonics carry
+                        no aliasing (docs/postbuckling.md section 5); False:
+                        collocation
     """
 
     n_in: int = 64
@@ -104,7 +113,7 @@ class Settings(ValidatedSettings):
     tail_tol: float = 1e-4
     n_theta_max: int | None = None
     n_in_max: int | None = None
-    dealias: bool = False
+    dealias: bool = True
 
     LIMITS = LIMITS
     INTEGERS = INTEGERS
@@ -125,10 +134,27 @@ class Settings(ValidatedSettings):
                                  f"may adapt to starts at {start}")
 
     @property
+    def largest_n_theta(self) -> int:
+        """The largest n_theta of the branch (n_theta_max, or its default)."""
+        if self.n_theta_max is not None:
+            return self.n_theta_max
+        return max(self.n_theta, CEILINGS["n_theta_max"])
+
+    @property
+    def largest_n_in(self) -> int:
+        """The largest n_in of the branch (n_in_max, or its default)."""
+        if self.n_in_max is not None:
+            return self.n_in_max
+        return max(self.n_in, CEILINGS["n_in_max"])
+
+    @property
     def adapts(self) -> bool:
-        """The grid may grow along the branch (a maximum above the start)."""
-        return (self.n_theta_max or self.n_theta) > self.n_theta \
-            or (self.n_in_max or self.n_in) > self.n_in
+        """The grid may grow along the branch (a largest grid above the start)."""
+        return self.largest_n_theta > self.n_theta or self.largest_n_in > self.n_in
+
+    def fixed(self) -> "Settings":
+        """The same settings on a fixed grid (the largest grid the start)."""
+        return self.with_(n_theta_max=self.n_theta, n_in_max=self.n_in)
 
     @classmethod
     def from_dict(cls, d: dict) -> "Settings":

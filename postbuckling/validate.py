@@ -127,7 +127,7 @@ def branch_rows(linear):
             for f in lifts:
                 s = by_lift.get(f * d_w)
                 if s is None:
-                    table.append([f"{f:.2f}", f"{f * d_w:.3f}"] + ["not reached"] * 9)
+                    table.append([f"{f:.2f}", f"{f * d_w:.3f}"] + ["not reached"] * 10)
                     continue
                 table.append([f"{f:.2f}", f"{s.d_over_h:.3f}", f"{s.F_tilde:.2f}",
                               f"{s.F_axisymmetric:.2f}", _pct(s.F_tilde, s.F_axisymmetric),
@@ -136,7 +136,8 @@ def branch_rows(linear):
                               _indicator(s.energy_gap),
                               _indicator(max(s.radial_tail, s.angular_tail)),
                               "yes" if s.converged else "no",
-                              "yes" if s.stable else "no"])
+                              "yes" if s.stable else "no",
+                              f"{s.n_in}, {s.n_out}, {s.n_theta}"])
     return rows, table
 
 
@@ -309,8 +310,10 @@ def render() -> str:
         markdown_table(("m", "stability d_w(m)/h", "2-D, n_in = 48", "difference",
                         f"2-D, n_in = {d.n_in}", "difference"), bifurcation_rows(linear)),
         "",
-        "Check 3: the branch off the bifurcation at the default resolution (n_in = "
-        f"{d.n_in}, n_out = {d.n_out}, n_theta = {d.n_theta}): d/h - d_w/h = kappa eps^2 "
+        "Check 3: the branch off the bifurcation at the default settings (from n_in = "
+        f"{d.n_in}, n_out = {d.n_out}, n_theta = {d.n_theta}, adapting up to n_theta = "
+        f"{d.largest_n_theta}, n_in = {d.largest_n_in}; the angular form "
+        f"{'with the 3/2 rule' if d.dealias else 'collocated'}): d/h - d_w/h = kappa eps^2 "
         "(eps: amplitude of the bifurcating mode, in h; kappa > 0: supercritical) and "
         "a ~ C (d/h - d_w/h)^p (a: |cos(m theta) coefficient| of w/h on r = 0.9 <R>): p "
         "between the two states off the bifurcation (eps = 0.05, 0.1 h), C the limit of "
@@ -326,11 +329,12 @@ def render() -> str:
         "(`postbuckling.indicators`): the energy identity |F~ - dE/d delta| / F~ and the "
         "largest coefficient tail of W and Phi; converged: both within the default "
         f"tolerances (energy_tol = {d.energy_tol:g}, tail_tol = {d.tail_tol:g}); stable: "
-        "the parity of the sector Jacobian's determinant (`postbuckling.sector`).",
+        "the parity of the sector Jacobian's determinant (`postbuckling.sector`); grid: "
+        "n_in, n_out, n_theta of the state (adaptive resolution).",
         "",
         markdown_table(("d/d_w", "d/h", "F~ wrinkled", "F~ axisymmetric", "difference",
                         "a/h", "max - min of w/h", "R/l_g", "energy identity", "tail",
-                        "converged", "stable"), f_rows),
+                        "converged", "stable", "grid"), f_rows),
         "",
         "Check 5: stability against every angular perturbation (`postbuckling.bloch`, "
         "docs/postbuckling.md section 7) at axisymmetric states: Bloch block j of the "

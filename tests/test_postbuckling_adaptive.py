@@ -11,7 +11,7 @@ FIG2 = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0)
 LIFTS = [14.0, 15.8, 16.5, 17.5, 18.5, 20.0]
 #: coarse, with tolerances the coarse radial grid meets (n_in = 40: the energy
 #: identity is ~5e-3 there) and an angular one it does not (n_theta = 3)
-LOOSE = dict(n_in=40, energy_tol=1e-2, tail_tol=1e-3)
+LOOSE = dict(n_in=40, n_in_max=40, energy_tol=1e-2, tail_tol=1e-3)
 
 
 @pytest.fixture(scope="module")
@@ -25,12 +25,12 @@ def test_the_grid_grows_where_the_angular_tail_asks(adaptive):
     grids = [s.n_theta for s in b.steps]
     assert grids[0] == 3 and grids[-1] > 3 and grids == sorted(grids), grids
     assert all(s.n_theta <= 9 for s in b.steps) and all(s.n_in == 40 for s in b.steps)
-    fixed = follow(FIG2, 7, LIFTS, Settings(n_theta=3, **LOOSE))   # the same, not adapting
+    fixed = follow(FIG2, 7, LIFTS, Settings(n_theta=3, **LOOSE).fixed())   # not adapting
     assert not fixed.converged and all(s.n_theta == 3 for s in fixed.steps)
 
 
 def test_the_adapted_states_are_those_of_the_final_grid(adaptive):
-    fine = follow(FIG2, 7, LIFTS, Settings(n_theta=9, **LOOSE))
+    fine = follow(FIG2, 7, LIFTS, Settings(n_theta=9, **LOOSE).fixed())
     for a, f in zip(adaptive.steps, fine.steps):
         assert a.d_over_h == f.d_over_h
         assert a.F_tilde == pytest.approx(f.F_tilde, rel=2e-5)
@@ -64,30 +64,54 @@ def test_a_branch_of_several_grids_is_stored_and_resumed(adaptive, tmp_path):
 def test_the_largest_grid_is_refused_below_the_start():
     with pytest.raises(ValueError, match="n_theta_max = 4 is below n_theta = 6"):
         Settings(n_theta_max=4)
-    assert not Settings().adapts and Settings(n_in_max=80).adapts
+
+
+def test_the_default_largest_grid_and_a_fixed_one():
+    from postbuckling.settings import CEILINGS
+    d = Settings()
+    assert d.adapts and d.dealias
+    assert (d.largest_n_theta, d.largest_n_in) == (CEILINGS["n_theta_max"], CEILINGS["n_in_max"])
+    big = Settings(n_theta=30, n_in=150)             # a start above the default ceilings
+    assert (big.largest_n_theta, big.largest_n_in) == (30, 150) and not big.adapts
+    fixed = Settings(n_theta=8).fixed()
+    assert not fixed.adapts and (fixed.largest_n_theta, fixed.largest_n_in) == (8, 64)
+    assert Settings(n_theta=8, n_theta_max=10).fixed() == fixed
+    assert Settings(n_in_max=80).with_(n_theta_max=6).adapts      # n_in may still grow
 
 
 def test_the_energy_identity_grows_n_in_when_n_theta_may_not():
     b = follow(FIG2, 7, [14.0, 16.5, 17.5],
-               Settings(n_in=40, n_theta=5, n_in_max=64, energy_tol=3e-3, tail_tol=1e-2))
+               Settings(n_in=40, n_theta=5, n_theta_max=5, n_in_max=64, energy_tol=3e-3,
+                        tail_tol=1e-2))
     assert b.converged
     assert [(s.n_in, s.n_out, s.n_theta) for s in b.steps] == [(40, 24, 5), (50, 30, 5),
                                                                 (50, 30, 5)]
 
 
-@pytest.mark.parametrize("gap, radial, angular, grid", [
-    (1e-6, 1e-9, 1e-3, (64, 24, 8)),        # the angular tail: n_theta + 2
-    (1e-3, 1e-9, 1e-6, (80, 30, 6)),        # the energy identity, angular met: n_in x 5/4
-    (1e-6, 1e-3, 1e-6, (80, 30, 6)),        # the radial tail
-    (1e-3, 1e-9, 1e-3, (64, 24, 8)),        # both: the angular tail first
-    (1e-6, 1e-9, 1e-6, None),               # resolved: nothing grows
+#: the manufactured state's decays: the tails these give at (64, 24, 6)
+FAST, SLOW = 10 ** -0.75, 10 ** -0.25       # angular: the last harmonic 1e-3, 1e-1 of the first
+RADIAL = 10 ** (-3 / 63)                    # radial: the last row of W 1e-3 of the first
+
+
+@pytest.mark.parametrize("gap, radial, angular, decays, grid", [
+    # the angular tail: n_theta to where the decay puts the last harmonic at
+    # 1e-5 (0.1 tail_tol): 10^-0.75 per harmonic from 1e-3 at k = 5 -> k = 8
+    (1e-6, 1e-9, 1e-3, (1e-6, FAST), (64, 24, 9)),
+    (1e-6, 1e-9, 1e-1, (1e-6, SLOW), (64, 24, 12)),     # at most + 6 in a pass
+    (1e-3, 1e-9, 1e-6, (1e-6, FAST), (80, 30, 6)),      # the energy identity alone: x 5/4
+    # the radial tail: the decay asks for ~106 rows; at most x 3/2 (and n_in_max)
+    (1e-6, 1e-3, 1e-6, (RADIAL, FAST), (96, 36, 6)),
+    (1e-3, 1e-9, 1e-3, (1e-6, FAST), (64, 24, 9)),      # both: the angular tail first
+    (1e-6, 1e-9, 1e-6, (1e-6, FAST), None),             # resolved: nothing grows
 ])
-def test_which_way_the_grid_grows(gap, radial, angular, grid):
+def test_which_way_the_grid_grows(gap, radial, angular, decays, grid):
     from types import SimpleNamespace
     from postbuckling.continuation import _grown
     from postbuckling.fvk import Discretisation
+    from state_helpers import manufactured
     disc = Discretisation(FIG2, 7, 64, 24, 6)
-    step = SimpleNamespace(energy_gap=gap, radial_tail=radial, angular_tail=angular)
+    step = SimpleNamespace(energy_gap=gap, radial_tail=radial, angular_tail=angular,
+                           q=manufactured(disc, *decays))
     g = _grown(disc, step, Settings(n_theta_max=16, n_in_max=96))
     assert (None if g is None else (g.n_in, g.n_out, g.n_theta)) == grid
     at_max = _grown(disc, step, Settings(n_theta_max=6, n_in_max=64))

@@ -15,7 +15,8 @@ from cli_helpers import run as run_main
 FIG2 = ["--nu", "0.47", "--x0", "0.32", "--a-over-lg", "33.5", "--tau", "0"]
 #: coarse for speed, with the tolerances loosened to what it reaches (see
 #: tests/test_postbuckling_continuation.py: the indicators at n_in = 40)
-COARSE = ["--n-in", "40", "--n-theta", "4", "--energy-tol", "1e-2", "--tail-tol", "0.1"]
+COARSE = ["--n-in", "40", "--n-theta", "4", "--energy-tol", "1e-2", "--tail-tol", "0.1",
+          "--fixed-grid"]
 
 
 def run(argv, capsys):
@@ -61,6 +62,18 @@ def run(argv, capsys):
      ["unrecognized arguments: --n-theta"]),
     (["axisymmetric", "--d-over-h", "8", *FIG2, "--dealias"],
      ["unrecognized arguments: --dealias"]),
+    (["axisymmetric", "--d-over-h", "8", *FIG2, "--collocate"],
+     ["unrecognized arguments: --collocate"]),
+    (["axisymmetric", "--d-over-h", "8", *FIG2, "--fixed-grid"],
+     ["unrecognized arguments: --fixed-grid"]),
+    (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--dealias", "--collocate"],
+     ["--collocate", "not allowed with argument --dealias"]),
+    (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--fixed-grid", "--n-theta-max",
+      "10"], ["--fixed-grid keeps the grid", "--n-theta-max", "one or the other"]),
+    (["stability", "--m", "7", "--d-over-h", "17", *FIG2, "--fixed-grid", "--n-in-max", "80"],
+     ["--fixed-grid keeps the grid", "--n-in-max"]),
+    (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--n-theta", "8", "--n-theta-max",
+      "6"], ["n_theta_max = 6 is below n_theta = 8"]),
     (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--eigenvalues", "8"],
      ["--eigenvalues applies to the Bloch stability", "add --stability"]),
     (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2, "--backend", "slepc"],
@@ -194,7 +207,7 @@ def test_an_unresolved_branch_exits_1_naming_the_indicator_and_the_remedy(capsys
     """The coarse branch at the default tolerances: computed, every step
     reported with its indicators, exit 1 with what failed and what to raise."""
     code, out, err = run(["follow", "--m", "7", "--d-range", "15,16.5", *FIG2, "--n-in", "40",
-                          "--n-theta", "4", "--no-progress", "--json"], capsys)
+                          "--n-theta", "4", "--fixed-grid", "--no-progress", "--json"], capsys)
     assert code == 1
     steps = json.loads(out)["steps"]
     assert [s["converged"] for s in steps] == [False, False]
@@ -307,7 +320,7 @@ def test_stability_of_an_unresolved_state_exits_1_naming_the_indicator(capsys):
     """The coarse grid at the default tolerances: the verdicts are printed,
     the state's missed indicator named with its remedy, exit 1."""
     code, out, err = run(["stability", "--m", "7", "--d-over-h", "15.6", *FIG2, "--n-in", "40",
-                          "--n-theta", "4"], capsys)
+                          "--n-theta", "4", "--fixed-grid"], capsys)
     assert code == 1
     assert "stable against every angular perturbation" in out
     assert "is not resolved" in err and "raise" in err
@@ -338,8 +351,14 @@ def test_a_branch_that_wrinkles_before_it_slides_everywhere_exits_2(capsys, tmp_
 
 @pytest.mark.parametrize("command", [["follow", "--d-range", "12:20:5"],
                                      ["stability", "--d-over-h", "17"]])
-def test_dealias_reaches_the_settings_of_follow_and_stability(command):
+def test_the_angular_form_and_the_grid_reach_the_settings_of_follow_and_stability(command):
     from postbuckling.cli import _parser, _settings
-    args = _parser().parse_args(command + ["--m", "7", *FIG2, "--dealias"])
-    assert _settings(args).dealias is True
-    assert _settings(_parser().parse_args(command + ["--m", "7", *FIG2])).dealias is False
+
+    def settings(*extra):
+        return _settings(_parser().parse_args(command + ["--m", "7", *FIG2, *extra]))
+    assert settings().dealias is True and settings("--dealias").dealias is True
+    assert settings("--collocate").dealias is False
+    assert settings().adapts and settings().n_theta_max is None
+    fixed = settings("--n-theta", "8", "--fixed-grid")
+    assert not fixed.adapts and (fixed.n_theta_max, fixed.n_in_max) == (8, 64)
+    assert settings("--n-theta-max", "12").largest_n_theta == 12

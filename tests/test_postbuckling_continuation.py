@@ -18,7 +18,10 @@ from postbuckling.observables import energy, force
 FIG2 = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0)
 #: coarse for speed, with the tolerances loosened to what it reaches (energy gap
 #: 2e-3 .. 5e-3, angular tail up to 7e-2 at d/h = 18): the tests of the path
-COARSE = Settings(n_in=40, n_out=16, n_theta=4, energy_tol=1e-2, tail_tol=0.1)
+#: a fixed, collocated coarse grid (the branch's machinery, not its resolution;
+#: the measured numbers in the docstrings are of this form)
+COARSE = Settings(n_in=40, n_out=16, n_theta=4, energy_tol=1e-2, tail_tol=0.1,
+                  dealias=False).fixed()
 LIFTS = (14.0, 15.0, 16.0, 16.5, 17.0, 18.0)
 
 
@@ -83,7 +86,7 @@ def test_energy_slope_is_the_force_on_the_wrinkled_branch(branch):
 
 @pytest.mark.slow
 def test_energy_slope_gap_closes_with_resolution(branch):
-    fine = COARSE.with_(n_in=64)
+    fine = COARSE.with_(n_in=64, n_in_max=64)
     gap = _slope_gap(follow(FIG2, 7, (15.0, 16.0, 17.0), fine), fine)
     assert gap < 5e-4 and gap < _slope_gap(branch, COARSE) / 5
 

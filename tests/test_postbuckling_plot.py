@@ -17,7 +17,7 @@ from postbuckling.continuation import discretisation  # noqa: E402
 from postbuckling.observables import contact_line, sample, stresses  # noqa: E402
 
 FIG2 = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0)
-COARSE = Settings(n_in=40, n_out=16, n_theta=4)
+COARSE = Settings(n_in=40, n_out=16, n_theta=4).fixed()
 M = 7
 PER = 12                                   # angular grid points per wavelength in the tests
 

@@ -38,7 +38,7 @@ def test_the_resolution_check_falls_with_the_radial_resolution():
     56: F~'s change against the finer grid falls (spectral convergence)."""
     changes = []
     for n in (40, 56):
-        s = Settings(n_in=n, n_theta=3)
+        s = Settings(n_in=n, n_theta=3).fixed()
         b = follow(FIG2, 7, [15.8], s)
         c = resolution_check(discretisation(FIG2, 7, s), b.steps[-1].q, 15.8, s)
         assert c.solved and (c.n_in, c.n_theta) == (3 * n // 2, 7)
@@ -63,12 +63,12 @@ def test_the_check_measures_what_an_independent_fine_branch_gives():
     """The re-solve on the finer grid is the state a branch followed on that
     grid reaches at the same lift: the check's three changes equal those of
     the two branches' steps (F~, a and R_max as the steps report them)."""
-    s = Settings(n_in=40, n_theta=3)
+    s = Settings(n_in=40, n_theta=3).fixed()
     coarse = follow(FIG2, 7, [15.8], s).steps[-1]
     c = resolution_check(discretisation(FIG2, 7, s), coarse.q, 15.8, s)
     assert (type(c.n_in), type(c.n_out), type(c.n_theta)) == (int, int, int)
     fine = follow(FIG2, 7, [15.8], Settings(n_in=c.n_in, n_out=c.n_out,
-                                            n_theta=c.n_theta)).steps[-1]
+                                            n_theta=c.n_theta).fixed()).steps[-1]
     assert c.force_change == pytest.approx(abs(fine.F_tilde / coarse.F_tilde - 1), rel=1e-4)
     assert c.amplitude_change == pytest.approx(
         abs(fine.amplitude_over_h - coarse.amplitude_over_h) / coarse.amplitude_over_h,

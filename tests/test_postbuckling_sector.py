@@ -6,18 +6,26 @@ import pytest
 from basestates import Problem
 from postbuckling.bifurcation import locate
 from postbuckling.fvk import Discretisation
-from postbuckling.sector import Event, bordered_sign, det_test, null_wavenumber
+from pathfollow import Factors
+from postbuckling.sector import Event, bordered_sign, det_ratio, log_det, null_wavenumber
 
 FIG2 = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0)
 
 
-def test_det_test_is_continuous_and_changes_sign_where_j_is_singular():
-    values = [det_test(np.diag([2.0, t])) for t in (-1e-2, -1e-4, 0.0, 1e-4, 1e-2)]
+def test_the_det_ratio_is_linear_in_the_crossing_eigenvalue():
+    """g = det J / |det J_a| for J = diag(2 ... 2, t) of 400 unknowns: t / t_a,
+    linear through the zero (|det|^(1/n) would be a step there), no overflow
+    (|det| = 2^399 |t|), and the same from the LU factors."""
+    def J(t):
+        return np.diag(np.r_[np.full(399, 2.0), t])
+    ref = log_det(J(1e-2))[1]
+    ts = (-1e-2, -1e-4, 0.0, 1e-4, 1e-2)
+    values = [det_ratio(J(t), ref) for t in ts]
+    assert values == pytest.approx([t / 1e-2 for t in ts], rel=1e-10, abs=1e-14)
     assert values[2] == 0.0
-    assert values[0] < values[1] < 0 < values[3] < values[4]
-    assert values[3] == pytest.approx(np.sqrt(2e-4))          # |det|^(1/n), n = 2
-    big = det_test(np.eye(400) * 1e3)                          # no overflow: 1e1200
-    assert big == pytest.approx(1e3)
+    assert log_det(J(-3.0)) == pytest.approx((-1.0, 399 * np.log(2) + np.log(3)))
+    assert log_det(Factors.of(J(-3.0)))[0] == -1.0
+    assert det_ratio(Factors.of(J(5e-3)), ref) == pytest.approx(0.5, rel=1e-10)
 
 
 def test_bordered_sign_tells_a_fold_from_a_branch_point():
@@ -92,7 +100,8 @@ def test_a_fold_ends_the_path_and_says_it_is_unresolved():
     states are far from resolved): the path stops there, the event and the
     message say so, and the branch is not complete (exit 1)."""
     from postbuckling import Settings, follow
-    b = follow(FIG2, 5, [14.0, 20.0, 26.0, 30.0], Settings(n_in=40, n_theta=4))
+    coarse = Settings(n_in=40, n_theta=4, dealias=False).fixed()     # collocated, fixed
+    b = follow(FIG2, 5, [14.0, 20.0, 26.0, 30.0], coarse)
     fold = [e for e in b.events if e.kind == "fold"]
     assert len(fold) == 1 and not b.complete and "fold" in b.message
     assert 26.0 < fold[0].d_over_h < 30.0 and not fold[0].resolved

@@ -17,7 +17,7 @@ from postbuckling.bloch import block
 from postbuckling.spectra import BlockVerdict, spectrum, stable, verdicts
 
 FIG2 = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0)
-GRID = Settings()            # the defaults (64, 24, 6)
+GRID = Settings().fixed()    # the default grid (64, 24, 6), not adapting
 
 
 @pytest.fixture(scope="module")
@@ -46,7 +46,8 @@ def test_another_branch_is_born_unstable_where_m_star_lives_and_restabilises(bra
 def test_the_rotation_eigenvalue_is_the_aliasing_and_falls_with_n_theta():
     rot = {}
     for n_theta in (4, 6):
-        br = follow(FIG2, 7, [17.0], Settings(n_in=48, n_out=16, n_theta=n_theta))
+        br = follow(FIG2, 7, [17.0], Settings(n_in=48, n_out=16, n_theta=n_theta,
+                                               dealias=False).fixed())
         s = br.steps[0]
         rot[n_theta] = verdicts(br.grid(s), s.q, s.d_over_h, blocks=(0,))[0].rotation
     assert 1e-9 < abs(rot[4]) < 1e-4
@@ -83,7 +84,7 @@ def test_the_critical_mode_is_a_bloch_wave_of_its_block():
     block's own basis) holds only the harmonics 8 k +- 1 of block j = 1, and
     the dominant one is the harmonic the verdict names (7)."""
     from postbuckling.spectra import critical_mode
-    coarse = Settings(n_in=40, n_theta=4, energy_tol=1e-2, tail_tol=0.1)
+    coarse = Settings(n_in=40, n_theta=4, energy_tol=1e-2, tail_tol=0.1).fixed()
     br = follow(FIG2, 8, [15.9], coarse)
     s = br.steps[0]
     mode = critical_mode(br.grid(s), s.q, s.d_over_h, 1)

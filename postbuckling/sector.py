@@ -44,12 +44,15 @@ from .indicators import indicators
 from .newton import delta_column, solve
 from .observables import force
 
-__all__ = ["Event", "log_det", "det_ratio", "null_wavenumber", "bordered_sign", "EVENT_KINDS",
+__all__ = ["Event", "log_det", "det_ratio", "inside_step", "null_wavenumber", "bordered_sign", "EVENT_KINDS",
            "SectorWatch", "HarmonicWatch"]
 
 EVENT_KINDS = ("fold", "bifurcation")
 #: an event is located to this fraction of its arclength step (about 1e-6 h)
 XTOL = 1e-6
+#: a zero of det J within this fraction of an end of its step is a sign flip
+#: at a path point, not a crossing inside the step (Event.located)
+AT_END = 1e-4
 
 
 @dataclass(frozen=True)
@@ -62,6 +65,10 @@ class Event:
     wavenumber : k m, the dominant angular wavenumber of the null vector's W
     resolved : the state there met the indicators' tolerances
         (postbuckling.indicators); if not, where the event lies is not converged
+    located : the zero of det J lies inside its arclength step (False: at
+        one of its ends, within AT_END: det J's sign flipped at a path point,
+        which on a large grid is the rounding floor of its smallest singular
+        values, not a crossing; recorded, never a result, never a stop)
     """
 
     kind: str
@@ -69,6 +76,7 @@ class Event:
     epsilon: float
     wavenumber: int
     resolved: bool
+    located: bool = True
 
     def __post_init__(self):
         if self.kind not in EVENT_KINDS:
@@ -80,13 +88,18 @@ class Event:
                 "a secondary bifurcation inside the sector")
         where = ("" if self.resolved else "; at an unresolved state, so its lift is not "
                  "converged: raise --n-theta and --n-in")
+        if not self.located:
+            return (f"det J changed sign at the path point d/h = {self.d_over_h:.6g}, not "
+                    "inside the step (its smallest singular values at the rounding floor of "
+                    "the grid): not a located fold or bifurcation")
         return (f"{what} at d/h = {self.d_over_h:.6g} (amplitude coordinate "
                 f"{self.epsilon:.4g} h; the null vector's W is dominated by the "
                 f"{self.wavenumber}-fold harmonic, m = {m}{where})")
 
     def to_dict(self) -> dict:
         return {"kind": self.kind, "d_over_h": self.d_over_h, "epsilon": self.epsilon,
-                "wavenumber": self.wavenumber, "resolved": self.resolved}
+                "wavenumber": self.wavenumber, "resolved": self.resolved,
+                "located": self.located}
 
 
 def log_det(J) -> tuple:
@@ -104,6 +117,12 @@ def det_ratio(J, log_ref: float) -> float:
     reference |det| (the step's start), continuous and zero where J is singular."""
     sign, logdet = log_det(J)
     return sign * float(np.exp(min(logdet - log_ref, 700.0))) if sign != 0 else 0.0
+
+
+def inside_step(w: float) -> bool:
+    """A zero at the fraction w of its step lies inside it (not within AT_END
+    of an end, where det J's sign flipped at a path point)."""
+    return bool(AT_END < w < 1 - AT_END)
 
 
 def bordered_sign(J, dp, row_q, row_p: float) -> float:
@@ -169,18 +188,20 @@ class SectorWatch:
         hit = change(a, b)
         if hit is None:
             return None
-        _, _, t = self._chord(a, b)
+        ca, cb, t = self._chord(a, b)
         row_q, row_p = t @ self.projection.C, float(t @ self.projection.c)
         g = delta_column(self.disc)
         same = (bordered_sign(self._J(a), g, row_q, row_p)
                 == bordered_sign(self._J(b), g, row_q, row_p))
         x = hit.point
+        w = float(t @ (self.projection(x.x, x.p) - ca) / np.linalg.norm(cb - ca))
         ind = indicators(self.disc, x.x, x.p, force(self.disc, x.x))
         event = Event("fold" if same else "bifurcation", float(x.p), float(self.row @ x.x),
-                      null_wavenumber(self.disc, x.x, x.p), not ind.failed(self.settings))
+                      null_wavenumber(self.disc, x.x, x.p), not ind.failed(self.settings),
+                      inside_step(w))
         self.events.append(event)
-        return Found(event.kind, x.p, x, event.describe(self.disc.m), event.kind == "fold",
-                     (a, b))
+        return Found(event.kind, x.p, x, event.describe(self.disc.m),
+                     event.kind == "fold" and event.located, (a, b))
 
 
 class HarmonicWatch:

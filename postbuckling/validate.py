@@ -121,6 +121,7 @@ def branch_rows(linear):
                      _num(b.amplitude_exponent, ".4f"), _num(b.amplitude_coefficient, ".4f"),
                      "yes" if b.converged else f"no: {_why(b)}",
                      "; ".join(f"{e.kind} of {e.wavenumber} at {e.d_over_h:.4f}"
+                               + ("" if e.located else " (at a path point)")
                                for e in b.events) or "none"])
         if m == linear.m:
             by_lift = {s.d_over_h: s for s in b.steps}

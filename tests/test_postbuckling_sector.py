@@ -107,3 +107,19 @@ def test_a_fold_ends_the_path_and_says_it_is_unresolved():
     assert 26.0 < fold[0].d_over_h < 30.0 and not fold[0].resolved
     assert "unresolved state" in b.message
     assert max(s.d_over_h for s in b.steps) <= fold[0].d_over_h
+
+
+def test_a_zero_at_an_end_of_its_step_is_not_a_located_event():
+    """det J's sign flipping at a path point (its smallest singular values at
+    the rounding floor of a large grid) puts Brent's zero at an end of the
+    step: recorded as not located, described as such, never a stop."""
+    from postbuckling.sector import AT_END, inside_step
+    assert inside_step(0.5) and inside_step(2 * AT_END) and inside_step(1 - 2 * AT_END)
+    assert not inside_step(0.0) and not inside_step(AT_END / 2)
+    assert not inside_step(1.0) and not inside_step(1 - AT_END / 2)
+    flip = Event("fold", 24.5, 0.52, 0, True, located=False)
+    text = flip.describe(7)
+    assert "not inside the step" in text and "rounding floor" in text and "snaps" not in text
+    assert flip.to_dict()["located"] is False
+    assert Event(**flip.to_dict()) == flip
+    assert Event("fold", 24.5, 0.52, 0, True).located          # files before the field

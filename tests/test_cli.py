@@ -180,8 +180,11 @@ def test_sigint_while_computing_exits_130_and_keeps_the_file(mod, args, out, tmp
     import time
     from scan_helpers import ROOT, env
     path = tmp_path / out
+    # a shell without job control starts background jobs with SIGINT ignored
+    # (and Python then installs no KeyboardInterrupt): the child gets the default
     q = subprocess.Popen([sys.executable, "-m", mod, *args, "--out", str(path)],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT, env=env())
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT, env=env(),
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 120
     while not path.exists() and time.monotonic() < deadline and q.poll() is None:
         time.sleep(0.1)

@@ -59,7 +59,7 @@ def test_event_refuses_an_unknown_kind_and_says_what_it_is():
     assert "unresolved state" in Event("fold", 28.709, 0.553, 5, False).describe(5)
     b = Event("bifurcation", 20.0, 0.4, 10, True)
     assert b.to_dict() == {"kind": "bifurcation", "d_over_h": 20.0, "epsilon": 0.4,
-                           "wavenumber": 10, "resolved": True}
+                           "wavenumber": 10, "resolved": True, "located": True}
     assert "a secondary bifurcation inside the sector" in b.describe(5)
     assert "snaps" not in b.describe(5) and "10-fold harmonic" in b.describe(5)
     assert e.describe(5).startswith("a fold: the m-fold branch turns back in d")

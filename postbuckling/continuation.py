@@ -426,15 +426,12 @@ def _grown(disc, step, settings):
     sp = spectra(disc, step.q)
     aim = AIM * settings.tail_tol
 
-    def harmonics(at_least):
-        want = length_for(sp.angular, aim) or 0
-        return min(max(want, n_theta + at_least), n_theta + MOST_HARMONICS, t_max)
-
     def radial(n, spectrum, most):
         want = (length_for(spectrum, aim) or 0) if "radial_tail" in failed else 0
         return min(max(want, 5 * n // 4), int(MOST_RADIAL * n), most)
     if "angular_tail" in failed and n_theta < t_max:
-        n_theta = harmonics(2)
+        want = length_for(sp.angular, aim) or 0
+        n_theta = min(max(want, n_theta + 2), n_theta + MOST_HARMONICS, t_max)
     elif failed - {"angular_tail"} and n_in < i_max:
         n_in = radial(n_in, sp.lifted, i_max)
         n_out = radial(n_out, sp.flat, LIMITS["n_out"][1])

@@ -100,27 +100,11 @@ def energy_balance(disc: Discretisation, q, delta: float, rel: float = 1e-4,
     return EnergyBalance(float(slope), float(dissipation(disc, q, t)))
 
 
-def _tails(disc, values) -> tuple:
-    """(radial, angular) tails of a field's coefficients on a patch."""
-    c = np.abs(chebyshev.coefficients(values) @ disc.basis.to_coefficients.T)
-    top = c.max()
-    if top == 0:
-        return 0.0, 0.0
-    radial = float(c[-2:].max() / top)
-    if c.shape[1] < 2:
-        return radial, 0.0
-    first = c[:, 1].max()
-    angular = float(c[:, -1].max() / first) if first > 1e-10 * top else 0.0
-    return radial, angular
-
-
 def indicators(disc: Discretisation, q, delta: float, F: float, J=None) -> Indicators:
     """The :class:`Indicators` of the converged state q at ``delta`` (force F;
     ``J``: the Jacobian at (q, delta) if at hand, see :func:`energy_balance`)."""
-    f = disc.unpack(q)
-    tails = [_tails(disc, v) for v in (f.W, f.phi_in, f.phi_out)]
     gap = energy_balance(disc, q, delta, J=J).gap(F)
-    return Indicators(gap, max(t[0] for t in tails), max(t[1] for t in tails))
+    return Indicators(gap, *spectra(disc, q).tails())
 
 
 @dataclass(frozen=True)
@@ -137,6 +121,12 @@ class Spectra:
     lifted: np.ndarray
     flat: np.ndarray
     angular: np.ndarray
+
+    def tails(self) -> tuple:
+        """(radial, angular): the larger of the last two Chebyshev rows of
+        either patch, and the last harmonic (0 for an axisymmetric state)."""
+        radial = max(float(self.lifted[-2:].max()), float(self.flat[-2:].max()))
+        return radial, float(self.angular[-1]) if len(self.angular) > 1 else 0.0
 
 
 def spectra(disc: Discretisation, q) -> Spectra:

@@ -44,8 +44,8 @@ from .indicators import indicators
 from .newton import delta_column, solve
 from .observables import force
 
-__all__ = ["Event", "log_det", "det_ratio", "inside_step", "null_wavenumber", "bordered_sign", "EVENT_KINDS",
-           "SectorWatch", "HarmonicWatch"]
+__all__ = ["Event", "log_det", "det_ratio", "inside_step", "null_wavenumber", "bordered_sign",
+           "EVENT_KINDS", "SectorWatch", "HarmonicWatch"]
 
 EVENT_KINDS = ("fold", "bifurcation")
 #: an event is located to this fraction of its arclength step (about 1e-6 h)
@@ -112,10 +112,11 @@ def log_det(J) -> tuple:
     return float(sign), float(logdet)
 
 
-def det_ratio(J, log_ref: float) -> float:
+def det_ratio(J, log_ref: float, known: tuple | None = None) -> float:
     """g = sign(det J) exp(log |det J| - log_ref): det J relative to a
-    reference |det| (the step's start), continuous and zero where J is singular."""
-    sign, logdet = log_det(J)
+    reference |det| (the step's start), continuous and zero where J is
+    singular.  ``known``: J's :func:`log_det` if at hand (J then unused)."""
+    sign, logdet = log_det(J) if known is None else known
     return sign * float(np.exp(min(logdet - log_ref, 700.0))) if sign != 0 else 0.0
 
 
@@ -157,16 +158,23 @@ class SectorWatch:
     def __init__(self, disc, correct, projection, row, events, settings):
         self.disc, self.correct, self.projection, self.row = disc, correct, projection, row
         self.events, self.settings = events, settings
-        self._last = None                   # (point, log_det): b of a step is a of the next
+        self._seen = ()                     # ((point, log_det), ...) of the last step's ends
 
     def _J(self, point):
         J = getattr(point.result, "jacobian", None)     # Newton's last: at the iterate
         return J if J is not None else jacobian(self.disc, point.x, point.p)  # before x
 
     def _log_det(self, point) -> tuple:
-        if self._last is None or self._last[0] is not point:
-            self._last = (point, log_det(self._J(point)))
-        return self._last[1]
+        for seen, value in self._seen:      # b of a step is a of the next
+            if seen is point:
+                return value
+        return log_det(self._J(point))
+
+    def _ratio(self, point, ref: float) -> float:
+        for seen, value in self._seen:      # the step's ends: no second Jacobian
+            if seen is point:
+                return det_ratio(None, ref, value)
+        return det_ratio(self._J(point), ref)
 
     def _chord(self, a, b):
         ca, cb = (self.projection(p.x, p.p) for p in (a, b))
@@ -180,11 +188,12 @@ class SectorWatch:
                             float(t @ (ca + w * (cb - ca))))
 
     def __call__(self, a, b):
-        (sa, ref), (sb, _) = self._log_det(a), self._log_det(b)
+        la, lb = self._log_det(a), self._log_det(b)
+        self._seen = ((a, la), (b, lb))
+        (sa, ref), (sb, _) = la, lb
         if sa == 0 or sb == 0 or sa == sb:
             return None
-        change = SignChange("det J", lambda p: det_ratio(self._J(p), ref), self._between,
-                            xtol=XTOL)
+        change = SignChange("det J", lambda p: self._ratio(p, ref), self._between, xtol=XTOL)
         hit = change(a, b)
         if hit is None:
             return None

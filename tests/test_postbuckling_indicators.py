@@ -5,7 +5,7 @@ import pytest
 
 from basestates import Problem
 from postbuckling.fvk import Discretisation
-from postbuckling.indicators import _tails, length_for, spectra
+from postbuckling.indicators import length_for, spectra
 from state_helpers import manufactured
 
 FIG2 = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0)
@@ -25,21 +25,15 @@ def test_the_spectra_are_the_coefficients(disc):
 
 
 def test_the_tails_are_the_spectra_ends(disc):
-    q = manufactured(disc, 0.5, 0.1)
-    f = disc.unpack(q)
-    radial, angular = _tails(disc, f.W)
-    assert radial == pytest.approx(0.5 ** 22, rel=1e-6)       # the larger of the last two
-    assert angular == pytest.approx(0.1 ** 4, rel=1e-6)       # harmonic 5 over harmonic 1
-    sp = spectra(disc, q)
-    assert sp.angular[-1] == pytest.approx(angular, rel=1e-10)
-    assert sp.lifted[-2:].max() == pytest.approx(radial, rel=1e-10)
+    radial, angular = spectra(disc, manufactured(disc, 0.5, 0.1)).tails()
+    assert radial == pytest.approx(0.5 ** 10, rel=1e-6)      # the flat patch's row 10 of 12
+    assert angular == pytest.approx(0.1 ** 4, rel=1e-6)      # harmonic 5 over harmonic 1
 
 
 def test_an_axisymmetric_state_has_no_angular_spectrum():
     one = Discretisation(FIG2, 7, 24, 12, 1)
-    q = manufactured(one, 0.5, 0.1)
-    assert np.all(spectra(one, q).angular == 0)
-    assert _tails(one, one.unpack(q).W)[1] == 0.0
+    sp = spectra(one, manufactured(one, 0.5, 0.1))
+    assert np.all(sp.angular == 0) and sp.tails()[1] == 0.0
 
 
 @pytest.mark.parametrize("rho, tol, n", [

@@ -42,10 +42,10 @@ from harness.blas import single_threaded
 from .angular import Period
 from .dual import Dual, Pair
 from .fvk import Discretisation, Fields, projection, punch_rows, row_blocks
-from .mapped import Patch
+from .pencil import mass
 
 __all__ = ["WaveBasis", "WaveDiscretisation", "Block", "block", "wave_jacobian", "on_period",
-           "rotation", "carried"]
+           "rotation"]
 
 #: the entries (unknowns x batch) of one tangent array in an assembly chunk
 _CHUNK = 4_000_000
@@ -122,7 +122,7 @@ class Block:
 
     disc : the block's WaveDiscretisation (period grid)
     J : (S, S), complex unless j = 0 or 2 j = m; M : real (S, S), the
-        collocated Eulerian W on the W-equation rows (:func:`_mass`)
+        collocated Eulerian W on the W-equation rows (:func:`postbuckling.pencil.mass`)
     C : (size, S): the block's unknowns y in those of ``disc`` (q = C y); for
         j = 0 without the unpaired harmonic n m / 2 (:func:`_paired`), else I
     residual : the state's residual on the period grid (a check: it is the
@@ -167,30 +167,6 @@ def _reduce(A, rows, cols) -> np.ndarray:
     g, t, r = rows.shape
     A = (A.reshape(A.shape[0], -1, t) @ cols).reshape(A.shape[0], -1)      # columns
     return np.einsum("gtk,gtc->gkc", rows, A.reshape(g, t, -1)).reshape(g * r, -1)
-
-
-def carried(wd: WaveDiscretisation, f: Fields) -> np.ndarray:
-    """W_x (1 + s) / 2 at the lifted patch's nodes (n_in, n): the change of W
-    at fixed s that moving the detachment line by dR = 1 carries along
-    (x = x0 + l (1 + s) / 2); the Eulerian change is dW - carried dR."""
-    inner = Patch(wd.n_in, wd.basis.state, np.full(wd.n_theta, wd.problem.x0), f.R)
-    return inner.dx(f.W) * (1 + inner.s[:, None]) / 2
-
-
-def _mass(wd: WaveDiscretisation, f: Fields) -> np.ndarray:
-    """M y = (l / 2)^4 P (dW - W_x (1 + s) / 2 dR) on the W-equation rows:
-    the collocated Eulerian change of W (at fixed x): the change at fixed s,
-    dW, less what moving the detachment line carries along
-    (x = x0 + l (1 + s) / 2), as in the toolkit's pencil."""
-    n, t = wd.n_in, wd.n_theta
-    P = projection(n)
-    sc = ((f.R - wd.problem.x0) / 2) ** 4
-    M = np.zeros((wd.size, wd.size))
-    M[:(n - 4) * t, :n * t] = np.kron(P, np.diag(sc))
-    start = sum(wd.sizes[:3])
-    M[:(n - 4) * t, start:] = -np.einsum("ik,kt,tu->itu", P, carried(wd, f),
-                                         np.diag(sc)).reshape((n - 4) * t, t)
-    return M
 
 
 #: why the Bloch analysis refuses a sheet with friction
@@ -246,7 +222,7 @@ def block(disc: Discretisation, q, delta: float, j: int) -> Block:
     wd = _wave_discretisation(disc, j)
     f = on_period(disc, q)
     J, base = _jacobian(wd, f, delta)
-    M = _mass(wd, f)
+    M = mass(wd, wd.basis.state, f)
     C = np.eye(wd.size)
     if j == 0:
         rows, cols = _paired(wd)

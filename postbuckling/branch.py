@@ -16,7 +16,8 @@ __all__ = ["Step", "PathPoint", "Branch", "STEP_KEYS", "STORED_KEYS"]
 STEP_KEYS = ("d_over_h", "F_tilde", "F_axisymmetric", "amplitude_over_h",
              "peak_to_peak_over_h", "R_mean_over_lg", "R_min_over_lg", "R_max_over_lg",
              "energy", "iterations", "energy_gap", "radial_tail", "angular_tail",
-             "converged", "wrinkled", "feasible", "stable", "n_in", "n_out", "n_theta")
+             "converged", "wrinkled", "feasible", "stable", "sector_lowest", "sector_harmonic",
+             "n_in", "n_out", "n_theta")
 #: the scalar fields of a Step as stored (the mean of R is derived from R_over_lg)
 STORED_KEYS = tuple(k for k in STEP_KEYS if k != "R_mean_over_lg")
 
@@ -49,9 +50,11 @@ class Step:
         the path stopped)
     wrinkled : on the wrinkled branch (False: axisymmetric)
     feasible : the contact conditions hold (postbuckling.contact)
-    stable : the parity test of postbuckling.sector: det J (every harmonic of
-        the sector, fixed lift) has the sign of the stable small-lift state
-        (an even number of unstable directions; False: odd, unstable)
+    stable : stable inside the sector: every eigenvalue of the sector's
+        stability pencil found nearest zero (every harmonic k m of the sector,
+        fixed lift; postbuckling.sector) has a positive real part
+    sector_lowest : the lowest of them (real part; its sign is ``stable``)
+    sector_harmonic : k m, the dominant harmonic of W in that lowest mode
     n_in, n_out, n_theta : the grid of this state (it may grow along the
         branch: Settings.n_theta_max, n_in_max)
     q : the discrete unknowns (postbuckling.fvk.Discretisation.unpack, on
@@ -76,6 +79,8 @@ class Step:
     wrinkled: bool
     feasible: bool
     stable: bool
+    sector_lowest: float
+    sector_harmonic: int
     n_in: int
     n_out: int
     n_theta: int

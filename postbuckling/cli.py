@@ -230,18 +230,20 @@ def _text(branch: Branch, check=None) -> str:
     t = branch.settings
     lines.append(f"ok: energy identity (E gap) <= {t.energy_tol:g} and coefficient tails "
                  f"<= {t.tail_tol:g} (--energy-tol, --tail-tol), contact conditions hold")
-    lines.append("stable: the parity of det J over every harmonic of the sector "
+    lines.append("stable: the sector's stability pencil (every harmonic k m, fixed lift) "
+                 "has no eigenvalue with a negative real part near zero; lowest: the smallest "
                  "(postbuckling.sector)")
     lines.append(f"{'d/h':>8} {'F~':>10} {'F~ axisym':>10} {'a/h':>8} {'ptp/h':>8} "
                  f"{'R_min':>8} {'R_max':>8} {'its':>4} {'E gap':>8} {'tail':>8} {'ok':>3} "
-                 f"{'stable':>6} {'grid':>6}")
+                 f"{'stable':>6} {'lowest':>9} {'grid':>6}")
     for s in branch.steps:
         ok = "yes" if s.converged and s.feasible else "no"
         lines.append(f"{s.d_over_h:8.4g} {s.F_tilde:10.5g} {s.F_axisymmetric:10.5g} "
                      f"{s.amplitude_over_h:8.4f} {s.peak_to_peak_over_h:8.4f} "
                      f"{s.R_min_over_lg:8.4f} {s.R_max_over_lg:8.4f} {s.iterations:4d} "
                      f"{s.energy_gap:8.1e} {max(s.radial_tail, s.angular_tail):8.1e} {ok:>3} "
-                     f"{'yes' if s.stable else 'no':>6} {f'{s.n_in}/{s.n_theta}':>6}")
+                     f"{'yes' if s.stable else 'no':>6} {s.sector_lowest:9.2e} "
+                     f"{f'{s.n_in}/{s.n_theta}':>6}")
     for e in branch.events:
         lines.append(f"event: {e.describe(branch.m)}")
     if branch.bloch is not None:

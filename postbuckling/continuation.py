@@ -38,7 +38,7 @@ from .fvk import Discretisation, jacobian
 from .indicators import Indicators, indicators, length_for, spectra
 from .refine import transfer
 from .newton import LiftOff, NewtonError, corrector, solve
-from .sector import HarmonicWatch, SectorWatch, log_det
+from .sector import HarmonicWatch, SectorWatch, sector_spectrum
 from .observables import amplitude, contact_extremes, energy, force
 from .settings import DEFAULTS, LIMITS, Settings
 
@@ -138,25 +138,26 @@ def check_range(d_range) -> tuple:
     return tuple(float(x) for x in d)
 
 
-def _step(disc, sol, wrinkled, settings, F_axi, reference) -> Step:
+def _step(disc, sol, wrinkled, settings, F_axi) -> Step:
     """The reported Step of a converged Solution of ``disc`` (for an
-    axisymmetric state: of the one-point discretisation, spread to disc's);
-    ``reference``: the sign of det J on the stable start (postbuckling.sector)."""
+    axisymmetric state: of the one-point discretisation, spread to disc's),
+    with its indicators and the sector pencil's lowest eigenvalue
+    (postbuckling.sector)."""
     delta = sol.delta
     own = disc if wrinkled else disc.with_theta(1)
     F = force(own, sol.q)
     q = sol.q if wrinkled else spread(disc, sol.q)
-    J = Factors.of(jacobian(disc, q, delta))    # at the state: the parity, and the
+    J = Factors.of(jacobian(disc, q, delta))    # at the state: the pencil, and the
     ind = indicators(own, sol.q, delta, F, J if wrinkled else None)   # identity's tangent
-    stable = bool(log_det(J)[0] == reference)
+    sector = sector_spectrum(disc, q, delta, J)
     a, p2p = amplitude(disc, q, settings.circle) if wrinkled else (0.0, 0.0)
     v = violations(disc, q, delta)
     R = disc.unpack(q).R
     return Step(float(delta), F, float(F_axi), a, p2p, R.copy(),
                 disc.basis.points.copy(), *contact_extremes(disc, q), energy(disc, q, delta),
                 int(sol.iterations), ind.energy_gap, ind.radial_tail, ind.angular_tail,
-                not ind.failed(settings), bool(wrinkled), v.ok, stable, disc.n_in, disc.n_out,
-                disc.n_theta, q)
+                not ind.failed(settings), bool(wrinkled), v.ok, sector.stable, sector.lowest,
+                sector.harmonic, disc.n_in, disc.n_out, disc.n_theta, q)
 
 
 def _scan_axisymmetric(disc, d_range, events, settings):
@@ -279,9 +280,6 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
     states, bracket, why = _scan_axisymmetric(disc, d_range, events, settings)
     events += [e for e in (resume.events if resume is not None else ()) if e not in events]
     by_delta = {s.delta: s for s in states}
-    # det J's sign on the stable start (the first axisymmetric state, in the sector)
-    reference = (log_det(jacobian(disc, spread(disc, states[0].q), states[0].delta))[0]
-                 if states else None)
     cut = None                              # the axisymmetric path is reported below it
     F_axi = {d: force(one, by_delta[d].q) for d in d_range if d in by_delta}
     if bracket is not None:
@@ -296,7 +294,7 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
     for d in d_range:                       # the axisymmetric part of the path
         if d in done or d not in by_delta or (cut is not None and d >= cut):
             continue
-        emit(_step(disc, by_delta[d], False, settings, F_axi[d], reference))
+        emit(_step(disc, by_delta[d], False, settings, F_axi[d]))
     if bracket is None:
         return _branch(not why and len(done) == len(d_range), why)
 
@@ -317,16 +315,6 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
         first = min(d for d in rest if d not in F_axi)
         beyond = f"{exc} (the lifts from d/h = {first:g} on are not followed)"
     targets = [d for d in d_range if d >= d_w and d not in done and d in F_axi]
-    references = {}
-
-    def reference_on(g):
-        """det J's sign on the stable start, on the grid g."""
-        key = (g.n_in, g.n_out, g.n_theta)
-        if key not in references:
-            q0 = transfer(one, states[0].q, g.with_theta(1))
-            references[key] = log_det(jacobian(g, spread(g, q0), states[0].delta))[0]
-        return references[key]
-
     grid = disc if len(path) < 2 else resume.grid(path[-1])
     G = _Grid(grid, bif, settings)
     seeds = []                              # steps to check for lifts before the arclength
@@ -351,7 +339,7 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
         def land(p, G=G):
             if finer:                       # the pass ends: redone on the finer grid
                 return
-            step = _step(G.disc, p.result, True, settings, F_axi[p.p], reference_on(G.disc))
+            step = _step(G.disc, p.result, True, settings, F_axi[p.p])
             grown = None if step.converged or fixed else _grown(G.disc, step, settings)
             if grown is not None:
                 finer.append(grown)

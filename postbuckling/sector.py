@@ -4,28 +4,34 @@ The Jacobian J = G_q at fixed lift holds every harmonic of the sector
 (0, m, 2m, ..., (n_theta - 1) m), not only m.  Along the wrinkled branch it
 is singular exactly where the branch has a fold in delta (a limit point) or
 meets another branch (a secondary bifurcation, e.g. the 2m harmonic of a
-5-fold state); between such points det J keeps its sign.  So
+5-fold state).  The test is the sector's stability pencil
+(:mod:`postbuckling.pencil`),
 
-* the sign of det J is watched along the path, and a sign change is located
-  on the step by Brent's method (a ``pathfollow.SignChange`` event) on the
-  ratio g = det J / |det J_a| to the step's start a: near a simple zero it
-  is linear in the eigenvalue that crosses (the others hardly change over a
-  step), so Brent converges superlinearly (a normalised |det J|^(1/n) is a
-  step function for n in the thousands, and Brent bisects);
-* a fold and a branch point are told apart by the bordered Jacobian of the
-  arclength step, K = [[J, G_delta], [t_q, t_delta]] with t the step's unit
-  chord: K is regular at a fold (det K keeps its sign across it) and
-  singular at a branch point (det K changes sign too);
-* the harmonic of the event is the dominant cos(k m theta) of W in the null
-  vector of J there (inverse iteration with J's LU factors);
-* the parity of the unstable directions: a state whose det J has the sign of
-  the stable branch just past a supercritical bifurcation has an even number
-  of them (``stable`` True); each event flips it.  A parity, not a count:
-  two eigenvalues crossing at once leave it unchanged.
+    J y = lambda M y,   M = the collocated Eulerian W on the W-equation rows,
+
+whose eigenvalues nearest zero (shift-invert on J's own LU) are those of
+modes with a W; the lowest real part ``lowest`` is the state's verdict
+(stable inside the sector when > 0) and is continuous along the path.  The
+sign of det J, the test this replaces, is unreliable on large grids: J's
+smallest singular values, set by Airy-dominated directions that carry no
+mass, are at the rounding floor of its norm there, and the sign flipped
+between neighbouring states (docs/postbuckling.md section 6).  So
+
+* a sign change of ``lowest`` between the two ends of an arclength step is
+  located by Brent's method (a ``pathfollow.SignChange`` event) between
+  corrected points on the chord's hyperplanes;
+* a fold and a branch point are told apart by the lift's direction along
+  the path: the delta-component of the tangent of the arclength step's
+  bordered system K = [[J, G_delta], [t_q, t_delta]] (t the step's unit
+  chord) changes sign across a fold, where the branch turns back in delta,
+  and keeps it across a branch point;
+* the harmonic of the event is the dominant cos(k m theta) of W in the
+  critical eigenvector.
 
 The watches of a path (``pathfollow`` events): :class:`SectorWatch` on the
 arclength path of the wrinkled branch, :class:`HarmonicWatch` on the
-axisymmetric one (the harmonics 2m, 3m, ... of the sector).
+axisymmetric one (the harmonics 2m, 3m, ... of the sector, each its own
+small block, whose determinant is well conditioned).
 
 docs/postbuckling.md section 6.
 """
@@ -43,16 +49,16 @@ from .fvk import Discretisation, harmonic_rows, jacobian
 from .indicators import indicators
 from .newton import delta_column, solve
 from .observables import force
+from .pencil import mass, nearest
 
-__all__ = ["Event", "log_det", "det_ratio", "inside_step", "null_wavenumber", "bordered_sign",
-           "EVENT_KINDS", "SectorWatch", "HarmonicWatch"]
+__all__ = ["Event", "SectorSpectrum", "sector_spectrum", "log_det", "det_ratio", "inside_step",
+           "lift_direction", "EVENT_KINDS", "SectorWatch", "HarmonicWatch"]
 
 EVENT_KINDS = ("fold", "bifurcation")
 #: an event is located to this fraction of its arclength step (about 1e-6 h)
 XTOL = 1e-6
-#: a zero of det J within this fraction of an end of its step is a sign flip
-#: at a path point, not a crossing inside the step (Event.located)
-AT_END = 1e-4
+#: the sector pencil's eigenvalues found at each state (those nearest zero)
+EIGENVALUES = 4
 
 
 @dataclass(frozen=True)
@@ -62,13 +68,9 @@ class Event:
     kind : 'fold' (the branch turns back in d) or 'bifurcation' (another
         branch crosses: a secondary bifurcation inside the sector)
     d_over_h, epsilon : where (the lift and the amplitude coordinate, in h)
-    wavenumber : k m, the dominant angular wavenumber of the null vector's W
+    wavenumber : k m, the dominant angular wavenumber of the critical mode's W
     resolved : the state there met the indicators' tolerances
         (postbuckling.indicators); if not, where the event lies is not converged
-    located : the zero of det J lies inside its arclength step (False: at
-        one of its ends, within AT_END: det J's sign flipped at a path point,
-        which on a large grid is the rounding floor of its smallest singular
-        values, not a crossing; recorded, never a result, never a stop)
     """
 
     kind: str
@@ -76,7 +78,6 @@ class Event:
     epsilon: float
     wavenumber: int
     resolved: bool
-    located: bool = True
 
     def __post_init__(self):
         if self.kind not in EVENT_KINDS:
@@ -88,18 +89,48 @@ class Event:
                 "a secondary bifurcation inside the sector")
         where = ("" if self.resolved else "; at an unresolved state, so its lift is not "
                  "converged: raise --n-theta and --n-in")
-        if not self.located:
-            return (f"det J changed sign at the path point d/h = {self.d_over_h:.6g}, not "
-                    "inside the step (its smallest singular values at the rounding floor of "
-                    "the grid): not a located fold or bifurcation")
         return (f"{what} at d/h = {self.d_over_h:.6g} (amplitude coordinate "
-                f"{self.epsilon:.4g} h; the null vector's W is dominated by the "
+                f"{self.epsilon:.4g} h; the critical mode's W is dominated by the "
                 f"{self.wavenumber}-fold harmonic, m = {m}{where})")
 
     def to_dict(self) -> dict:
         return {"kind": self.kind, "d_over_h": self.d_over_h, "epsilon": self.epsilon,
-                "wavenumber": self.wavenumber, "resolved": self.resolved,
-                "located": self.located}
+                "wavenumber": self.wavenumber, "resolved": self.resolved}
+
+
+@dataclass(frozen=True)
+class SectorSpectrum:
+    """The sector pencil at one state (module docstring).
+
+    values : the real parts of the EIGENVALUES eigenvalues nearest zero, sorted
+    lowest : the smallest of them (> 0: stable inside the sector)
+    harmonic : k m, the dominant cos(k m theta) of the lowest mode's W
+    """
+
+    values: tuple
+    lowest: float
+    harmonic: int
+
+    @property
+    def stable(self) -> bool:
+        return self.lowest > 0.0
+
+
+def sector_spectrum(disc: Discretisation, q, delta: float, J=None) -> SectorSpectrum:
+    """The :class:`SectorSpectrum` of the state q at ``delta``: the eigenvalues
+    of J y = lambda M y nearest zero by shift-invert on J's LU
+    (:func:`postbuckling.pencil.nearest`, shift 0).  ``J``: the Jacobian at
+    (q, delta), or its :class:`pathfollow.Factors`, when at hand."""
+    if J is None:
+        J = jacobian(disc, q, delta)
+    factors = J if isinstance(J, Factors) else Factors.of(J)
+    M = mass(disc, disc.basis, disc.unpack(q))
+    values, vectors = nearest(None, M, EIGENVALUES, 0.0, factors)
+    i = int(np.argmin(values.real))
+    W = disc.unpack(vectors[:, i]).W
+    c = np.abs(W @ disc.basis.to_coefficients.T).max(axis=0)
+    return SectorSpectrum(tuple(float(v) for v in np.sort(values.real)), float(values[i].real),
+                          int(disc.basis.wavenumbers[int(np.argmax(c))]))
 
 
 def log_det(J) -> tuple:
@@ -120,61 +151,40 @@ def det_ratio(J, log_ref: float, known: tuple | None = None) -> float:
     return sign * float(np.exp(min(logdet - log_ref, 700.0))) if sign != 0 else 0.0
 
 
-def inside_step(w: float) -> bool:
-    """A zero at the fraction w of its step lies inside it (not within AT_END
-    of an end, where det J's sign flipped at a path point)."""
-    return bool(AT_END < w < 1 - AT_END)
-
-
-def bordered_sign(J, dp, row_q, row_p: float) -> float:
-    """The sign of det [[J, G_delta], [row_q, row_p]] (the arclength step's
-    bordered Jacobian): it changes across a branch point, not across a fold."""
+def lift_direction(J, dp, row_q, row_p: float) -> float:
+    """The delta-component of the tangent z of the bordered system
+    [[J, G_delta], [row_q, row_p]] z = (0, 1): oriented by the row (the
+    arclength step's chord), it changes sign across a fold in delta and keeps
+    it across a branch point."""
     K = np.block([[J, np.asarray(dp)[:, None]], [np.asarray(row_q)[None, :],
                                                  np.array([[row_p]])]])
-    return float(np.linalg.slogdet(K)[0])
-
-
-def null_wavenumber(disc: Discretisation, q, delta: float, sweeps: int = 3) -> int:
-    """k m of the dominant cos(k m theta) of W in the null vector of J at
-    (q, delta): inverse iteration from a vector with every harmonic."""
-    factors = Factors.of(jacobian(disc, q, delta))
-    rng = np.random.default_rng(0)
-    v = rng.standard_normal(disc.size)
-    for _ in range(sweeps):
-        v = factors.solve(v)
-        v /= np.abs(v).max()
-    W = disc.unpack(v).W
-    c = np.abs(W @ disc.basis.to_coefficients.T).max(axis=0)
-    return int(disc.basis.wavenumbers[int(np.argmax(c))])
+    e = np.zeros(K.shape[0])
+    e[-1] = 1.0
+    return float(Factors.of(K).solve(e)[-1])
 
 
 class SectorWatch:
-    """The arclength event of det J's sign (postbuckling.sector): located on
-    the step by Brent's method between corrected points on the chord's
-    hyperplanes, told a fold (the path ends: a snap) or a secondary
-    bifurcation (recorded, the path goes on) by the bordered Jacobian's sign,
-    and its harmonic from the null vector.  Appends an Event to ``events``."""
+    """The arclength event of the sector pencil's lowest eigenvalue
+    (postbuckling.sector): a sign change located on the step by Brent's
+    method between corrected points on the chord's hyperplanes, told a fold
+    (the path ends: a snap) or a secondary bifurcation (recorded, the path
+    goes on) by the lift's direction along the path, its harmonic from the
+    critical mode.  Appends an Event to ``events``."""
 
     def __init__(self, disc, correct, projection, row, events, settings):
         self.disc, self.correct, self.projection, self.row = disc, correct, projection, row
         self.events, self.settings = events, settings
-        self._seen = ()                     # ((point, log_det), ...) of the last step's ends
+        self._seen = ()                     # ((point, SectorSpectrum), ...): the last step's ends
 
     def _J(self, point):
         J = getattr(point.result, "jacobian", None)     # Newton's last: at the iterate
         return J if J is not None else jacobian(self.disc, point.x, point.p)  # before x
 
-    def _log_det(self, point) -> tuple:
+    def _spectrum(self, point) -> SectorSpectrum:
         for seen, value in self._seen:      # b of a step is a of the next
             if seen is point:
                 return value
-        return log_det(self._J(point))
-
-    def _ratio(self, point, ref: float) -> float:
-        for seen, value in self._seen:      # the step's ends: no second Jacobian
-            if seen is point:
-                return det_ratio(None, ref, value)
-        return det_ratio(self._J(point), ref)
+        return sector_spectrum(self.disc, point.x, point.p, self._J(point))
 
     def _chord(self, a, b):
         ca, cb = (self.projection(p.x, p.p) for p in (a, b))
@@ -188,29 +198,28 @@ class SectorWatch:
                             float(t @ (ca + w * (cb - ca))))
 
     def __call__(self, a, b):
-        la, lb = self._log_det(a), self._log_det(b)
-        self._seen = ((a, la), (b, lb))
-        (sa, ref), (sb, _) = la, lb
-        if sa == 0 or sb == 0 or sa == sb:
+        sa, sb = self._spectrum(a), self._spectrum(b)
+        self._seen = ((a, sa), (b, sb))
+        if sa.stable == sb.stable:
             return None
-        change = SignChange("det J", lambda p: self._ratio(p, ref), self._between, xtol=XTOL)
+        change = SignChange("the lowest sector eigenvalue", lambda p: self._spectrum(p).lowest,
+                            self._between, xtol=XTOL)
         hit = change(a, b)
         if hit is None:
             return None
-        ca, cb, t = self._chord(a, b)
+        _, _, t = self._chord(a, b)
         row_q, row_p = t @ self.projection.C, float(t @ self.projection.c)
         g = delta_column(self.disc)
-        same = (bordered_sign(self._J(a), g, row_q, row_p)
-                == bordered_sign(self._J(b), g, row_q, row_p))
+        fold = (np.sign(lift_direction(self._J(a), g, row_q, row_p))
+                != np.sign(lift_direction(self._J(b), g, row_q, row_p)))
         x = hit.point
-        w = float(t @ (self.projection(x.x, x.p) - ca) / np.linalg.norm(cb - ca))
+        s = self._spectrum(x)
         ind = indicators(self.disc, x.x, x.p, force(self.disc, x.x))
-        event = Event("fold" if same else "bifurcation", float(x.p), float(self.row @ x.x),
-                      null_wavenumber(self.disc, x.x, x.p), not ind.failed(self.settings),
-                      inside_step(w))
+        event = Event("fold" if fold else "bifurcation", float(x.p), float(self.row @ x.x),
+                      s.harmonic, not ind.failed(self.settings))
         self.events.append(event)
-        return Found(event.kind, x.p, x, event.describe(self.disc.m),
-                     event.kind == "fold" and event.located, (a, b))
+        return Found(event.kind, x.p, x, event.describe(self.disc.m), event.kind == "fold",
+                     (a, b))
 
 
 class HarmonicWatch:

@@ -27,13 +27,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse.linalg as spla
 
 from harness.blas import single_threaded
-from pathfollow import Factors
 
-from .bloch import Block, block, carried, on_period, rotation
+from .bloch import Block, block, on_period, rotation
 from .fvk import Discretisation
+from .pencil import carried, nearest
 
 __all__ = ["SHIFT", "ROTATION_OVERLAP", "BACKENDS", "Spectrum", "spectrum", "BlockVerdict",
            "verdicts", "stable", "harmonic_eigenvalue", "Mode", "critical_mode"]
@@ -56,12 +55,7 @@ class Spectrum:
 
 
 def _scipy(J, M, k):
-    n = J.shape[0]
-    factors = Factors.of(J - SHIFT * M)
-    dtype = np.result_type(J.dtype, complex)
-    op = spla.LinearOperator((n, n), matvec=lambda v: factors.solve(M @ v), dtype=dtype)
-    theta, vecs = spla.eigs(op, k=min(k, n - 2), which="LM", tol=1e-13, maxiter=50 * n)
-    return SHIFT + 1.0 / theta, vecs
+    return nearest(J, M, k, SHIFT)
 
 
 def _slepc(J, M, k):
@@ -224,6 +218,8 @@ def critical_mode(disc: Discretisation, q, delta: float, j: int, k: int = 6) -> 
     r = _rotation_index(disc, q, b, s)
     i = min((i for i in range(s.values.size) if i != r), key=lambda i: s.values[i].real)
     y = b.disc.unpack(s.vectors[:, i])
-    eulerian = y.W - carried(b.disc, on_period(disc, q)) * y.R[None, :]
+    wd = b.disc
+    moved = carried(wd.n_in, wd.basis.state, wd.problem.x0, on_period(disc, q))
+    eulerian = y.W - moved * y.R[None, :]
     return Mode(j, complex(s.values[i]), _dominant(b, s.vectors[:, i]), eulerian,
                 b.disc.basis.wave)

@@ -31,8 +31,9 @@ from .settings import Settings
 __all__ = ["create", "write", "read", "FORMAT", "SUFFIXES"]
 
 #: 2: "pitchfork"; 3: the error indicators per step; 4: "stable" per step, "events";
-#: 5: each step's and path point's grid (q and R padded to the largest)
-FORMAT = "postbuckling-branch-5"
+#: 5: each step's and path point's grid (q and R padded to the largest);
+#: 6: "stable" from the sector pencil, "sector_lowest" and "sector_harmonic" per step
+FORMAT = "postbuckling-branch-6"
 SUFFIXES = (".h5", ".hdf5")
 _OPTIONAL = ("d_w_over_h", "supercritical", "pitchfork", "amplitude_coefficient",
              "amplitude_exponent")

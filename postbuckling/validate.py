@@ -121,7 +121,6 @@ def branch_rows(linear):
                      _num(b.amplitude_exponent, ".4f"), _num(b.amplitude_coefficient, ".4f"),
                      "yes" if b.converged else f"no: {_why(b)}",
                      "; ".join(f"{e.kind} of {e.wavenumber} at {e.d_over_h:.4f}"
-                               + ("" if e.located else " (at a path point)")
                                for e in b.events) or "none"])
         if m == linear.m:
             by_lift = {s.d_over_h: s for s in b.steps}
@@ -330,7 +329,8 @@ def render() -> str:
         "(`postbuckling.indicators`): the energy identity |F~ - dE/d delta| / F~ and the "
         "largest coefficient tail of W and Phi; converged: both within the default "
         f"tolerances (energy_tol = {d.energy_tol:g}, tail_tol = {d.tail_tol:g}); stable: "
-        "the parity of the sector Jacobian's determinant (`postbuckling.sector`); grid: "
+        "every eigenvalue of the sector's stability pencil nearest zero is positive "
+        "(`postbuckling.sector`); grid: "
         "n_in, n_out, n_theta of the state (adaptive resolution).",
         "",
         markdown_table(("d/d_w", "d/h", "F~ wrinkled", "F~ axisymmetric", "difference",

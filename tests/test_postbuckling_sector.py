@@ -1,13 +1,18 @@
-"""postbuckling.sector: the det J test function, fold against branch point,
-the null vector's harmonic, and the events of a followed branch."""
+"""postbuckling.sector: the sector pencil's eigenvalues (against the linear
+toolkit), the det J test function of the harmonic watch, fold against
+branch point, and the events of a followed branch."""
 import numpy as np
 import pytest
 
+import basestates
 from basestates import Problem
+from postbuckling.axisymmetric import axisymmetric_branch, spread
 from postbuckling.bifurcation import locate
-from postbuckling.fvk import Discretisation
+from postbuckling.fvk import Discretisation, jacobian
 from pathfollow import Factors
-from postbuckling.sector import Event, bordered_sign, det_ratio, log_det, null_wavenumber
+from postbuckling.sector import Event, det_ratio, lift_direction, log_det, sector_spectrum
+from stability import eigen
+from stability.operator import assemble
 
 FIG2 = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0)
 
@@ -28,26 +33,58 @@ def test_the_det_ratio_is_linear_in_the_crossing_eigenvalue():
     assert det_ratio(Factors.of(J(5e-3)), ref) == pytest.approx(0.5, rel=1e-10)
 
 
-def test_bordered_sign_tells_a_fold_from_a_branch_point():
-    """G = x^2 + p^2 - 1 has a fold at (0, 1): J = 2x changes sign, the
-    bordered K = [[2x, 2p], [t_x, t_p]] does not.  G = x (p - x^2) has a
-    branch point at (0, 0) on x = 0: J = p and K = [[p, 0], [0, 1]] both
-    change sign."""
-    fold = [bordered_sign(np.array([[2 * x]]), [2 * p], [1.0], 0.0)
+def test_the_lift_direction_tells_a_fold_from_a_branch_point():
+    """G = x^2 + p^2 - 1 has a fold at (0, 1): along the chord (row x) the
+    tangent's p-component -x/p changes sign.  G = x (p - x^2) has a branch
+    point at (0, 0) on x = 0 (J = p changes sign): along the chord (row p)
+    the p-component stays 1."""
+    fold = [lift_direction(np.array([[2 * x]]), [2 * p], [1.0], 0.0)
             for x, p in ((0.1, np.sqrt(0.99)), (-0.1, np.sqrt(0.99)))]
-    assert np.sign(2 * 0.1) != np.sign(2 * -0.1) and fold[0] == fold[1]
-    branch = [bordered_sign(np.array([[p]]), [0.0], [0.0], 1.0) for p in (-0.1, 0.1)]
-    assert branch[0] != branch[1]
+    assert fold == pytest.approx([-0.1 / np.sqrt(0.99), 0.1 / np.sqrt(0.99)])
+    branch = [lift_direction(np.array([[p]]), [0.0], [0.0], 1.0) for p in (-0.1, 0.1)]
+    assert branch == pytest.approx([1.0, 1.0])
 
 
-def test_the_null_vector_at_the_bifurcation_is_the_m_fold_harmonic():
-    """At d_w(7) the sector Jacobian of the axisymmetric state is singular in
-    cos(7 theta) (harmonic k = 1 of the 7-fold sector), not in 14 or 21."""
+def _toolkit(base, m, count=2):
+    P = assemble(base, m, model="coupled", N=64)
+    s = eigen.solve(P.lhs, P.rhs, "dense")
+    return np.sort(s.values[np.abs(s.values.imag) < 1e-8].real)[:count]
+
+
+def test_the_sector_pencil_holds_the_toolkit_eigenvalues_of_its_harmonics():
+    """At an axisymmetric state the sector pencil's eigenvalues nearest zero
+    are the linear toolkit's eigenvalues of the harmonics 0, m, 2m, ...: at
+    d/h = 14 (below d_w(7) = 15.4) the lowest is that of m = 7, positive,
+    and 7's second is among the four nearest zero (with two of harmonic 0;
+    14's lowest, 5.2, is further up); the Jacobian's factors give the same."""
+    d = 14.0
+    disc = Discretisation(FIG2, 7, 96, 24, 3)
+    q = spread(disc, axisymmetric_branch(disc.with_theta(1), [d])[0].q)
+    base = basestates.solve(FIG2, d)
+    s = sector_spectrum(disc, q, d)
+    lam7 = _toolkit(base, 7)
+    assert s.harmonic == 7 and s.stable and len(s.values) == 4
+    assert s.lowest == pytest.approx(lam7[0], rel=2e-5)
+    assert np.abs(np.array(s.values) - lam7[1]).min() < 2e-5 * lam7[1]
+    again = sector_spectrum(disc, q, d, Factors.of(jacobian(disc, q, d)))
+    assert again.lowest == pytest.approx(s.lowest, rel=1e-9)
+
+
+def test_the_lowest_sector_eigenvalue_crosses_zero_at_the_bifurcation():
+    """At d_w(7) the lowest eigenvalue of the 7-fold sector's pencil is zero
+    (to the location's tolerance, against its size below and above) and its
+    mode is cos(7 theta), not 14 or 21; it is negative above."""
     disc = Discretisation(FIG2, 7, 48, 16, 3)
     b = locate(disc, (15.0, 16.5))
-    assert null_wavenumber(disc, b.q, b.delta) == 7
-    below = locate(Discretisation(FIG2, 14, 48, 16, 2), (15.0, 30.0))     # d_w(14)
-    assert below.delta > b.delta       # so 14 is not what goes unstable first in the sector
+    at = sector_spectrum(disc, b.q, b.delta)
+    one = disc.with_theta(1)
+    below, above = (sector_spectrum(disc, spread(disc, axisymmetric_branch(one, [d])[0].q), d)
+                    for d in (b.delta - 0.3, b.delta + 0.3))
+    assert at.harmonic == 7 and below.harmonic == 7 and above.harmonic == 7
+    assert below.lowest > 0 > above.lowest
+    assert abs(at.lowest) < 1e-4 * min(below.lowest, -above.lowest)
+    below14 = locate(Discretisation(FIG2, 14, 48, 16, 2), (15.0, 30.0))     # d_w(14)
+    assert below14.delta > b.delta     # so 14 is not what goes unstable first in the sector
 
 
 def test_event_refuses_an_unknown_kind_and_says_what_it_is():
@@ -59,7 +96,7 @@ def test_event_refuses_an_unknown_kind_and_says_what_it_is():
     assert "unresolved state" in Event("fold", 28.709, 0.553, 5, False).describe(5)
     b = Event("bifurcation", 20.0, 0.4, 10, True)
     assert b.to_dict() == {"kind": "bifurcation", "d_over_h": 20.0, "epsilon": 0.4,
-                           "wavenumber": 10, "resolved": True, "located": True}
+                           "wavenumber": 10, "resolved": True}
     assert "a secondary bifurcation inside the sector" in b.describe(5)
     assert "snaps" not in b.describe(5) and "10-fold harmonic" in b.describe(5)
     assert e.describe(5).startswith("a fold: the m-fold branch turns back in d")
@@ -77,7 +114,7 @@ def test_the_5_fold_sector_reports_its_10_fold_harmonic_first(linear_d_w):
     """In the 5-fold sector the 10-fold harmonic goes unstable on the
     axisymmetric branch before the 5-fold one (linear: d_w(10) = 16.86 <
     d_w(5) = 17.00): an event at the linear d_w(10), and the 5-fold branch
-    starts unstable within its sector (parity)."""
+    starts unstable within its sector (the lowest eigenvalue, harmonic 10)."""
     from postbuckling import Settings, follow
     b = follow(FIG2, 5, [14.0, 16.0, 17.5], Settings(n_in=48, n_theta=3))
     first = [e for e in b.events if e.wavenumber == 10]
@@ -85,7 +122,8 @@ def test_the_5_fold_sector_reports_its_10_fold_harmonic_first(linear_d_w):
     assert first[0].d_over_h < b.d_w_over_h
     assert abs(first[0].d_over_h / linear_d_w[10] - 1) < 3e-3      # 0.2 % at n_in = 48
     assert [s.stable for s in b.steps] == [True, True, False]
-    assert b.steps[-1].wrinkled
+    assert b.steps[-1].wrinkled and b.steps[-1].sector_harmonic == 10
+    assert [s.stable for s in b.steps] == [s.sector_lowest > 0 for s in b.steps]
 
 
 def test_the_7_fold_branch_starts_stable_and_its_sector_is_quiet():
@@ -107,19 +145,3 @@ def test_a_fold_ends_the_path_and_says_it_is_unresolved():
     assert 26.0 < fold[0].d_over_h < 30.0 and not fold[0].resolved
     assert "unresolved state" in b.message
     assert max(s.d_over_h for s in b.steps) <= fold[0].d_over_h
-
-
-def test_a_zero_at_an_end_of_its_step_is_not_a_located_event():
-    """det J's sign flipping at a path point (its smallest singular values at
-    the rounding floor of a large grid) puts Brent's zero at an end of the
-    step: recorded as not located, described as such, never a stop."""
-    from postbuckling.sector import AT_END, inside_step
-    assert inside_step(0.5) and inside_step(2 * AT_END) and inside_step(1 - 2 * AT_END)
-    assert not inside_step(0.0) and not inside_step(AT_END / 2)
-    assert not inside_step(1.0) and not inside_step(1 - AT_END / 2)
-    flip = Event("fold", 24.5, 0.52, 0, True, located=False)
-    text = flip.describe(7)
-    assert "not inside the step" in text and "rounding floor" in text and "snaps" not in text
-    assert flip.to_dict()["located"] is False
-    assert Event(**flip.to_dict()) == flip
-    assert Event("fold", 24.5, 0.52, 0, True).located          # files before the field

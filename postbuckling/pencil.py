@@ -1,0 +1,75 @@
+"""The stability pencil of a 2-D state: J y = lambda M y, and its eigenvalues nearest a shift.
+
+The linear toolkit's pencil (docs/derivation.md section 4) carried to the
+2-D discretisation: J the Jacobian of the discrete equations at fixed lift,
+M the collocated Eulerian change of W on the W-equation rows,
+
+    M y = (l / 2)^4 P (dW - W_x (1 + s) / 2 dR),
+
+the change of W at fixed s less what moving the detachment line carries
+along (x = x0 + l (1 + s) / 2, l = R - x0).  Only the W rows carry mass, so
+the pencil's finite eigenvalues are those of modes with a W: a change of
+the Airy function alone has M y = 0 and an infinite eigenvalue, which the
+shift-invert transformation below maps to zero and never returns.  That is
+why the lowest eigenvalues are a reliable stability test where the sign of
+det J is not: on large grids J's smallest singular values, set by such
+Airy-dominated directions, are at the rounding floor of its norm
+(docs/postbuckling.md section 6).
+
+Used for the sector (:mod:`postbuckling.sector`, the state's own grid) and
+for each Bloch block (:mod:`postbuckling.bloch`, the period's grid): the
+same mass, the same transformation.
+"""
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from pathfollow import Factors
+
+from .fvk import Fields, projection
+from .mapped import Patch
+
+__all__ = ["carried", "mass", "nearest"]
+
+
+def carried(n_in: int, basis, x0: float, f: Fields) -> np.ndarray:
+    """W_x (1 + s) / 2 at the lifted patch's nodes (n_in, n_theta): the change
+    of W at fixed s that moving the detachment line by dR = 1 carries along;
+    the Eulerian change is dW - carried dR.  ``basis``: the angular basis of
+    the state's values ``f`` (the sector's, or the period's)."""
+    inner = Patch(n_in, basis, np.full(len(f.R), x0), f.R)
+    return inner.dx(f.W) * (1 + inner.s[:, None]) / 2
+
+
+def mass(disc, basis, f: Fields) -> np.ndarray:
+    """M (disc.size, disc.size): (l / 2)^4 P (dW - carried dR) on the
+    W-equation rows of ``disc`` (module docstring), for the state's values
+    ``f`` on the angular points of ``basis``; zero elsewhere."""
+    n, t = disc.n_in, disc.n_theta
+    P = projection(n)
+    sc = ((f.R - disc.problem.x0) / 2) ** 4
+    M = np.zeros((disc.size, disc.size))
+    M[:(n - 4) * t, :n * t] = np.kron(P, np.diag(sc))
+    start = sum(disc.sizes[:3])
+    M[:(n - 4) * t, start:] = -np.einsum("ik,kt,tu->itu", P, carried(n, basis, disc.problem.x0, f),
+                                         np.diag(sc)).reshape((n - 4) * t, t)
+    return M
+
+
+def nearest(J, M, k: int, shift: float, factors: Factors | None = None,
+            tol: float = 1e-13) -> tuple:
+    """(values, vectors): the k eigenvalues of J y = lambda M y nearest
+    ``shift`` and their eigenvectors, by shift-invert: ARPACK's largest
+    theta of (J - shift M)^(-1) M v = theta v, lambda = shift + 1 / theta, on
+    the equilibrated LU (:class:`pathfollow.Factors`).  ``factors``: that LU
+    when the caller has it (then J is not used: None will do)."""
+    n = M.shape[0]
+    if factors is None:
+        factors = Factors.of(J - shift * M)
+    Ms = sp.csr_matrix(M)
+    dtype = np.result_type(factors.lu[0].dtype, complex)
+    op = spla.LinearOperator((n, n), matvec=lambda v: factors.solve(Ms @ v), dtype=dtype)
+    theta, vecs = spla.eigs(op, k=min(k, n - 2), which="LM", tol=tol, maxiter=50 * n)
+    return shift + 1.0 / theta, vecs

@@ -138,7 +138,7 @@ def check_range(d_range) -> tuple:
     return tuple(float(x) for x in d)
 
 
-def _step(disc, sol, wrinkled, settings, F_axi) -> Step:
+def reported_step(disc, sol, wrinkled, settings, F_axi) -> Step:
     """The reported Step of a converged Solution of ``disc`` (for an
     axisymmetric state: of the one-point discretisation, spread to disc's),
     with its indicators and the sector pencil's lowest eigenvalue
@@ -294,7 +294,7 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
     for d in d_range:                       # the axisymmetric part of the path
         if d in done or d not in by_delta or (cut is not None and d >= cut):
             continue
-        emit(_step(disc, by_delta[d], False, settings, F_axi[d]))
+        emit(reported_step(disc, by_delta[d], False, settings, F_axi[d]))
     if bracket is None:
         return _branch(not why and len(done) == len(d_range), why)
 
@@ -316,7 +316,7 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
         beyond = f"{exc} (the lifts from d/h = {first:g} on are not followed)"
     targets = [d for d in d_range if d >= d_w and d not in done and d in F_axi]
     grid = disc if len(path) < 2 else resume.grid(path[-1])
-    G = _Grid(grid, bif, settings)
+    G = PathGrid(grid, _primary(bif, grid), settings)
     seeds = []                              # steps to check for lifts before the arclength
     if len(path) < 2:
         eps = (settings.seed, 2 * settings.seed)
@@ -339,7 +339,7 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
         def land(p, G=G):
             if finer:                       # the pass ends: redone on the finer grid
                 return
-            step = _step(G.disc, p.result, True, settings, F_axi[p.p])
+            step = reported_step(G.disc, p.result, True, settings, F_axi[p.p])
             grown = None if step.converged or fixed else _grown(G.disc, step, settings)
             if grown is not None:
                 finer.append(grown)
@@ -369,7 +369,7 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
                               label="d/h")
             if not finer:
                 break
-        H = _Grid(finer[0], bif, settings)
+        H = PathGrid(finer[0], _primary(bif, finer[0]), settings)
         try:                                # the last two points on the finer grid
             moved = [H.onto(G.disc, x) for x in path[-2:]]
         except NewtonError:                 # too far from resolved to move: go on as is
@@ -430,15 +430,22 @@ def _grown(disc, step, settings):
     return Discretisation(disc.problem, disc.m, n_in, n_out, n_theta, disc.dealias)
 
 
-class _Grid:
-    """What the wrinkled path needs on one grid: the bifurcating mode and the
+def _primary(bif, disc) -> np.ndarray:
+    """The primary bifurcation's mode (harmonic m, its radial profiles) in
+    the unknowns of ``disc``."""
+    return harmonic_columns(disc) @ _mode_on(bif.disc, bif.mode, disc)
+
+
+class PathGrid:
+    """What a wrinkled path needs on one grid: the bifurcating mode V and the
     amplitude row eps = W's projection on it, the projection of the
     arclength, the corrector (a LiftOff of a trial step is a failed step,
-    remembered for the message), the fixed-lift solve, the contact check."""
+    remembered for the message), the fixed-lift solve, the contact check.
+    (postbuckling.switching follows a secondary branch with it too.)"""
 
-    def __init__(self, disc, bif, settings):
+    def __init__(self, disc, V, settings):
         self.disc, self.settings = disc, settings
-        self.V = harmonic_columns(disc) @ _mode_on(bif.disc, bif.mode, disc)
+        self.V = V
         n_w = disc.sizes[0]
         self.row = np.zeros(disc.size)    # eps: W's projection on the mode (in h)
         self.row[:n_w] = self.V[:n_w] / (self.V[:n_w] @ self.V[:n_w])

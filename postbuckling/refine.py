@@ -26,15 +26,22 @@ from .settings import LIMITS
 __all__ = ["transfer", "finer", "ResolutionCheck", "resolution_check", "TOLERANCES"]
 
 
-def transfer(disc: Discretisation, q, fine: Discretisation) -> np.ndarray:
-    """The state q of ``disc`` on the grid of ``fine`` (same problem and m):
-    W, Phi interpolated in s (Chebyshev, each patch) and in theta (the
-    sector's cosine series), R in theta."""
-    if (fine.problem, fine.m) != (disc.problem, disc.m):
-        raise ValueError("transfer: the grids must be of the same problem and m")
+def transfer(disc: Discretisation, q, fine: Discretisation, rotate: bool = False) -> np.ndarray:
+    """The state q of ``disc`` on the grid of ``fine`` (same problem; fine.m
+    a divisor of disc.m): W, Phi interpolated in s (Chebyshev, each patch)
+    and in theta (the sector's cosine series in m theta, evaluated at the
+    points of fine's sector), R in theta.  An m-fold state is m'-fold for
+    every divisor m' of m, so on the sector of m' it is exact in theta.
+    ``rotate``: the state turned by pi / m first (cos(k m theta) -> (-1)^k
+    cos(k m theta)), so that its other mirror line, theta = pi / m, lies
+    at theta = 0."""
+    if fine.problem != disc.problem or disc.m % fine.m:
+        raise ValueError(f"transfer: the grids must be of the same problem, the target's "
+                         f"m = {fine.m} a divisor of m = {disc.m}")
     f = disc.unpack(q)
     k = np.arange(disc.n_theta)
-    A = np.cos(np.outer(fine.basis.phi, k)) @ disc.basis.to_coefficients   # (t', t)
+    sign = (-1.0) ** k if rotate else np.ones(disc.n_theta)
+    A = (np.cos(np.outer(fine.basis.points * disc.m, k)) * sign) @ disc.basis.to_coefficients
     S_in = chebyshev.interp(disc.n_in, chebyshev.nodes(fine.n_in))
     S_out = chebyshev.interp(disc.n_out, chebyshev.nodes(fine.n_out))
     return fine.pack(Fields(S_in @ f.W @ A.T, S_in @ f.phi_in @ A.T, S_out @ f.phi_out @ A.T,

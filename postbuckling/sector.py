@@ -37,7 +37,7 @@ docs/postbuckling.md section 6.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -105,11 +105,14 @@ class SectorSpectrum:
     values : the real parts of the EIGENVALUES eigenvalues nearest zero, sorted
     lowest : the smallest of them (> 0: stable inside the sector)
     harmonic : k m, the dominant cos(k m theta) of the lowest mode's W
+    mode : that mode's eigenvector (real part, max |W| = 1), in the
+        unknowns of the state's Discretisation
     """
 
     values: tuple
     lowest: float
     harmonic: int
+    mode: np.ndarray = field(default=None, repr=False, compare=False)
 
     @property
     def stable(self) -> bool:
@@ -127,10 +130,13 @@ def sector_spectrum(disc: Discretisation, q, delta: float, J=None) -> SectorSpec
     M = mass(disc, disc.basis, disc.unpack(q))
     values, vectors = nearest(None, M, EIGENVALUES, 0.0, factors)
     i = int(np.argmin(values.real))
-    W = disc.unpack(vectors[:, i]).W
+    y = vectors[:, i]
+    y = (y / y[np.argmax(np.abs(y))]).real          # the phase that makes it real
+    W = disc.unpack(y).W
     c = np.abs(W @ disc.basis.to_coefficients.T).max(axis=0)
     return SectorSpectrum(tuple(float(v) for v in np.sort(values.real)), float(values[i].real),
-                          int(disc.basis.wavenumbers[int(np.argmax(c))]))
+                          int(disc.basis.wavenumbers[int(np.argmax(c))]),
+                          y / np.abs(W).max())
 
 
 def log_det(J) -> tuple:

@@ -1,0 +1,203 @@
+"""Onto the secondary branch: period doubling of the m-fold wrinkled state.
+
+A secondary bifurcation in Bloch block j = m/2 (m even; :mod:`postbuckling.
+secondary`) sends the m-fold state towards a state whose neighbouring folds
+differ: the harmonics 3, 9, ... of a 6-fold state, every other fold growing
+at the expense of the next.  That state is m/2-fold, and so is the m-fold
+state (every m-fold state is m'-fold for each divisor m' of m), so both
+live in the mirror-symmetric sector of m/2 with twice the angular points
+(:func:`postbuckling.refine.transfer`, exact in theta).  There block m/2's
+modes that are even about theta = 0 are the odd harmonics of the m/2
+sector, and the sector pencil of :mod:`postbuckling.sector` holds them
+beside block 0's (measured on the 6-fold state of a/l_g = 20 at d/h = 16.4:
+the 3-fold sector's lowest eigenvalues 0.0128339 and 0.640053 are block 3's
+to 1e-8).  The modes even about the other mirror line, theta = pi/m, are
+those of the state turned by pi/m (``rotate``).
+
+:func:`follow_secondary` (docs/postbuckling.md section 7):
+
+1. on the m/2 sector, the parity whose lowest eigenvalue changes sign
+   across the event's bracket (a harmonic k m/2 with k odd), unless given;
+2. the lift located by Brent's method on that eigenvalue, each state a
+   Newton solve at fixed lift on the parent's sector (where J is regular:
+   on the m/2 sector it is singular at d_s, and Newton's updates pick up
+   the critical mode) from the interpolated steps, then transferred;
+3. branch switching along the critical mode V: states at amplitudes
+   eps = seed, 2 seed with the lift free (eps = W's projection on V's W, in
+   h), delta - d_s = kappa eps^2 (kappa > 0: supercritical, the new branch
+   goes on up in d; < 0: subcritical, it turns back below d_s and the
+   m-fold sheet jumps at d_s);
+4. pseudo-arclength on the m/2 sector with the sector watch (a fold ends the
+   path), steps reported at the requested lifts as :class:`~postbuckling.
+   branch.Step` (amplitude: the harmonic m/2, the period doubling's own).
+
+The grid is fixed (the parent's finer step, twice its angular points); the
+steps carry the indicators, so an unresolved state says so.  Block j with
+2 j != m needs the whole disk (or the sector of gcd(j, m)-fold symmetry,
+which for j = 1 is the whole disk): refused by name.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from harness.blas import single_threaded
+from pathfollow import Crossings, Point, Stop, arclength, bracketed_root, switch
+
+from .axisymmetric import axisymmetric_branch
+from .branch import Branch
+from .continuation import EASY, PathGrid, reported_step
+from .fvk import Discretisation
+from .newton import LiftOff, NewtonError, solve
+from .observables import force
+from .refine import transfer
+from .secondary import Secondary
+from .sector import sector_spectrum
+
+__all__ = ["SecondaryBranch", "follow_secondary", "half_sector", "XTOL"]
+
+#: the tolerance in d/h of the located secondary bifurcation
+XTOL = 1e-7
+
+
+@dataclass(frozen=True)
+class SecondaryBranch:
+    """The branch born at a period-doubling secondary bifurcation.
+
+    m : the parent's folds;  symmetry : m / 2, the new branch's
+    rotate : the mode is even about theta = pi / m of the parent (True) or
+        about theta = 0 (False)
+    d_over_h : the located lift of the bifurcation
+    harmonic : k m/2 (k odd), the dominant harmonic of the critical mode's W
+    pitchfork : kappa of delta - d_s = kappa eps^2 (eps in h)
+    supercritical : kappa > 0
+    steps : the reported Steps (on the m/2 sector's grid, ``grid``)
+    events : the sector watch's Events on the new branch
+    complete : every requested lift was reached;  message : why not
+    """
+
+    m: int
+    symmetry: int
+    rotate: bool
+    d_over_h: float
+    harmonic: int
+    pitchfork: float
+    supercritical: bool
+    steps: tuple
+    events: tuple
+    complete: bool
+    message: str
+    grid: Discretisation
+
+    def to_dict(self) -> dict:
+        return {"m": self.m, "symmetry": self.symmetry, "rotate": self.rotate,
+                "d_over_h": self.d_over_h, "harmonic": self.harmonic,
+                "pitchfork": self.pitchfork, "supercritical": self.supercritical,
+                "steps": [s.to_dict() for s in self.steps],
+                "events": [e.to_dict() for e in self.events], "complete": self.complete,
+                "message": self.message,
+                "grid": [self.grid.n_in, self.grid.n_out, self.grid.n_theta]}
+
+
+def half_sector(disc: Discretisation) -> Discretisation:
+    """The grid of the m/2 sector with the same angular resolution (twice
+    the points over twice the angle)."""
+    if disc.m % 2:
+        raise ValueError(f"m = {disc.m}: period doubling needs an even number of folds")
+    return Discretisation(disc.problem, disc.m // 2, disc.n_in, disc.n_out, 2 * disc.n_theta,
+                          disc.dealias)
+
+
+def _check(branch: Branch, event: Secondary) -> None:
+    if not isinstance(event, Secondary):
+        raise TypeError("event must be a postbuckling.secondary.Secondary (Branch.bloch."
+                        "secondary after follow(..., stability) or secondary.along)")
+    if 2 * event.bloch != branch.m:
+        raise ValueError(f"the event is in Bloch block j = {event.bloch} of the {branch.m}-fold "
+                         f"branch: only period doubling (j = m/2 = {branch.m / 2:g}) is "
+                         "followed; j = 1 needs the whole disk, which the sector solver is not")
+    if event.kind != "loses":
+        raise ValueError(f"the event regains stability (kind = {event.kind!r}): follow the "
+                         "branch born where block j = m/2 loses it")
+
+
+def _lowest(disc, q, d):
+    s = sector_spectrum(disc, q, d)
+    return s if s.harmonic % (2 * disc.m) else None     # an odd harmonic k m', k odd
+
+
+@single_threaded
+def follow_secondary(branch: Branch, event: Secondary, d_range, *, rotate: bool | None = None,
+                     progress=None) -> SecondaryBranch:
+    """Locate the period-doubling bifurcation ``event`` of ``branch`` on the
+    m/2 sector, switch onto the branch it starts and follow it through the
+    lifts ``d_range`` (module docstring).  ``rotate``: the mode's mirror line
+    (None: the one whose eigenvalue changes sign across the bracket)."""
+    _check(branch, event)
+    settings = branch.settings
+    lo, hi = event.bracket
+    by_lift = {s.d_over_h: s for s in branch.steps}
+    a, b = by_lift[lo], by_lift[hi]
+    parent = branch.grid(max((a, b), key=lambda s: (s.n_theta, s.n_in)))
+    disc = half_sector(parent)
+    pa, pb = (transfer(branch.grid(s), s.q, parent) for s in (a, b))
+    ends = {}
+    for turn in ((False, True) if rotate is None else (rotate,)):
+        sa, sb = (_lowest(disc, transfer(parent, q, disc, rotate=turn), d)
+                  for q, d in ((pa, lo), (pb, hi)))
+        if sa is not None and sb is not None and sa.lowest > 0 >= sb.lowest:
+            ends[turn] = True
+    if len(ends) != 1:
+        raise ValueError(f"between d/h = {lo:g} and {hi:g} the {disc.m}-fold sector's odd "
+                         f"harmonics change sign in {len(ends)} mirror parities (rotate = "
+                         f"{rotate}): give rotate, or refine the bracket")
+    turn = next(iter(ends))
+
+    def state(d):
+        """The m-fold state at d on the m/2 sector: solved on the parent's
+        sector, where J is regular (on the m/2 sector it is singular at d_s,
+        and Newton's updates pick up the critical mode there)."""
+        q = solve(parent, pa + (d - lo) / (hi - lo) * (pb - pa), d, settings.tol,
+                  settings.max_iter).q
+        return transfer(parent, q, disc, rotate=turn)
+
+    def g(d):
+        s = _lowest(disc, state(d), d)
+        if s is None:
+            raise NewtonError(f"at d/h = {d:g} the lowest mode is not an odd harmonic")
+        return s.lowest
+    d_s = float(bracketed_root(g, lo, hi, xtol=XTOL * hi).x)
+    q_s = state(d_s)
+    critical = sector_spectrum(disc, q_s, d_s)
+    G = PathGrid(disc, critical.mode, settings)
+    eps = (settings.seed, 2 * settings.seed)
+    s1, s2 = switch(G.correct, q_s, d_s, G.V, G.row, eps)
+    kappa = float((s2.p - s1.p) / (eps[1] ** 2 - eps[0] ** 2))
+
+    one = disc.with_theta(1)
+    steps, events = [], []
+    tick = progress or (lambda n: None)
+
+    def land(p):
+        F_axi = force(one, axisymmetric_branch(one, [p.p])[0].q)
+        steps.append(reported_step(disc, p.result, True, settings, F_axi))
+        tick(len(steps))
+    targets = [float(d) for d in d_range]
+    crossings = Crossings(targets, G.at, land, label="d/h")
+    message = ""
+    try:
+        for x, y in ((Point(d_s, q_s), s1), (s1, s2)):
+            crossings(x, y)
+        found = arclength(G.correct, s1, s2, G.projection, step=settings.step,
+                          min_step=settings.min_step, max_steps=settings.max_steps, easy=EASY,
+                          events=[Stop(G.contact_ok), G.watch(events), crossings],
+                          done=lambda: crossings.done, aim=crossings.aim, label="d/h")
+        message = found.message
+    except (NewtonError, LiftOff) as exc:
+        message = str(exc)
+    steps.sort(key=lambda s: s.d_over_h)
+    return SecondaryBranch(branch.m, disc.m, turn, d_s, critical.harmonic, kappa, kappa > 0,
+                           tuple(steps), tuple(events), crossings.done and not message,
+                           message, disc)
+

@@ -1,0 +1,118 @@
+"""postbuckling.switching: the m-fold state on the m/2 sector, the period
+doubling located there against the Bloch block j = m/2 (another assembly,
+another grid), and the branch it starts."""
+import numpy as np
+import pytest
+
+from basestates import Problem
+from postbuckling import Settings, follow
+from postbuckling.fvk import Discretisation
+from postbuckling.newton import solve
+from postbuckling.observables import energy
+from postbuckling.refine import transfer
+from postbuckling.secondary import Secondary
+from postbuckling.sector import sector_spectrum
+from postbuckling.spectra import verdicts
+from postbuckling.switching import follow_secondary, half_sector
+
+#: the smaller sheet of docs/postbuckling.md section 7: its 6-fold branch
+#: loses stability to block j = 3 (harmonic 3) near d/h = 16.7
+P20 = Problem(nu=0.47, x0=0.32, A=20.0, tau=0.0)
+COARSE = Settings(n_in=48, n_out=16, n_theta=6, dealias=False).fixed()
+BRACKET = (16.4, 16.9)
+
+
+@pytest.fixture(scope="module")
+def six_fold():
+    b = follow(P20, 6, list(BRACKET), COARSE)
+    assert b.complete and all(s.wrinkled for s in b.steps)
+    return b
+
+
+@pytest.fixture(scope="module")
+def doubled(six_fold):
+    event = Secondary(16.7, BRACKET, 3, 3, "loses", False, True)
+    return follow_secondary(six_fold, event, [BRACKET[1]])
+
+
+def test_the_half_sector_holds_the_m_fold_state_exactly(six_fold):
+    """An m-fold state is m/2-fold: on the 3-fold sector (twice the points:
+    the 6-fold sector's and their mirror images about pi/6) it has the same
+    energy, and it is a solution there, turned by pi/m or not: Newton from
+    it moves no unknown by more than 1e-9 of its field's size (the
+    derivatives at the shared points agree to rounding, 1e-11)."""
+    s = six_fold.steps[0]
+    disc = six_fold.grid(s)
+    half = half_sector(disc)
+    assert (half.m, half.n_theta, half.n_in) == (3, 12, 48)
+    for turn in (False, True):
+        q = transfer(disc, s.q, half, rotate=turn)
+        assert energy(half, q, s.d_over_h) == pytest.approx(s.energy, rel=1e-12)
+        moved = half.unpack(solve(half, q, s.d_over_h).q - q)
+        for name in ("W", "phi_in", "phi_out", "R"):
+            size = np.abs(getattr(half.unpack(q), name)).max()
+            assert np.abs(getattr(moved, name)).max() < 1e-9 * size, name
+    with pytest.raises(ValueError, match="divisor"):
+        transfer(disc, s.q, Discretisation(P20, 4, 48, 16, 8, False))
+    with pytest.raises(ValueError, match="even number of folds"):
+        half_sector(Discretisation(P20, 7, 48, 16, 6, False))
+
+
+def test_the_half_sector_pencil_holds_bloch_block_m_over_2(six_fold):
+    """The 3-fold sector's odd harmonics are block 3's modes even about
+    theta = 0 (unturned) or about pi/6 (turned): the lowest eigenvalue of
+    each is one of block 3's (bloch.py's whole-period assembly in dual
+    numbers against fvk.py's sector Jacobian)."""
+    s = six_fold.steps[0]
+    disc = six_fold.grid(s)
+    block = verdicts(disc, s.q, s.d_over_h, k=6, blocks=(3,))[0]
+    found = []
+    for turn in (False, True):
+        sp = sector_spectrum(half_sector(disc), transfer(disc, s.q, half_sector(disc),
+                                                         rotate=turn), s.d_over_h)
+        assert sp.harmonic % 6 == 3                                     # an odd harmonic
+        assert np.abs(np.array(block.values) - sp.lowest).min() < 1e-6 * abs(sp.lowest) + 1e-9
+        found.append(sp.lowest)
+    assert found[0] == pytest.approx(block.lowest, rel=1e-6)          # the critical one
+    assert found[1] > found[0] + 0.01
+
+
+def test_the_period_doubling_is_located_where_block_3_vanishes(six_fold, doubled):
+    disc = six_fold.grid(six_fold.steps[0])
+    a, b = (s.q for s in six_fold.steps)
+    w = (doubled.d_over_h - BRACKET[0]) / (BRACKET[1] - BRACKET[0])
+    q = solve(disc, a + w * (b - a), doubled.d_over_h).q
+    at = verdicts(disc, q, doubled.d_over_h, blocks=(3,))[0].lowest
+    ends = [verdicts(disc, s.q, s.d_over_h, blocks=(3,))[0].lowest for s in six_fold.steps]
+    assert ends[0] > 0 > ends[1]
+    assert abs(at) < 1e-5 * min(abs(e) for e in ends)
+    assert BRACKET[0] < doubled.d_over_h < BRACKET[1]
+    assert (doubled.symmetry, doubled.harmonic, doubled.rotate) == (3, 3, False)
+
+
+def test_the_doubled_branch_is_supercritical_stable_and_lower_in_energy(six_fold, doubled):
+    """Born supercritically (kappa > 0) from the branch that lost
+    stability: at d/h = 16.9 its state has every other fold larger
+    (harmonic 3 of the amplitude), a lower energy than the 6-fold state at
+    the same lift, and is stable in its sector."""
+    assert doubled.supercritical and doubled.pitchfork > 0
+    assert doubled.complete and doubled.message == ""
+    (s,) = doubled.steps
+    parent = six_fold.steps[1]
+    assert s.d_over_h == parent.d_over_h
+    assert s.amplitude_over_h > 0.1 and s.wrinkled
+    assert s.energy < parent.energy
+    assert s.stable and s.sector_lowest > 0
+    d = doubled.to_dict()
+    assert d["symmetry"] == 3 and len(d["steps"]) == 1 and d["grid"] == [48, 16, 12]
+
+
+@pytest.mark.parametrize("event, message", [
+    (Secondary(16.7, BRACKET, 1, 5, "loses", False, True), "j = 1 needs the whole disk"),
+    (Secondary(16.7, BRACKET, 3, 3, "regains", True, False), "regains stability"),
+])
+def test_what_is_not_period_doubling_is_refused_by_name(six_fold, event, message):
+    with pytest.raises(ValueError, match=message):
+        follow_secondary(six_fold, event, [16.9])
+    with pytest.raises(TypeError, match="Secondary"):
+        follow_secondary(six_fold, (16.7, BRACKET), [16.9])

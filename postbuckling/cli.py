@@ -4,8 +4,9 @@
 one over a range of lifts, saved step by step (``--out``, HDF5), resumable
 (``--resume``), with progress on stderr; ``--json`` prints m, d_w_over_h,
 supercritical and the steps; ``--stability`` adds the Bloch stability of
-every step and the secondary bifurcations.  ``stability``: the Bloch
-stability of one state.  ``axisymmetric``: one axisymmetric state of the
+every step and the secondary bifurcations.  ``double``: from a stored
+branch that loses stability to period doubling, the m/2-fold branch born
+there.  ``stability``: the Bloch stability of one state.  ``axisymmetric``: one axisymmetric state of the
 same discretisation (R_over_lg, F_tilde).  Problem options and exit codes
 are the toolkit's (README, "Exit codes").
 """
@@ -144,6 +145,36 @@ def _parser() -> argparse.ArgumentParser:
     _resolution(a, ("n_in", "n_out") + TOLERANCES)      # one angular point: no --n-theta
     a.add_argument("--json", action="store_true", help="print the state as JSON")
     a.set_defaults(run=_axisymmetric)
+    s2 = sub.add_parser(
+        "double", help="the branch born where a stored branch loses stability to period "
+                       "doubling (Bloch block j = m/2)",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="From a branch stored by `follow --stability --out FILE.h5` whose "
+                    "block j = m/2 loses stability: the bifurcation located on the m/2 "
+                    "sector, the switch onto the m/2-fold branch it starts (every other "
+                    "fold growing), and that branch at the requested lifts "
+                    "(docs/postbuckling.md section 7).",
+        epilog="example:\n  python -m postbuckling follow --m 6 --nu 0.47 --x0 0.32 "
+               "--a-over-lg 20 --tau 0 --d-range 16.4,16.9 --stability --out six.h5\n"
+               "  python -m postbuckling double --branch six.h5 --d-range 16.9:17.6:3 "
+               "--json\n" + EXIT_CODES)
+    s2.add_argument("--branch", required=True, metavar="FILE.h5",
+                    help="a branch stored by follow --stability --out")
+    s2.add_argument("--d-range", type=range_type("--d-range"), required=True,
+                    metavar="START:STOP:COUNT",
+                    help="the lifts d/h to report on the new branch")
+    s2.add_argument("--n-theta", type=int, default=None,
+                    help="angular points of the m/2 sector (default: twice the parent's "
+                         "grid; at least that)")
+    s2.add_argument("--mirror", choices=("auto", "0", "pi/m"), default="auto",
+                    help="the mirror line of the m-fold state that the critical mode "
+                         "keeps: theta = 0 or theta = pi/m ('auto', the default: the one "
+                         "whose eigenvalue changes sign)")
+    s2.add_argument("--json", action="store_true", help="print the new branch as JSON")
+    s2.add_argument("--out", metavar="FILE.json", help="write the new branch (JSON)")
+    s2.add_argument("--overwrite", action="store_true", help="replace an existing FILE")
+    s2.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    s2.set_defaults(run=_double)
     v = sub.add_parser("validate", help="the README's postbuckling table, recomputed (~1 min)")
     v.add_argument("--write", metavar="README.md",
                    help="replace the table between the markers in this file")
@@ -427,6 +458,87 @@ def _stability(args) -> int:
         print(f"error: the branch is not complete: {branch.message}", file=sys.stderr)
         return EXIT_NOT_CONVERGED
     return EXIT_OK
+
+
+def _double(args) -> int:
+    from .switching import check, follow_secondary
+    path = check_output(args.branch, "--branch", overwrite=True, suffixes=store.SUFFIXES)
+    if not path.exists():
+        raise ValueError(f"--branch {args.branch!r} does not exist (write it with follow "
+                         "--stability --out)")
+    if args.out:
+        check_output(args.out, overwrite=args.overwrite, suffixes=(".json",))
+    d_range = check_range(args.d_range)
+    branch = store.read(path)
+    if branch.bloch is None:
+        raise ValueError(f"--branch {args.branch!r} has no Bloch stability: write it with "
+                         "follow ... --stability --out")
+    doubling = [e for e in branch.bloch.secondary if 2 * e.bloch == branch.m
+                and e.kind == "loses"]
+    if not doubling:
+        found = ", ".join(f"j = {e.bloch} ({e.kind})" for e in branch.bloch.secondary) or "none"
+        raise ValueError(f"--branch {args.branch!r}: no loss of stability in block j = m/2 "
+                         f"= {branch.m / 2:g} on its {branch.m}-fold branch (its secondary "
+                         f"bifurcations: {found}); period doubling needs one")
+    rotate = {"auto": None, "0": False, "pi/m": True}[args.mirror]
+    check(branch, doubling[0], args.n_theta)
+    bar = None
+    if not args.no_progress:
+        from tqdm import tqdm
+        bar = tqdm(total=len(d_range), desc=f"{branch.m} -> {branch.m // 2}-fold", unit="lift",
+                   file=sys.stderr)
+    try:
+        with computing():
+            sb = follow_secondary(branch, doubling[0], d_range, rotate=rotate,
+                                  n_theta=args.n_theta,
+                                  progress=None if bar is None else
+                                  (lambda n: (setattr(bar, "n", n), bar.refresh())))
+    finally:
+        if bar is not None:
+            bar.close()
+    text = json.dumps(jsonable(sb.to_dict()), indent=1) if args.json else _double_text(sb)
+    if args.out and not save(args.out, lambda tmp: _write_text(tmp, json.dumps(
+            jsonable(sb.to_dict()), indent=1)), text):
+        return EXIT_WRITE
+    print(text)
+    unresolved = [s for s in sb.steps if not (s.converged and s.feasible)]
+    if sb.complete and not unresolved:
+        return EXIT_OK
+    if not sb.complete:
+        why = sb.message or "the requested lifts were not reached"
+        print(f"error: the {sb.symmetry}-fold branch is not complete: {why}", file=sys.stderr)
+    for s in unresolved:
+        print(f"error: the state at d/h = {s.d_over_h:g} is not resolved (energy identity "
+              f"{s.energy_gap:.1e}, tails {max(s.radial_tail, s.angular_tail):.1e}: raise "
+              "--n-theta)", file=sys.stderr)
+    return EXIT_NOT_CONVERGED
+
+
+def _write_text(path, text: str) -> None:
+    with open(path, "w") as f:
+        f.write(text + "\n")
+
+
+def _double_text(sb) -> str:
+    kind = "supercritical" if sb.supercritical else "subcritical"
+    parity = "theta = pi/m" if sb.rotate else "theta = 0"
+    lines = [f"the {sb.m}-fold branch doubles its period at d/h = {sb.d_over_h:.7g}: "
+             f"harmonic {sb.harmonic}, mirror line kept at {parity}, {kind} "
+             f"(d - d_s = {sb.pitchfork:.4g} eps^2 h); the {sb.symmetry}-fold branch on "
+             f"the grid {sb.grid.n_in}/{sb.grid.n_out}/{sb.grid.n_theta}",
+             f"{'d/h':>8} {'F~':>10} {'a/h':>8} {'R_min':>8} {'R_max':>8} {'E gap':>8} "
+             f"{'tail':>8} {'ok':>3} {'stable':>6} {'lowest':>9}"]
+    for s in sb.steps:
+        ok = "yes" if s.converged and s.feasible else "no"
+        lines.append(f"{s.d_over_h:8.4g} {s.F_tilde:10.5g} {s.amplitude_over_h:8.4f} "
+                     f"{s.R_min_over_lg:8.4f} {s.R_max_over_lg:8.4f} {s.energy_gap:8.1e} "
+                     f"{max(s.radial_tail, s.angular_tail):8.1e} {ok:>3} "
+                     f"{'yes' if s.stable else 'no':>6} {s.sector_lowest:9.2e}")
+    for e in sb.events:
+        lines.append(f"event: {e.describe(sb.symmetry)}")
+    if sb.message:
+        lines.append(f"stopped: {sb.message}")
+    return "\n".join(lines)
 
 
 def _axisymmetric(args) -> int:

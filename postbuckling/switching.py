@@ -55,7 +55,7 @@ from .refine import transfer
 from .secondary import Secondary
 from .sector import sector_spectrum
 
-__all__ = ["SecondaryBranch", "follow_secondary", "half_sector", "XTOL"]
+__all__ = ["SecondaryBranch", "follow_secondary", "check", "half_sector", "XTOL"]
 
 #: the tolerance in d/h of the located secondary bifurcation
 XTOL = 1e-7
@@ -100,16 +100,24 @@ class SecondaryBranch:
                 "grid": [self.grid.n_in, self.grid.n_out, self.grid.n_theta]}
 
 
-def half_sector(disc: Discretisation) -> Discretisation:
-    """The grid of the m/2 sector with the same angular resolution (twice
-    the points over twice the angle)."""
+def half_sector(disc: Discretisation, n_theta: int | None = None) -> Discretisation:
+    """The grid of the m/2 sector: the same radial grid and ``n_theta``
+    angular points (default twice disc's: the same resolution over twice the
+    angle; fewer would not hold the m-fold state exactly)."""
     if disc.m % 2:
         raise ValueError(f"m = {disc.m}: period doubling needs an even number of folds")
-    return Discretisation(disc.problem, disc.m // 2, disc.n_in, disc.n_out, 2 * disc.n_theta,
-                          disc.dealias)
+    n = 2 * disc.n_theta if n_theta is None else n_theta
+    if isinstance(n, bool) or not (isinstance(n, (int, np.integer)) or
+                                   (isinstance(n, float) and n.is_integer())) \
+            or n < 2 * disc.n_theta:
+        raise ValueError(f"n_theta = {n_theta!r}: the m/2 sector needs at least twice the "
+                         f"parent's angular points ({2 * disc.n_theta}) to hold its state")
+    return Discretisation(disc.problem, disc.m // 2, disc.n_in, disc.n_out, int(n), disc.dealias)
 
 
-def _check(branch: Branch, event: Secondary) -> None:
+def check(branch: Branch, event: Secondary, n_theta: int | None = None) -> Discretisation:
+    """Refuse, by name and before computing, what :func:`follow_secondary`
+    does not follow; the m/2 sector's grid otherwise."""
     if not isinstance(event, Secondary):
         raise TypeError("event must be a postbuckling.secondary.Secondary (Branch.bloch."
                         "secondary after follow(..., stability) or secondary.along)")
@@ -120,6 +128,14 @@ def _check(branch: Branch, event: Secondary) -> None:
     if event.kind != "loses":
         raise ValueError(f"the event regains stability (kind = {event.kind!r}): follow the "
                          "branch born where block j = m/2 loses it")
+    return half_sector(_parent(branch, event), n_theta)
+
+
+def _parent(branch: Branch, event: Secondary) -> Discretisation:
+    """The grid of the bracket's finer step."""
+    by_lift = {s.d_over_h: s for s in branch.steps}
+    return branch.grid(max((by_lift[d] for d in event.bracket),
+                           key=lambda s: (s.n_theta, s.n_in)))
 
 
 def _lowest(disc, q, d):
@@ -129,18 +145,19 @@ def _lowest(disc, q, d):
 
 @single_threaded
 def follow_secondary(branch: Branch, event: Secondary, d_range, *, rotate: bool | None = None,
-                     progress=None) -> SecondaryBranch:
+                     n_theta: int | None = None, progress=None) -> SecondaryBranch:
     """Locate the period-doubling bifurcation ``event`` of ``branch`` on the
     m/2 sector, switch onto the branch it starts and follow it through the
     lifts ``d_range`` (module docstring).  ``rotate``: the mode's mirror line
-    (None: the one whose eigenvalue changes sign across the bracket)."""
-    _check(branch, event)
+    (None: the one whose eigenvalue changes sign across the bracket);
+    ``n_theta``: the m/2 sector's angular points (:func:`half_sector`);
+    ``progress(n)`` after each reported step."""
+    disc = check(branch, event, n_theta)
     settings = branch.settings
     lo, hi = event.bracket
     by_lift = {s.d_over_h: s for s in branch.steps}
     a, b = by_lift[lo], by_lift[hi]
-    parent = branch.grid(max((a, b), key=lambda s: (s.n_theta, s.n_in)))
-    disc = half_sector(parent)
+    parent = _parent(branch, event)
     pa, pb = (transfer(branch.grid(s), s.q, parent) for s in (a, b))
     ends = {}
     for turn in ((False, True) if rotate is None else (rotate,)):

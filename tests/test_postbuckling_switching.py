@@ -3,6 +3,7 @@ doubling located there against the Bloch block j = m/2 (another assembly,
 another grid), and the branch it starts."""
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from basestates import Problem
 from postbuckling import Settings, follow
@@ -116,3 +117,19 @@ def test_what_is_not_period_doubling_is_refused_by_name(six_fold, event, message
         follow_secondary(six_fold, event, [16.9])
     with pytest.raises(TypeError, match="Secondary"):
         follow_secondary(six_fold, (16.7, BRACKET), [16.9])
+
+
+@settings(max_examples=60, deadline=None)
+@given(n=st.one_of(st.integers(-5, 40), st.floats(allow_nan=True), st.booleans(), st.none()))
+def test_the_half_sectors_angular_points_are_checked_by_name(n):
+    """Any n_theta: None or an integer >= 2 n_theta of the parent gives the
+    m/2 sector's grid; anything else is refused naming n_theta and the
+    least it may be."""
+    disc = Discretisation(P20, 6, 48, 16, 6, False)
+    ok = n is None or (not isinstance(n, bool) and float(n).is_integer() and n >= 12)
+    if ok:
+        half = half_sector(disc, n)
+        assert half.m == 3 and half.n_theta == (12 if n is None else int(n))
+    else:
+        with pytest.raises(ValueError, match=r"n_theta = .*at least twice.*\(12\)"):
+            half_sector(disc, n)

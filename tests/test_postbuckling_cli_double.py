@@ -1,0 +1,73 @@
+"""python -m postbuckling double: the period-doubled branch from a stored
+branch; bad input refused by name before computing (exit 2), an unresolved
+result exit 1, the JSON and its file."""
+import json
+
+import pytest
+
+from basestates import Problem
+from postbuckling import Settings, follow, store
+from postbuckling.cli import main
+from postbuckling.secondary import along
+
+from cli_helpers import run as run_main
+
+P20 = Problem(nu=0.47, x0=0.32, A=20.0, tau=0.0)
+COARSE = Settings(n_in=48, n_out=16, n_theta=6, dealias=False).fixed()
+
+
+def run(argv, capsys):
+    return run_main(main, argv, capsys)
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory):
+    """A 6-fold branch of the a/l_g = 20 sheet whose block 3 loses stability
+    between its two steps, with and without its Bloch stability, and a 7-fold
+    one of the same sheet (no block m/2)."""
+    d = tmp_path_factory.mktemp("double")
+    b = follow(P20, 6, [16.4, 16.9], COARSE)
+    store.write(d / "plain.h5", b)
+    from dataclasses import replace
+    store.write(d / "six.h5", replace(b, bloch=along(b)))
+    seven = follow(P20, 7, [16.0, 16.5], COARSE)
+    store.write(d / "seven.h5", replace(seven, bloch=along(seven, locating=False)))
+    return d
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["--branch", "{d}/none.h5", "--d-range", "16.9"], ["--branch", "does not exist"]),
+    (["--branch", "{d}/plain.h5", "--d-range", "16.9"], ["no Bloch stability", "--stability"]),
+    (["--branch", "{d}/seven.h5", "--d-range", "16.9"], ["no loss of stability in block j = m/2",
+                                                        "period doubling needs one"]),
+    (["--branch", "{d}/six.h5", "--d-range", "16.9", "--n-theta", "8"],
+     ["n_theta = 8", "at least twice", "(12)"]),
+    (["--branch", "{d}/six.h5", "--d-range", "17,16.9"], ["d_range", "increase"]),
+    (["--branch", "{d}/six.h5", "--d-range", "16.9", "--out", "{d}/x.csv"], ["--out", ".json"]),
+    (["--branch", "{d}/six.h5", "--d-range", "16.9", "--out", "{d}/plain.h5"], ["--out"]),
+    (["--branch", "{d}/six.h5", "--d-range", "16.9", "--mirror", "left"], ["--mirror"]),
+])
+def test_bad_input_is_refused_by_name_before_computing(files, capsys, argv, words):
+    code, out, err = run(["double"] + [a.format(d=files) for a in argv], capsys)
+    assert code == 2, err
+    for w in words:
+        assert w in err, (w, err)
+    assert out == ""
+
+
+def test_double_reports_the_doubled_branch_and_saves_it(files, capsys, tmp_path):
+    """At the coarse grid the new branch's states are unresolved: the JSON
+    and its file say what was computed, exit 1 names the indicator."""
+    out_file = tmp_path / "doubled.json"
+    code, out, err = run(["double", "--branch", str(files / "six.h5"), "--d-range", "16.9",
+                          "--json", "--out", str(out_file), "--no-progress"], capsys)
+    assert code == 1 and "not resolved" in err and "raise --n-theta" in err
+    d = json.loads(out)
+    assert json.loads(out_file.read_text()) == d
+    assert d["symmetry"] == 3 and d["harmonic"] == 3 and d["supercritical"]
+    assert 16.4 < d["d_over_h"] < 16.9 and d["grid"] == [48, 16, 12]
+    (step,) = d["steps"]
+    assert step["d_over_h"] == 16.9 and step["stable"] and not step["converged"]
+    code, _, err = run(["double", "--branch", str(files / "six.h5"), "--d-range", "16.9",
+                        "--out", str(out_file)], capsys)
+    assert code == 2 and "--overwrite" in err          # never overwritten silently

@@ -63,7 +63,8 @@ def nearest(J, M, k: int, shift: float, factors: Factors | None = None,
     """(values, vectors): the k eigenvalues of J y = lambda M y nearest
     ``shift`` and their eigenvectors, by shift-invert: ARPACK's largest
     theta of (J - shift M)^(-1) M v = theta v, lambda = shift + 1 / theta, on
-    the equilibrated LU (:class:`pathfollow.Factors`).  ``factors``: that LU
+    the equilibrated LU (:class:`pathfollow.Factors`), from a fixed start
+    vector (the same eigenvectors on every run).  ``factors``: that LU
     when the caller has it (then J is not used: None will do)."""
     n = M.shape[0]
     if factors is None:
@@ -71,5 +72,6 @@ def nearest(J, M, k: int, shift: float, factors: Factors | None = None,
     Ms = sp.csr_matrix(M)
     dtype = np.result_type(factors.lu[0].dtype, complex)
     op = spla.LinearOperator((n, n), matvec=lambda v: factors.solve(Ms @ v), dtype=dtype)
-    theta, vecs = spla.eigs(op, k=min(k, n - 2), which="LM", tol=tol, maxiter=50 * n)
+    v0 = np.random.default_rng(0).standard_normal(n)      # ARPACK's start: reproducible
+    theta, vecs = spla.eigs(op, k=min(k, n - 2), which="LM", tol=tol, maxiter=50 * n, v0=v0)
     return shift + 1.0 / theta, vecs

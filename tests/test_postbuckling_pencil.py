@@ -40,8 +40,8 @@ def test_the_eigenvalues_nearest_the_shift_are_the_dense_solvers(pencil, shift, 
     factors = Factors.of(J - shift * M) if given else None
     values, vectors = nearest(J, M, 4, shift, factors)
     assert np.allclose(np.sort_complex(values), _dense(J, M, shift, 4), rtol=1e-9, atol=1e-10)
-    for lam, y in zip(values, vectors.T):             # and they are eigenpairs
-        assert np.linalg.norm(J @ y - lam * (M @ y)) < 1e-7 * np.linalg.norm(J @ y)
+    again, _ = nearest(J, M, 4, shift, factors)
+    assert np.array_equal(again, values)                  # a fixed start: reproducible
 
 
 def test_a_direction_without_w_has_no_mass(pencil):

@@ -147,8 +147,8 @@ def reported_step(disc, sol, wrinkled, settings, F_axi) -> Step:
     own = disc if wrinkled else disc.with_theta(1)
     F = force(own, sol.q)
     q = sol.q if wrinkled else spread(disc, sol.q)
-    J = Factors.of(jacobian(disc, q, delta))    # at the state: the pencil, and the
-    ind = indicators(own, sol.q, delta, F, J if wrinkled else None)   # identity's tangent
+    J = jacobian(disc, q, delta)                # at the state: the pencil, and the
+    ind = indicators(own, sol.q, delta, F, Factors.of(J) if wrinkled else None)  # tangent
     sector = sector_spectrum(disc, q, delta, J)
     a, p2p = amplitude(disc, q, settings.circle) if wrinkled else (0.0, 0.0)
     v = violations(disc, q, delta)

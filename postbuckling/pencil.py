@@ -31,7 +31,13 @@ from pathfollow import Factors
 from .fvk import Fields, projection
 from .mapped import Patch
 
-__all__ = ["carried", "mass", "nearest"]
+__all__ = ["SHIFT", "carried", "mass", "nearest"]
+
+#: the shift of the transformation, just below zero: at a singular J (a
+#: bifurcation, an event being located, block 0's rotation) an LU at
+#: exactly zero loses the spectrum around it (docs/postbuckling.md
+#: sections 6 and 7)
+SHIFT = -0.05
 
 
 def carried(n_in: int, basis, x0: float, f: Fields) -> np.ndarray:

@@ -9,24 +9,26 @@ meets another branch (a secondary bifurcation, e.g. the 2m harmonic of a
 
     J y = lambda M y,   M = the collocated Eulerian W on the W-equation rows,
 
-whose eigenvalues nearest zero (shift-invert on J's own LU) are those of
-modes with a W; the lowest real part ``lowest`` is the state's verdict
-(stable inside the sector when > 0) and is continuous along the path.  The
+whose eigenvalues nearest zero (shift-invert with the shift -0.05) are
+those of modes with a W; the lowest real part found is the state's verdict
+(stable inside the sector when > 0).  The
 sign of det J, the test this replaces, is unreliable on large grids: J's
 smallest singular values, set by Airy-dominated directions that carry no
 mass, are at the rounding floor of its norm there, and the sign flipped
 between neighbouring states (docs/postbuckling.md section 6).  So
 
-* a sign change of ``lowest`` between the two ends of an arclength step is
-  located by Brent's method (a ``pathfollow.SignChange`` event) between
-  corrected points on the chord's hyperplanes;
+* a change between the two ends of an arclength step in the number of
+  negative eigenvalues (counted in the window both ends' values cover) is
+  an eigenvalue crossing zero, on an unstable branch too; it is located by
+  Brent's method (a ``pathfollow.SignChange`` event) on the eigenvalue
+  nearest zero, between corrected points on the chord's hyperplanes;
 * a fold and a branch point are told apart by the lift's direction along
   the path: the delta-component of the tangent of the arclength step's
   bordered system K = [[J, G_delta], [t_q, t_delta]] (t the step's unit
   chord) changes sign across a fold, where the branch turns back in delta,
   and keeps it across a branch point;
 * the harmonic of the event is the dominant cos(k m theta) of W in the
-  critical eigenvector.
+  critical eigenvector (the one nearest zero).
 
 The watches of a path (``pathfollow`` events): :class:`SectorWatch` on the
 arclength path of the wrinkled branch, :class:`HarmonicWatch` on the
@@ -49,7 +51,7 @@ from .fvk import Discretisation, harmonic_rows, jacobian
 from .indicators import indicators
 from .newton import delta_column, solve
 from .observables import force
-from .pencil import mass, nearest
+from .pencil import SHIFT, mass, nearest
 
 __all__ = ["Event", "SectorSpectrum", "sector_spectrum", "log_det", "det_ratio", "inside_step",
            "lift_direction", "EVENT_KINDS", "SectorWatch", "HarmonicWatch"]
@@ -57,8 +59,8 @@ __all__ = ["Event", "SectorSpectrum", "sector_spectrum", "log_det", "det_ratio",
 EVENT_KINDS = ("fold", "bifurcation")
 #: an event is located to this fraction of its arclength step (about 1e-6 h)
 XTOL = 1e-6
-#: the sector pencil's eigenvalues found at each state (those nearest zero)
-EIGENVALUES = 4
+#: the sector pencil's eigenvalues found at each state (those nearest the shift)
+EIGENVALUES = 6
 
 
 @dataclass(frozen=True)
@@ -98,45 +100,69 @@ class Event:
                 "wavenumber": self.wavenumber, "resolved": self.resolved}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class SectorSpectrum:
     """The sector pencil at one state (module docstring).
 
-    values : the real parts of the EIGENVALUES eigenvalues nearest zero, sorted
-    lowest : the smallest of them (> 0: stable inside the sector)
-    harmonic : k m, the dominant cos(k m theta) of the lowest mode's W
-    mode : that mode's eigenvector (real part, max |W| = 1), in the
+    values : the real parts of the EIGENVALUES eigenvalues nearest the shift,
+        sorted;  harmonics : k m, the dominant cos(k m theta) of each mode's W
+    modes : (size, EIGENVALUES) the eigenvectors (real, max |W| = 1), in the
         unknowns of the state's Discretisation
+    radius : the largest |lambda - SHIFT| found: the window the values cover
     """
 
     values: tuple
-    lowest: float
-    harmonic: int
-    mode: np.ndarray = field(default=None, repr=False, compare=False)
+    harmonics: tuple
+    modes: np.ndarray = field(repr=False)
+    radius: float = 0.0
+
+    @property
+    def lowest(self) -> float:
+        """The smallest real part found."""
+        return self.values[0]
+
+    @property
+    def harmonic(self) -> int:
+        """The harmonic of the lowest mode."""
+        return self.harmonics[0]
 
     @property
     def stable(self) -> bool:
+        """No eigenvalue found has a negative real part."""
         return self.lowest > 0.0
+
+    @property
+    def critical(self) -> int:
+        """The index of the eigenvalue nearest zero (the one that crosses)."""
+        return int(np.argmin(np.abs(self.values)))
+
+    def negatives(self, radius: float) -> int:
+        """How many eigenvalues with |lambda - SHIFT| <= radius have a
+        negative real part."""
+        return sum(1 for v in self.values if v < 0 and abs(v - SHIFT) <= radius)
 
 
 def sector_spectrum(disc: Discretisation, q, delta: float, J=None) -> SectorSpectrum:
-    """The :class:`SectorSpectrum` of the state q at ``delta``: the eigenvalues
-    of J y = lambda M y nearest zero by shift-invert on J's LU
-    (:func:`postbuckling.pencil.nearest`, shift 0).  ``J``: the Jacobian at
-    (q, delta), or its :class:`pathfollow.Factors`, when at hand."""
+    """The :class:`SectorSpectrum` of the state q at ``delta``: the
+    EIGENVALUES eigenvalues of J y = lambda M y nearest the shift
+    :data:`postbuckling.pencil.SHIFT` (-0.05, just below zero), by
+    shift-invert (:func:`postbuckling.pencil.nearest`).  ``J``: the Jacobian
+    at (q, delta) when at hand."""
     if J is None:
         J = jacobian(disc, q, delta)
-    factors = J if isinstance(J, Factors) else Factors.of(J)
     M = mass(disc, disc.basis, disc.unpack(q))
-    values, vectors = nearest(None, M, EIGENVALUES, 0.0, factors)
-    i = int(np.argmin(values.real))
-    y = vectors[:, i]
-    y = (y / y[np.argmax(np.abs(y))]).real          # the phase that makes it real
-    W = disc.unpack(y).W
-    c = np.abs(W @ disc.basis.to_coefficients.T).max(axis=0)
-    return SectorSpectrum(tuple(float(v) for v in np.sort(values.real)), float(values[i].real),
-                          int(disc.basis.wavenumbers[int(np.argmax(c))]),
-                          y / np.abs(W).max())
+    values, vectors = nearest(J, M, EIGENVALUES, SHIFT)
+    order = np.argsort(values.real)
+    modes, harmonics = [], []
+    for i in order:
+        y = vectors[:, i]
+        y = (y / y[np.argmax(np.abs(y))]).real          # the phase that makes it real
+        W = disc.unpack(y).W
+        c = np.abs(W @ disc.basis.to_coefficients.T).max(axis=0)
+        harmonics.append(int(disc.basis.wavenumbers[int(np.argmax(c))]))
+        modes.append(y / np.abs(W).max())
+    return SectorSpectrum(tuple(float(v) for v in values.real[order]), tuple(harmonics),
+                          np.array(modes).T, float(np.abs(values - SHIFT).max()))
 
 
 def log_det(J) -> tuple:
@@ -170,9 +196,10 @@ def lift_direction(J, dp, row_q, row_p: float) -> float:
 
 
 class SectorWatch:
-    """The arclength event of the sector pencil's lowest eigenvalue
-    (postbuckling.sector): a sign change located on the step by Brent's
-    method between corrected points on the chord's hyperplanes, told a fold
+    """The arclength event of the sector pencil (postbuckling.sector): an
+    eigenvalue crossing zero (the count of negative ones changes), located on
+    the step by Brent's method on the eigenvalue nearest zero between
+    corrected points on the chord's hyperplanes, told a fold
     (the path ends: a snap) or a secondary bifurcation (recorded, the path
     goes on) by the lift's direction along the path, its harmonic from the
     critical mode.  Appends an Event to ``events``."""
@@ -206,10 +233,15 @@ class SectorWatch:
     def __call__(self, a, b):
         sa, sb = self._spectrum(a), self._spectrum(b)
         self._seen = ((a, sa), (b, sb))
-        if sa.stable == sb.stable:
+        window = min(sa.radius, sb.radius)      # eigenvalues found at both ends
+        if sa.negatives(window) == sb.negatives(window):
             return None
-        change = SignChange("the lowest sector eigenvalue", lambda p: self._spectrum(p).lowest,
-                            self._between, xtol=XTOL)
+
+        def nearest_zero(p):
+            s = self._spectrum(p)
+            return s.values[s.critical]
+        change = SignChange("the sector eigenvalue nearest zero", nearest_zero, self._between,
+                            xtol=XTOL)
         hit = change(a, b)
         if hit is None:
             return None
@@ -222,7 +254,7 @@ class SectorWatch:
         s = self._spectrum(x)
         ind = indicators(self.disc, x.x, x.p, force(self.disc, x.x))
         event = Event("fold" if fold else "bifurcation", float(x.p), float(self.row @ x.x),
-                      s.harmonic, not ind.failed(self.settings))
+                      s.harmonics[s.critical], not ind.failed(self.settings))
         self.events.append(event)
         return Found(event.kind, x.p, x, event.describe(self.disc.m), event.kind == "fold",
                      (a, b))

@@ -32,13 +32,11 @@ from harness.blas import single_threaded
 
 from .bloch import Block, block, on_period, rotation
 from .fvk import Discretisation
-from .pencil import carried, nearest
+from .pencil import SHIFT, carried, nearest
 
 __all__ = ["SHIFT", "ROTATION_OVERLAP", "BACKENDS", "Spectrum", "spectrum", "BlockVerdict",
            "verdicts", "stable", "harmonic_eigenvalue", "Mode", "critical_mode"]
 
-#: the shift of the shift-invert transformation (below the rotation's zero)
-SHIFT = -0.05
 #: |cos| between W of an eigenvector and of d q / d theta that marks the rotation
 ROTATION_OVERLAP = 0.9
 BACKENDS = ("scipy", "slepc")

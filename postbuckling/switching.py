@@ -138,9 +138,15 @@ def _parent(branch: Branch, event: Secondary) -> Discretisation:
                            key=lambda s: (s.n_theta, s.n_in)))
 
 
-def _lowest(disc, q, d):
+def _odd(disc, q, d):
+    """(value, harmonic, mode) of the eigenvalue nearest zero among the odd
+    harmonics (2k + 1) m' of the m' = m/2 sector (block m/2's), or None."""
     s = sector_spectrum(disc, q, d)
-    return s if s.harmonic % (2 * disc.m) else None     # an odd harmonic k m', k odd
+    odd = [i for i, h in enumerate(s.harmonics) if h % (2 * disc.m)]
+    if not odd:
+        return None
+    i = min(odd, key=lambda i: abs(s.values[i]))
+    return s.values[i], s.harmonics[i], s.modes[:, i]
 
 
 @single_threaded
@@ -161,9 +167,9 @@ def follow_secondary(branch: Branch, event: Secondary, d_range, *, rotate: bool 
     pa, pb = (transfer(branch.grid(s), s.q, parent) for s in (a, b))
     ends = {}
     for turn in ((False, True) if rotate is None else (rotate,)):
-        sa, sb = (_lowest(disc, transfer(parent, q, disc, rotate=turn), d)
+        sa, sb = (_odd(disc, transfer(parent, q, disc, rotate=turn), d)
                   for q, d in ((pa, lo), (pb, hi)))
-        if sa is not None and sb is not None and sa.lowest > 0 >= sb.lowest:
+        if sa is not None and sb is not None and sa[0] > 0 >= sb[0]:
             ends[turn] = True
     if len(ends) != 1:
         raise ValueError(f"between d/h = {lo:g} and {hi:g} the {disc.m}-fold sector's odd "
@@ -180,14 +186,14 @@ def follow_secondary(branch: Branch, event: Secondary, d_range, *, rotate: bool 
         return transfer(parent, q, disc, rotate=turn)
 
     def g(d):
-        s = _lowest(disc, state(d), d)
+        s = _odd(disc, state(d), d)
         if s is None:
-            raise NewtonError(f"at d/h = {d:g} the lowest mode is not an odd harmonic")
-        return s.lowest
+            raise NewtonError(f"at d/h = {d:g} no odd harmonic is among the modes found")
+        return s[0]
     d_s = float(bracketed_root(g, lo, hi, xtol=XTOL * hi).x)
     q_s = state(d_s)
-    critical = sector_spectrum(disc, q_s, d_s)
-    G = PathGrid(disc, critical.mode, settings)
+    _, harmonic, mode = _odd(disc, q_s, d_s)
+    G = PathGrid(disc, mode, settings)
     eps = (settings.seed, 2 * settings.seed)
     s1, s2 = switch(G.correct, q_s, d_s, G.V, G.row, eps)
     kappa = float((s2.p - s1.p) / (eps[1] ** 2 - eps[0] ** 2))
@@ -214,7 +220,7 @@ def follow_secondary(branch: Branch, event: Secondary, d_range, *, rotate: bool 
     except (NewtonError, LiftOff) as exc:
         message = str(exc)
     steps.sort(key=lambda s: s.d_over_h)
-    return SecondaryBranch(branch.m, disc.m, turn, d_s, critical.harmonic, kappa, kappa > 0,
+    return SecondaryBranch(branch.m, disc.m, turn, d_s, harmonic, kappa, kappa > 0,
                            tuple(steps), tuple(events), crossings.done and not message,
                            message, disc)
 

@@ -56,17 +56,17 @@ def test_the_sector_pencil_holds_the_toolkit_eigenvalues_of_its_harmonics():
     are the linear toolkit's eigenvalues of the harmonics 0, m, 2m, ...: at
     d/h = 14 (below d_w(7) = 15.4) the lowest is that of m = 7, positive,
     and 7's second is among the four nearest zero (with two of harmonic 0;
-    14's lowest, 5.2, is further up); the Jacobian's factors give the same."""
+    14's lowest, 5.2, is further up); the Jacobian given gives the same."""
     d = 14.0
     disc = Discretisation(FIG2, 7, 96, 24, 3)
     q = spread(disc, axisymmetric_branch(disc.with_theta(1), [d])[0].q)
     base = basestates.solve(FIG2, d)
     s = sector_spectrum(disc, q, d)
     lam7 = _toolkit(base, 7)
-    assert s.harmonic == 7 and s.stable and len(s.values) == 4
+    assert s.harmonic == 7 and s.stable and len(s.values) == 6 == len(s.harmonics)
     assert s.lowest == pytest.approx(lam7[0], rel=2e-5)
     assert np.abs(np.array(s.values) - lam7[1]).min() < 2e-5 * lam7[1]
-    again = sector_spectrum(disc, q, d, Factors.of(jacobian(disc, q, d)))
+    again = sector_spectrum(disc, q, d, jacobian(disc, q, d))
     assert again.lowest == pytest.approx(s.lowest, rel=1e-9)
 
 
@@ -145,3 +145,17 @@ def test_a_fold_ends_the_path_and_says_it_is_unresolved():
     assert 26.0 < fold[0].d_over_h < 30.0 and not fold[0].resolved
     assert "unresolved state" in b.message
     assert max(s.d_over_h for s in b.steps) <= fold[0].d_over_h
+
+
+def test_the_count_of_negative_eigenvalues_sees_a_crossing_on_an_unstable_state():
+    """One eigenvalue crossing zero while another is negative already: the
+    lowest keeps its sign, the count in the common window changes by one,
+    and the eigenvalue nearest zero is the one that crossed."""
+    from postbuckling.sector import SectorSpectrum
+    a = SectorSpectrum((-0.9, 0.01, 0.3, 0.7), (15, 10, 5, 0), np.zeros((3, 4)), 0.75)
+    b = SectorSpectrum((-0.88, -0.02, 0.31, 1.2), (15, 10, 5, 0), np.zeros((3, 4)), 1.25)
+    window = min(a.radius, b.radius)
+    assert not a.stable and not b.stable
+    assert (a.negatives(window), b.negatives(window)) == (0, 1)    # -0.9 is 0.85 off
+    assert a.values[a.critical] == 0.01 and b.values[b.critical] == -0.02
+    assert b.negatives(0.9) == 2 and b.negatives(0.5) == 1 and b.negatives(0.01) == 0

@@ -23,7 +23,7 @@ __all__ = ["Settings", "DEFAULTS", "LIMITS", "INTEGERS", "HELP", "CEILINGS"]
 LIMITS = {
     "n_in": (16, 160),        # a fourth-order pair: 4 boundary rows each, n - 4 interior
     "n_out": (8, 96),
-    "n_theta": (1, 32),       # 1: axisymmetric
+    "n_theta": (1, 48),       # 1: axisymmetric
     "tol": (1e-14, 1e-4),
     "max_iter": (2, 50),
     "seed": (1e-4, 1.0),      # first wrinkle amplitude, in h

@@ -71,8 +71,9 @@ def test_the_default_largest_grid_and_a_fixed_one():
     d = Settings()
     assert d.adapts and d.dealias
     assert (d.largest_n_theta, d.largest_n_in) == (CEILINGS["n_theta_max"], CEILINGS["n_in_max"])
-    big = Settings(n_theta=30, n_in=150)             # a start above the default ceilings
-    assert (big.largest_n_theta, big.largest_n_in) == (30, 150) and not big.adapts
+    big = Settings(n_theta=CEILINGS["n_theta_max"] + 2, n_in=150)   # above the ceilings
+    assert (big.largest_n_theta, big.largest_n_in) == (CEILINGS["n_theta_max"] + 2, 150)
+    assert not big.adapts
     fixed = Settings(n_theta=8).fixed()
     assert not fixed.adapts and (fixed.largest_n_theta, fixed.largest_n_in) == (8, 64)
     assert Settings(n_theta=8, n_theta_max=10).fixed() == fixed

@@ -29,7 +29,7 @@ def test_transfer_is_exact_for_the_grid_interpolant():
     up = transfer(coarse, state(coarse), fine)
     assert np.allclose(up, state(fine), atol=1e-12)
     assert np.allclose(transfer(fine, up, coarse), state(coarse), atol=1e-12)
-    with pytest.raises(ValueError, match="same problem and m"):
+    with pytest.raises(ValueError, match="same problem, the target's m = 8 a divisor of m"):
         transfer(coarse, state(coarse), Discretisation(FIG2, 8, 20, 11, 6))
 
 

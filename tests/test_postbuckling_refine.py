@@ -55,8 +55,11 @@ def test_a_check_that_cannot_re_solve_fails_every_measure():
 
 
 def test_finer_stays_within_the_settings_limits():
-    f = finer(Discretisation(FIG2, 7, 150, 90, 30))
-    assert (f.n_in, f.n_out, f.n_theta) == (160, 96, 32)
+    from postbuckling.settings import LIMITS
+    top = LIMITS["n_theta"][1]
+    f = finer(Discretisation(FIG2, 7, 150, 90, top - 2))
+    assert (f.n_in, f.n_out, f.n_theta) == (LIMITS["n_in"][1], LIMITS["n_out"][1], top)
+    assert (LIMITS["n_in"][1], LIMITS["n_out"][1], top) == (160, 96, 48)
 
 
 def test_the_check_measures_what_an_independent_fine_branch_gives():

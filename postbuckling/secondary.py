@@ -29,7 +29,7 @@ from .observables import amplitude
 from .refine import transfer
 from .spectra import BlockVerdict, verdicts
 
-__all__ = ["StepStability", "Secondary", "BranchStability", "along", "locate",
+__all__ = ["StepStability", "Secondary", "BranchStability", "along", "locate", "bracket_states",
            "SECONDARY_KINDS", "XTOL"]
 
 #: the tolerance in d/h of a located secondary bifurcation
@@ -147,16 +147,23 @@ def _secondaries(steps) -> tuple:
     return tuple(out)
 
 
+def bracket_states(branch: Branch, event: Secondary) -> tuple:
+    """(disc, qa, qb): the grid of the event bracket's finer step and the two
+    steps' states on it."""
+    by_lift = {s.d_over_h: s for s in branch.steps}
+    a, b = (by_lift[d] for d in event.bracket)
+    grid = max((a, b), key=lambda s: (s.n_theta, s.n_in))
+    disc = branch.grid(grid)
+    qa, qb = (transfer(branch.grid(s), s.q, disc) if s is not grid else s.q for s in (a, b))
+    return disc, qa, qb
+
+
 def locate(branch: Branch, event: Secondary, k: int = 6, backend: str = "scipy",
            xtol: float = XTOL) -> Secondary:
     """The event with its lift located (module docstring); the event as it
     was (``located`` False) where a state in the bracket cannot be solved."""
     lo, hi = event.bracket
-    by_lift = {s.d_over_h: s for s in branch.steps}
-    a, b = by_lift[lo], by_lift[hi]
-    grid = max((a, b), key=lambda s: (s.n_theta, s.n_in))
-    disc = branch.grid(grid)
-    qa, qb = (transfer(branch.grid(s), s.q, disc) if s is not grid else s.q for s in (a, b))
+    disc, qa, qb = bracket_states(branch, event)
     circle = branch.settings.circle
     floor = 0.5 * min(amplitude(disc, qa, circle)[0], amplitude(disc, qb, circle)[0])
 

@@ -52,7 +52,7 @@ from .fvk import Discretisation
 from .newton import LiftOff, NewtonError, solve
 from .observables import force
 from .refine import transfer
-from .secondary import Secondary
+from .secondary import Secondary, bracket_states
 from .sector import sector_spectrum
 
 __all__ = ["SecondaryBranch", "follow_secondary", "check", "half_sector", "XTOL"]
@@ -128,14 +128,7 @@ def check(branch: Branch, event: Secondary, n_theta: int | None = None) -> Discr
     if event.kind != "loses":
         raise ValueError(f"the event regains stability (kind = {event.kind!r}): follow the "
                          "branch born where block j = m/2 loses it")
-    return half_sector(_parent(branch, event), n_theta)
-
-
-def _parent(branch: Branch, event: Secondary) -> Discretisation:
-    """The grid of the bracket's finer step."""
-    by_lift = {s.d_over_h: s for s in branch.steps}
-    return branch.grid(max((by_lift[d] for d in event.bracket),
-                           key=lambda s: (s.n_theta, s.n_in)))
+    return half_sector(bracket_states(branch, event)[0], n_theta)
 
 
 def _odd(disc, q, d):
@@ -161,10 +154,7 @@ def follow_secondary(branch: Branch, event: Secondary, d_range, *, rotate: bool 
     disc = check(branch, event, n_theta)
     settings = branch.settings
     lo, hi = event.bracket
-    by_lift = {s.d_over_h: s for s in branch.steps}
-    a, b = by_lift[lo], by_lift[hi]
-    parent = _parent(branch, event)
-    pa, pb = (transfer(branch.grid(s), s.q, parent) for s in (a, b))
+    parent, pa, pb = bracket_states(branch, event)
     ends = {}
     for turn in ((False, True) if rotate is None else (rotate,)):
         sa, sb = (_odd(disc, transfer(parent, q, disc, rotate=turn), d)
@@ -201,12 +191,15 @@ def follow_secondary(branch: Branch, event: Secondary, d_range, *, rotate: bool 
     one = disc.with_theta(1)
     steps, events = [], []
     tick = progress or (lambda n: None)
+    targets = [float(d) for d in d_range]
+    F_axi = {}                  # the axisymmetric force at every target: one path
 
     def land(p):
-        F_axi = force(one, axisymmetric_branch(one, [p.p])[0].q)
-        steps.append(reported_step(disc, p.result, True, settings, F_axi))
+        if not F_axi:
+            F_axi.update((x.delta, force(one, x.q))
+                         for x in axisymmetric_branch(one, sorted(targets)))
+        steps.append(reported_step(disc, p.result, True, settings, F_axi[p.p]))
         tick(len(steps))
-    targets = [float(d) for d in d_range]
     crossings = Crossings(targets, G.at, land, label="d/h")
     message = ""
     try:

@@ -67,8 +67,15 @@ class Factors:
         return cls(lu, r, c)
 
     def solve(self, b: np.ndarray) -> np.ndarray:
-        """``x`` with ``A x = b``."""
+        """``x`` with ``A x = b``.  A complex ``b`` against real factors is
+        solved as its real and imaginary parts, side by side (LAPACK would
+        otherwise take the factors to complex on every call)."""
         b = np.asarray(b)
+        if np.iscomplexobj(b) and not np.iscomplexobj(self.lu[0]):
+            flat = b.reshape(len(b), -1)
+            k = flat.shape[1]
+            x = self.solve(np.hstack([flat.real, flat.imag]))
+            return (x[:, :k] + 1j * x[:, k:]).reshape(b.shape)
         b = b.astype(np.result_type(b.dtype, float), copy=False)
         scale = self.r if b.ndim == 1 else self.r[:, None]
         x = sla.lu_solve(self.lu, scale * b, check_finite=False)

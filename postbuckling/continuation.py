@@ -38,7 +38,7 @@ from .fvk import Discretisation, jacobian
 from .indicators import Indicators, indicators, length_for, spectra
 from .refine import transfer
 from .newton import LiftOff, NewtonError, corrector, solve
-from .sector import HarmonicWatch, SectorWatch, sector_spectrum
+from .sector import Analyses, HarmonicWatch, SectorWatch, sector_spectrum
 from .observables import amplitude, contact_extremes, energy, force
 from .settings import DEFAULTS, LIMITS, Settings
 
@@ -138,18 +138,21 @@ def check_range(d_range) -> tuple:
     return tuple(float(x) for x in d)
 
 
-def reported_step(disc, sol, wrinkled, settings, F_axi) -> Step:
+def reported_step(disc, sol, wrinkled, settings, F_axi, analysed=None) -> Step:
     """The reported Step of a converged Solution of ``disc`` (for an
     axisymmetric state: of the one-point discretisation, spread to disc's),
     with its indicators and the sector pencil's lowest eigenvalue
-    (postbuckling.sector)."""
+    (postbuckling.sector).  ``analysed``: (J, SectorSpectrum) at the state
+    when at hand (postbuckling.sector.Analyses), else computed."""
     delta = sol.delta
     own = disc if wrinkled else disc.with_theta(1)
     F = force(own, sol.q)
     q = sol.q if wrinkled else spread(disc, sol.q)
-    J = jacobian(disc, q, delta)                # at the state: the pencil, and the
-    ind = indicators(own, sol.q, delta, F, Factors.of(J) if wrinkled else None)  # tangent
-    sector = sector_spectrum(disc, q, delta, J)
+    if analysed is None:
+        J = jacobian(disc, q, delta)            # at the state: the pencil, and the tangent
+        analysed = (J, sector_spectrum(disc, q, delta, J))
+    J, sector = analysed
+    ind = indicators(own, sol.q, delta, F, Factors.of(J) if wrinkled else None)
     a, p2p = amplitude(disc, q, settings.circle) if wrinkled else (0.0, 0.0)
     v = violations(disc, q, delta)
     R = disc.unpack(q).R
@@ -339,7 +342,7 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
         def land(p, G=G):
             if finer:                       # the pass ends: redone on the finer grid
                 return
-            step = reported_step(G.disc, p.result, True, settings, F_axi[p.p])
+            step = reported_step(G.disc, p.result, True, settings, F_axi[p.p], G.analyses(p))
             grown = None if step.converged or fixed else _grown(G.disc, step, settings)
             if grown is not None:
                 finer.append(grown)
@@ -453,6 +456,7 @@ class PathGrid:
                                      np.array([1.0, 0.0]))
         self.raw = corrector(disc, settings.tol, settings.max_iter)
         self.lift_off = []
+        self.analyses = Analyses(disc)    # J and the sector spectrum, once per state
 
     def correct(self, q, delta, row_q, row_delta, target):
         try:
@@ -471,7 +475,7 @@ class PathGrid:
 
     def watch(self, events):
         return SectorWatch(self.disc, self.correct, self.projection, self.row, events,
-                            self.settings)
+                           self.settings, self.analyses)
 
     def path_point(self, p) -> PathPoint:
         d = self.disc

@@ -216,14 +216,13 @@ def row_blocks(disc, f: Fields, delta, d: Fields | None = None) -> list:
     eq_p = sc_in * along_s(P_in, eq_p)
 
     h_in = _per_theta(inner.length / 2, like)
-    Wx = inner.dx(W)
-    Wxx = inner.dx(Wx)
+    dW_own, dP_own = (dW, dP) if lin else (dW0, dP0)        # the derivatives of W, Pi
+    Wx, Wxx = dW_own["x"], dW_own["xx"]
     w_bc = stack([W[0] - (0 if lin else delta), h_in * Wx[0], W[-1], h_in * Wx[-1],
                      h_in ** 2 * Wxx[-1]])
 
-    jets_in = [Pi]
-    for _ in range(3):
-        jets_in.append(inner.dx(jets_in[-1]))
+    jets_in = [Pi, dP_own["x"], dP_own["xx"]]
+    jets_in.append(inner.dx(jets_in[-1]))
     x0 = pr.x0
     punch = stack([x0 ** j * jets_in[j][0] for j in range(4)])         # (4, t, ...)
     coeff = act(disc.basis.to_coefficients, punch,

@@ -40,7 +40,12 @@ def _s(D, u):
 
 
 def _theta(D, u):
-    return np.moveaxis(np.tensordot(D, u, axes=(1, 1)), 0, 1)
+    # one matrix product per radial row, each contiguous: (n_s, t, *batch) in
+    # and out, without the transposed copy that tensordot over axis 1 makes
+    if u.ndim == 2:
+        return u @ D.T
+    out = np.matmul(D, u.reshape(u.shape[:2] + (-1,)))
+    return out.reshape((u.shape[0], D.shape[0]) + u.shape[2:])
 
 
 def along_s(D, u):
@@ -122,11 +127,17 @@ class Patch:
         return along_theta(D, u) - self._b(self.beta, u) * self.ds(u)
 
     def derivatives(self, u) -> dict:
-        """The polar derivatives of an even field up to second order."""
-        ux = self.dx(u)
-        ut = self.dtheta(u)
-        return {"u": u, "x": ux, "t": ut, "xx": self.dx(ux), "xt": self.dx(ut),
-                "tt": self.dtheta(ut, "odd")}
+        """The polar derivatives of an even field up to second order (each
+        s-derivative taken once: u_s serves u_x and u_theta, (u_theta)_s
+        serves u_xtheta and u_thetatheta; the same numbers as :meth:`dx` and
+        :meth:`dtheta`)."""
+        alpha, beta = self._b(self.alpha, u), self._b(self.beta, u)
+        us = self.ds(u)
+        ux = alpha * us
+        ut = along_theta(self.basis.d_even, u) - beta * us
+        uts = self.ds(ut)
+        return {"u": u, "x": ux, "t": ut, "xx": self.dx(ux), "xt": alpha * uts,
+                "tt": along_theta(self.basis.d_odd, ut) - beta * uts}
 
     def laplacian(self, u, d: dict | None = None):
         """grad^2 u = u_xx + u_x / x + u_tt / x^2 (``d``: u's derivatives, if at hand)."""

@@ -53,7 +53,7 @@ from .newton import delta_column, solve
 from .observables import force
 from .pencil import SHIFT, mass, nearest
 
-__all__ = ["Event", "SectorSpectrum", "sector_spectrum", "log_det", "det_ratio", "inside_step",
+__all__ = ["Event", "SectorSpectrum", "sector_spectrum", "Analyses", "log_det", "det_ratio",
            "lift_direction", "EVENT_KINDS", "SectorWatch", "HarmonicWatch"]
 
 EVENT_KINDS = ("fold", "bifurcation")
@@ -165,6 +165,29 @@ def sector_spectrum(disc: Discretisation, q, delta: float, J=None) -> SectorSpec
                           np.array(modes).T, float(np.abs(values - SHIFT).max()))
 
 
+class Analyses:
+    """The Jacobian at a state of a path and its :class:`SectorSpectrum`,
+    each computed once per state: the sector watch needs them at the ends of
+    every arclength step, and the reported step (landed on the end of one)
+    needs the same two.  Calling it with a ``pathfollow.Point`` returns
+    (J, spectrum) at (point.x, point.p), from the last ``keep`` states
+    (matched by value) or fresh."""
+
+    def __init__(self, disc: Discretisation, keep: int = 3):
+        self.disc, self.keep = disc, keep
+        self._done = []                     # [(key, (J, spectrum)), ...], newest last
+
+    def __call__(self, point) -> tuple:
+        key = (float(point.p), np.asarray(point.x).tobytes())
+        for k, value in self._done:
+            if k == key:
+                return value
+        J = jacobian(self.disc, point.x, point.p)
+        value = (J, sector_spectrum(self.disc, point.x, point.p, J))
+        self._done = (self._done + [(key, value)])[-self.keep:]
+        return value
+
+
 def log_det(J) -> tuple:
     """(sign, log |det J|) of the matrix J or of its :class:`pathfollow.Factors`
     (no second factorisation; slogdet: no overflow)."""
@@ -204,20 +227,16 @@ class SectorWatch:
     goes on) by the lift's direction along the path, its harmonic from the
     critical mode.  Appends an Event to ``events``."""
 
-    def __init__(self, disc, correct, projection, row, events, settings):
+    def __init__(self, disc, correct, projection, row, events, settings, analyses=None):
         self.disc, self.correct, self.projection, self.row = disc, correct, projection, row
         self.events, self.settings = events, settings
-        self._seen = ()                     # ((point, SectorSpectrum), ...): the last step's ends
+        self.analyses = Analyses(disc) if analyses is None else analyses
 
     def _J(self, point):
-        J = getattr(point.result, "jacobian", None)     # Newton's last: at the iterate
-        return J if J is not None else jacobian(self.disc, point.x, point.p)  # before x
+        return self.analyses(point)[0]
 
     def _spectrum(self, point) -> SectorSpectrum:
-        for seen, value in self._seen:      # b of a step is a of the next
-            if seen is point:
-                return value
-        return sector_spectrum(self.disc, point.x, point.p, self._J(point))
+        return self.analyses(point)[1]
 
     def _chord(self, a, b):
         ca, cb = (self.projection(p.x, p.p) for p in (a, b))
@@ -232,7 +251,6 @@ class SectorWatch:
 
     def __call__(self, a, b):
         sa, sb = self._spectrum(a), self._spectrum(b)
-        self._seen = ((a, sa), (b, sb))
         window = min(sa.radius, sb.radius)      # eigenvalues found at both ends
         if sa.negatives(window) == sb.negatives(window):
             return None

@@ -23,7 +23,7 @@ __all__ = ["Settings", "DEFAULTS", "LIMITS", "INTEGERS", "HELP", "CEILINGS"]
 LIMITS = {
     "n_in": (16, 160),        # a fourth-order pair: 4 boundary rows each, n - 4 interior
     "n_out": (8, 96),
-    "n_theta": (1, 48),       # 1: axisymmetric
+    "n_theta": (1, 64),       # 1: axisymmetric
     "tol": (1e-14, 1e-4),
     "max_iter": (2, 50),
     "seed": (1e-4, 1.0),      # first wrinkle amplitude, in h
@@ -33,14 +33,14 @@ LIMITS = {
     "circle": (0.2, 0.999),   # amplitude circle, as a fraction of the mean R
     "energy_tol": (1e-10, 1.0),   # |F~ - dE/d delta| / F~ of a converged step
     "tail_tol": (1e-12, 1.0),     # coefficient tails of a converged step
-    "n_theta_max": (1, 48),   # adaptive resolution: the largest n_theta (None: CEILINGS)
+    "n_theta_max": (1, 64),   # adaptive resolution: the largest n_theta (None: CEILINGS)
     "n_in_max": (16, 160),    # ... and n_in
 }
 #: the largest grid a branch adapts to when Settings.n_theta_max, n_in_max are
 #: None (each at least the start): what the m = 7 branch of the Fig. 2 sheet
 #: needs to meet the default tolerances up to d/h = 30, 1.85 d_w (past d/h =
 #: 27 its energy identity needs n_theta > 24: docs/postbuckling.md section 5)
-CEILINGS = {"n_theta_max": 32, "n_in_max": 128}
+CEILINGS = {"n_theta_max": 48, "n_in_max": 128}
 #: the counts (int or numpy integer); the others are finite numbers
 INTEGERS = frozenset(("n_in", "n_out", "n_theta", "max_iter", "max_steps", "n_theta_max",
                       "n_in_max"))

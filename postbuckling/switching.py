@@ -198,7 +198,7 @@ def follow_secondary(branch: Branch, event: Secondary, d_range, *, rotate: bool 
         if not F_axi:
             F_axi.update((x.delta, force(one, x.q))
                          for x in axisymmetric_branch(one, sorted(targets)))
-        steps.append(reported_step(disc, p.result, True, settings, F_axi[p.p]))
+        steps.append(reported_step(disc, p.result, True, settings, F_axi[p.p], G.analyses(p)))
         tick(len(steps))
     crossings = Crossings(targets, G.at, land, label="d/h")
     message = ""

@@ -59,7 +59,7 @@ def test_finer_stays_within_the_settings_limits():
     top = LIMITS["n_theta"][1]
     f = finer(Discretisation(FIG2, 7, 150, 90, top - 2))
     assert (f.n_in, f.n_out, f.n_theta) == (LIMITS["n_in"][1], LIMITS["n_out"][1], top)
-    assert (LIMITS["n_in"][1], LIMITS["n_out"][1], top) == (160, 96, 48)
+    assert (LIMITS["n_in"][1], LIMITS["n_out"][1], top) == (160, 96, 64)
 
 
 def test_the_check_measures_what_an_independent_fine_branch_gives():

@@ -41,7 +41,7 @@ from harness.blas import single_threaded
 
 from .angular import Period
 from .dual import Dual, Pair
-from .fvk import Discretisation, Fields, projection, punch_rows, row_blocks
+from .fvk import Discretisation, Fields, punch_rows, row_blocks
 from .pencil import mass
 
 __all__ = ["WaveBasis", "WaveDiscretisation", "Block", "block", "wave_jacobian", "on_period",
@@ -102,9 +102,8 @@ def on_period(disc: Discretisation, q) -> Fields:
     """The sector state q of ``disc`` on the period's 2 n_theta points
     (its cosine series evaluated there; exact)."""
     period = Period(disc.m, 2 * disc.n_theta)
-    A = np.cos(np.outer(period.phi, np.arange(disc.n_theta))) @ disc.basis.to_coefficients
-    f = disc.unpack(q)
-    return Fields(f.W @ A.T, f.phi_in @ A.T, f.phi_out @ A.T, A @ f.R)
+    return disc.unpack(q).resampled(disc.basis.evaluate(disc.basis.to_coefficients,
+                                                        period.points))
 
 
 def rotation(disc: Discretisation, q) -> np.ndarray:
@@ -113,7 +112,7 @@ def rotation(disc: Discretisation, q) -> np.ndarray:
     wd = _wave_discretisation(disc, 0)
     f = on_period(disc, q)
     D = wd.basis.state.d
-    return wd.pack(Fields(f.W @ D.T, f.phi_in @ D.T, f.phi_out @ D.T, D @ f.R))
+    return wd.pack(f.resampled(D))
 
 
 @dataclass(frozen=True, eq=False)

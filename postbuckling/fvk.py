@@ -61,6 +61,15 @@ class Fields:
     phi_out: np.ndarray
     R: np.ndarray
 
+    def resampled(self, A, S_in=None, S_out=None) -> "Fields":
+        """The fields at other points: A (other angular points x these) on
+        every field and on R, S_in and S_out (other radial points x these)
+        on the lifted and the flat patch (None: the same radial points)."""
+        def radial(S, v):
+            return v if S is None else S @ v
+        return Fields(radial(S_in, self.W) @ A.T, radial(S_in, self.phi_in) @ A.T,
+                      radial(S_out, self.phi_out) @ A.T, A @ self.R)
+
 
 @dataclass(frozen=True)
 class Discretisation:

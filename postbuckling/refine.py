@@ -18,7 +18,7 @@ import numpy as np
 
 from basestates import chebyshev
 
-from .fvk import Discretisation, Fields
+from .fvk import Discretisation
 from .newton import NewtonError, solve
 from .observables import amplitude, contact_extremes, force
 from .settings import LIMITS
@@ -38,14 +38,12 @@ def transfer(disc: Discretisation, q, fine: Discretisation, rotate: bool = False
     if fine.problem != disc.problem or disc.m % fine.m:
         raise ValueError(f"transfer: the grids must be of the same problem, the target's "
                          f"m = {fine.m} a divisor of m = {disc.m}")
-    f = disc.unpack(q)
     k = np.arange(disc.n_theta)
     sign = (-1.0) ** k if rotate else np.ones(disc.n_theta)
-    A = (np.cos(np.outer(fine.basis.points * disc.m, k)) * sign) @ disc.basis.to_coefficients
+    A = disc.basis.evaluate(sign[:, None] * disc.basis.to_coefficients, fine.basis.points)
     S_in = chebyshev.interp(disc.n_in, chebyshev.nodes(fine.n_in))
     S_out = chebyshev.interp(disc.n_out, chebyshev.nodes(fine.n_out))
-    return fine.pack(Fields(S_in @ f.W @ A.T, S_in @ f.phi_in @ A.T, S_out @ f.phi_out @ A.T,
-                            A @ f.R))
+    return fine.pack(disc.unpack(q).resampled(A, S_in, S_out))
 
 
 def finer(disc: Discretisation) -> Discretisation:

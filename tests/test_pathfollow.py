@@ -88,6 +88,21 @@ def test_equilibrated_factors_solve_a_badly_scaled_system():
         pf.Factors.of(np.array([[1.0, np.nan], [0.0, 1.0]]))
 
 
+def test_real_factors_solve_a_complex_right_hand_side_as_its_parts():
+    """A complex b (a vector or columns) against real factors: the complex
+    solution of A x = b, through the real LU (the factors stay real)."""
+    rng = np.random.default_rng(2)
+    A = rng.standard_normal((20, 20))
+    F = pf.Factors.of(A)
+    for shape in ((20,), (20, 3)):
+        b = rng.standard_normal(shape) + 1j * rng.standard_normal(shape)
+        x = F.solve(b)
+        assert x.shape == shape and np.iscomplexobj(x)
+        assert np.max(np.abs(A @ x - b)) < 1e-12 * np.linalg.cond(A)
+        assert np.max(np.abs(x.imag - F.solve(b.imag))) < 1e-15 * np.abs(x).max()
+    assert not np.iscomplexobj(F.lu[0])
+
+
 def test_bracketed_root_and_narrow():
     r = pf.bracketed_root(lambda x: (math.cos(x), "state"), 1.0, 2.0, xtol=1e-14,
                           value=lambda v: v[0])

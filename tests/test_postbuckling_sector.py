@@ -10,7 +10,9 @@ from postbuckling.axisymmetric import axisymmetric_branch, spread
 from postbuckling.bifurcation import locate
 from postbuckling.fvk import Discretisation, jacobian
 from pathfollow import Factors
-from postbuckling.sector import Event, det_ratio, lift_direction, log_det, sector_spectrum
+from pathfollow import Point
+from postbuckling.sector import (Analyses, Event, det_ratio, lift_direction, log_det,
+                                 sector_spectrum)
 from stability import eigen
 from stability.operator import assemble
 
@@ -68,6 +70,31 @@ def test_the_sector_pencil_holds_the_toolkit_eigenvalues_of_its_harmonics():
     assert np.abs(np.array(s.values) - lam7[1]).min() < 2e-5 * lam7[1]
     again = sector_spectrum(disc, q, d, jacobian(disc, q, d))
     assert again.lowest == pytest.approx(s.lowest, rel=1e-9)
+
+
+def test_analyses_compute_each_state_once_and_only_that_state(monkeypatch):
+    """The watch's and the reported step's (J, spectrum) come from one
+    assembly per state: a state seen again (an equal Point) is not
+    recomputed, another state is, and the values are the state's own."""
+    from postbuckling import sector
+    d = 14.0
+    disc = Discretisation(FIG2, 7, 40, 16, 3)
+    q = spread(disc, axisymmetric_branch(disc.with_theta(1), [d])[0].q)
+    J_ref, s_ref = jacobian(disc, q, d), sector_spectrum(disc, q, d)
+    calls = []
+    real = sector.jacobian
+    monkeypatch.setattr(sector, "jacobian", lambda *a: calls.append(a[2]) or real(*a))
+    memo = Analyses(disc, keep=2)
+    J, s = memo(Point(d, q))
+    assert memo(Point(d, q.copy()))[1] is s and len(calls) == 1
+    assert np.array_equal(J, J_ref)
+    assert s.values == pytest.approx(s_ref.values, rel=1e-9)
+    other = q.copy()
+    other[0] += 1e-3
+    assert memo(Point(d, other))[1] is not s and len(calls) == 2
+    memo(Point(d + 0.1, q))
+    memo(Point(d, q))                       # evicted (keep = 2): computed again
+    assert len(calls) == 4
 
 
 def test_the_lowest_sector_eigenvalue_crosses_zero_at_the_bifurcation():

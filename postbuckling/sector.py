@@ -171,9 +171,10 @@ class Analyses:
     every arclength step, and the reported step (landed on the end of one)
     needs the same two.  Calling it with a ``pathfollow.Point`` returns
     (J, spectrum) at (point.x, point.p), from the last ``keep`` states
-    (matched by value) or fresh."""
+    (matched by value; two: the ends of a step, each a dense n x n matrix)
+    or fresh."""
 
-    def __init__(self, disc: Discretisation, keep: int = 3):
+    def __init__(self, disc: Discretisation, keep: int = 2):
         self.disc, self.keep = disc, keep
         self._done = []                     # [(key, (J, spectrum)), ...], newest last
 

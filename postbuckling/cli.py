@@ -174,6 +174,7 @@ def _parser() -> argparse.ArgumentParser:
     s2.add_argument("--out", metavar="FILE.json", help="write the new branch (JSON)")
     s2.add_argument("--overwrite", action="store_true", help="replace an existing FILE")
     s2.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    _bloch(s2, switch=True)
     s2.set_defaults(run=_double)
     v = sub.add_parser("validate", help="the README's postbuckling table, recomputed (~1 min)")
     v.add_argument("--write", metavar="README.md",
@@ -461,7 +462,7 @@ def _stability(args) -> int:
 
 
 def _double(args) -> int:
-    from .switching import check, follow_secondary
+    from .switching import check, follow_secondary, with_stability
     path = check_output(args.branch, "--branch", overwrite=True, suffixes=store.SUFFIXES)
     if not path.exists():
         raise ValueError(f"--branch {args.branch!r} does not exist (write it with follow "
@@ -482,6 +483,7 @@ def _double(args) -> int:
                          f"bifurcations: {found}); period doubling needs one")
     rotate = {"auto": None, "0": False, "pi/m": True}[args.mirror]
     check(branch, doubling[0], args.n_theta)
+    _check_bloch(args, branch.problem)
     bar = None
     if not args.no_progress:
         from tqdm import tqdm
@@ -493,6 +495,13 @@ def _double(args) -> int:
                                   n_theta=args.n_theta,
                                   progress=None if bar is None else
                                   (lambda n: (setattr(bar, "n", n), bar.refresh())))
+            if args.stability and sb.steps:
+                if bar is not None:
+                    bar.reset(total=len(sb.steps))
+                    bar.set_description(f"{sb.symmetry}-fold Bloch stability")
+                sb = with_stability(sb, args.eigenvalues, args.backend,
+                                    progress=None if bar is None else
+                                    (lambda n: (setattr(bar, "n", n), bar.refresh())))
     finally:
         if bar is not None:
             bar.close()
@@ -536,6 +545,8 @@ def _double_text(sb) -> str:
                      f"{'yes' if s.stable else 'no':>6} {s.sector_lowest:9.2e}")
     for e in sb.events:
         lines.append(f"event: {e.describe(sb.symmetry)}")
+    if sb.bloch is not None:
+        lines += _bloch_text(sb.bloch, sb.symmetry)
     if sb.message:
         lines.append(f"stopped: {sb.message}")
     return "\n".join(lines)

@@ -29,8 +29,8 @@ from .observables import amplitude
 from .refine import transfer
 from .spectra import BlockVerdict, verdicts
 
-__all__ = ["StepStability", "Secondary", "BranchStability", "along", "locate", "bracket_states",
-           "SECONDARY_KINDS", "XTOL"]
+__all__ = ["StepStability", "Secondary", "BranchStability", "stabilities", "sign_changes",
+           "along", "locate", "bracket_states", "SECONDARY_KINDS", "XTOL"]
 
 #: the tolerance in d/h of a located secondary bifurcation
 XTOL = 1e-6
@@ -128,7 +128,10 @@ class BranchStability:
                    tuple(Secondary.from_dict(s) for s in d["secondary"]))
 
 
-def _secondaries(steps) -> tuple:
+def sign_changes(steps) -> tuple:
+    """The :class:`Secondary` events between consecutive wrinkled steps
+    (StepStability) where a block's lowest eigenvalue changes sign, each
+    placed by linear interpolation in its bracket (not located)."""
     out, lost = [], False
     for a, b in zip(steps, steps[1:]):
         if not (a.wrinkled and b.wrinkled):
@@ -181,18 +184,25 @@ def locate(branch: Branch, event: Secondary, k: int = 6, backend: str = "scipy",
     return replace(event, d_over_h=float(root.x), located=True)
 
 
+def stabilities(states, k: int = 6, backend: str = "scipy", progress=None) -> tuple:
+    """The :class:`StepStability` of each (disc, Step) of ``states``, the
+    step's state on its grid ``disc`` (``progress(n)`` after each)."""
+    tick = progress or (lambda n: None)
+    out = []
+    for i, (disc, s) in enumerate(states):
+        out.append(StepStability(s.d_over_h, s.wrinkled, verdicts(disc, s.q, s.d_over_h, k,
+                                                                  backend)))
+        tick(i + 1)
+    return tuple(out)
+
+
 def along(branch: Branch, k: int = 6, backend: str = "scipy", progress=None,
           locating: bool = True) -> BranchStability:
     """The Bloch verdicts of every step of ``branch`` (``progress(n)`` after
     each) and the secondary bifurcations between them, each located
     (:func:`locate`) unless ``locating`` is False."""
-    tick = progress or (lambda n: None)
-    steps = []
-    for i, s in enumerate(branch.steps):
-        v = verdicts(branch.grid(s), s.q, s.d_over_h, k, backend)
-        steps.append(StepStability(s.d_over_h, s.wrinkled, v))
-        tick(i + 1)
-    events = _secondaries(steps)
+    steps = stabilities([(branch.grid(s), s) for s in branch.steps], k, backend, progress)
+    events = sign_changes(steps)
     if locating:
         events = tuple(locate(branch, e, k, backend) for e in events)
-    return BranchStability(k, backend, tuple(steps), events)
+    return BranchStability(k, backend, steps, events)

@@ -38,7 +38,7 @@ which for j = 1 is the whole disk): refused by name.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -52,10 +52,11 @@ from .fvk import Discretisation
 from .newton import LiftOff, NewtonError, solve
 from .observables import force
 from .refine import transfer
-from .secondary import Secondary, bracket_states
+from .secondary import BranchStability, Secondary, bracket_states, sign_changes, stabilities
 from .sector import sector_spectrum
 
-__all__ = ["SecondaryBranch", "follow_secondary", "check", "half_sector", "XTOL"]
+__all__ = ["SecondaryBranch", "follow_secondary", "with_stability", "check", "half_sector",
+           "XTOL"]
 
 #: the tolerance in d/h of the located secondary bifurcation
 XTOL = 1e-7
@@ -75,6 +76,8 @@ class SecondaryBranch:
     steps : the reported Steps (on the m/2 sector's grid, ``grid``)
     events : the sector watch's Events on the new branch
     complete : every requested lift was reached;  message : why not
+    bloch : the new branch's own Bloch stability (blocks j = 0 ..
+        floor(m/4) of the m/2-fold state; :func:`with_stability`), or None
     """
 
     m: int
@@ -89,15 +92,31 @@ class SecondaryBranch:
     complete: bool
     message: str
     grid: Discretisation
+    bloch: object = None
 
     def to_dict(self) -> dict:
-        return {"m": self.m, "symmetry": self.symmetry, "rotate": self.rotate,
-                "d_over_h": self.d_over_h, "harmonic": self.harmonic,
-                "pitchfork": self.pitchfork, "supercritical": self.supercritical,
-                "steps": [s.to_dict() for s in self.steps],
-                "events": [e.to_dict() for e in self.events], "complete": self.complete,
-                "message": self.message,
-                "grid": [self.grid.n_in, self.grid.n_out, self.grid.n_theta]}
+        d = {"m": self.m, "symmetry": self.symmetry, "rotate": self.rotate,
+             "d_over_h": self.d_over_h, "harmonic": self.harmonic,
+             "pitchfork": self.pitchfork, "supercritical": self.supercritical,
+             "steps": [s.to_dict() for s in self.steps],
+             "events": [e.to_dict() for e in self.events], "complete": self.complete,
+             "message": self.message,
+             "grid": [self.grid.n_in, self.grid.n_out, self.grid.n_theta]}
+        if self.bloch is not None:
+            d["bloch"] = self.bloch.to_dict()
+        return d
+
+
+@single_threaded
+def with_stability(sb: SecondaryBranch, k: int = 6, backend: str = "scipy",
+                   progress=None) -> SecondaryBranch:
+    """``sb`` with its own Bloch stability: the m/2-fold state of every step
+    against every angular perturbation, blocks j = 0 .. floor(m/4) of its
+    symmetry (postbuckling.spectra.verdicts on the branch's grid), and the
+    sign changes between steps (postbuckling.secondary.Secondary, bracketed
+    by the steps, not located)."""
+    steps = stabilities([(sb.grid, s) for s in sb.steps], k, backend, progress)
+    return replace(sb, bloch=BranchStability(k, backend, steps, sign_changes(steps)))
 
 
 def half_sector(disc: Discretisation, n_theta: int | None = None) -> Discretisation:

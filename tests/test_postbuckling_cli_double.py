@@ -46,6 +46,10 @@ def files(tmp_path_factory):
     (["--branch", "{d}/six.h5", "--d-range", "16.9", "--out", "{d}/x.csv"], ["--out", ".json"]),
     (["--branch", "{d}/six.h5", "--d-range", "16.9", "--out", "{d}/plain.h5"], ["--out"]),
     (["--branch", "{d}/six.h5", "--d-range", "16.9", "--mirror", "left"], ["--mirror"]),
+    (["--branch", "{d}/six.h5", "--d-range", "16.9", "--eigenvalues", "4"],
+     ["--eigenvalues applies to the Bloch stability", "add --stability"]),
+    (["--branch", "{d}/six.h5", "--d-range", "16.9", "--stability", "--eigenvalues", "0"],
+     ["--eigenvalues 0", "between 1 and"]),
 ])
 def test_bad_input_is_refused_by_name_before_computing(files, capsys, argv, words):
     code, out, err = run(["double"] + [a.format(d=files) for a in argv], capsys)
@@ -57,10 +61,12 @@ def test_bad_input_is_refused_by_name_before_computing(files, capsys, argv, word
 
 def test_double_reports_the_doubled_branch_and_saves_it(files, capsys, tmp_path):
     """At the coarse grid the new branch's states are unresolved: the JSON
-    and its file say what was computed, exit 1 names the indicator."""
+    and its file say what was computed, exit 1 names the indicator; with
+    --stability, the 3-fold state's own Bloch blocks j = 0, 1 per step."""
     out_file = tmp_path / "doubled.json"
     code, out, err = run(["double", "--branch", str(files / "six.h5"), "--d-range", "16.9",
-                          "--json", "--out", str(out_file), "--no-progress"], capsys)
+                          "--json", "--out", str(out_file), "--no-progress", "--stability"],
+                         capsys)
     assert code == 1 and "not resolved" in err and "raise --n-theta" in err
     d = json.loads(out)
     assert json.loads(out_file.read_text()) == d
@@ -68,6 +74,9 @@ def test_double_reports_the_doubled_branch_and_saves_it(files, capsys, tmp_path)
     assert 16.4 < d["d_over_h"] < 16.9 and d["grid"] == [48, 16, 12]
     (step,) = d["steps"]
     assert step["d_over_h"] == 16.9 and step["stable"] and not step["converged"]
+    (own,) = d["bloch"]["steps"]
+    assert own["d_over_h"] == 16.9 and len(own["bloch_min"]) == 2       # j = 0, 1 of m = 3
+    assert own["stable"] == all(v > 0 for v in own["bloch_min"])
     code, _, err = run(["double", "--branch", str(files / "six.h5"), "--d-range", "16.9",
                         "--out", str(out_file)], capsys)
     assert code == 2 and "--overwrite" in err          # never overwritten silently

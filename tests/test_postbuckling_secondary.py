@@ -3,7 +3,7 @@ from dataclasses import replace
 
 import pytest
 
-from postbuckling.secondary import BranchStability, Secondary, StepStability, _secondaries
+from postbuckling.secondary import BranchStability, Secondary, StepStability, sign_changes
 from postbuckling.spectra import BlockVerdict
 
 
@@ -18,7 +18,7 @@ def test_a_sign_change_between_wrinkled_steps_is_a_secondary_bifurcation():
              _step(16.0, (0.1, 0.1, 0.1), harmonics=(8, 9, 6)),  # j = 1 regains at 15.75
              _step(16.5, (0.1, 0.1, -0.3), harmonics=(8, 9, 13)),   # j = 2 loses at 16.125
              _step(17.0, (0.2, -0.1, -0.1), harmonics=(8, 15, 13))]  # j = 1 loses at 16.75
-    out = _secondaries(steps)
+    out = sign_changes(steps)
     assert [(e.bloch, e.kind) for e in out] == [(1, "regains"), (2, "loses"), (1, "loses")]
     assert out[0].d_over_h == pytest.approx(15.75) and out[0].bracket == (15.5, 16.0)
     assert out[0].stable_after and not out[0].first and out[0].harmonic == 7
@@ -43,7 +43,7 @@ def test_a_sign_change_between_wrinkled_steps_is_a_secondary_bifurcation():
 
 def test_no_sign_change_no_event_and_the_record_round_trips():
     steps = (_step(16.0, (0.1, 0.2, 0.3)), _step(17.0, (0.2, 0.1, 0.05)))
-    assert _secondaries(steps) == ()
+    assert sign_changes(steps) == ()
     rec = BranchStability(6, "scipy", steps, (Secondary(16.5, (16.0, 17.0), 1, 7, "loses",
                                                         True, True, True),))
     back = BranchStability.from_dict(rec.to_dict())

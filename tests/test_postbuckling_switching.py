@@ -14,7 +14,7 @@ from postbuckling.refine import transfer
 from postbuckling.secondary import Secondary
 from postbuckling.sector import sector_spectrum
 from postbuckling.spectra import verdicts
-from postbuckling.switching import follow_secondary, half_sector
+from postbuckling.switching import follow_secondary, half_sector, with_stability
 
 #: the smaller sheet of docs/postbuckling.md section 7: its 6-fold branch
 #: loses stability to block j = 3 (harmonic 3) near d/h = 16.7
@@ -106,6 +106,43 @@ def test_the_doubled_branch_is_supercritical_stable_and_lower_in_energy(six_fold
     assert s.stable and s.sector_lowest > 0
     d = doubled.to_dict()
     assert d["symmetry"] == 3 and len(d["steps"]) == 1 and d["grid"] == [48, 16, 12]
+
+
+def test_the_m_over_2_fold_bloch_blocks_are_the_m_fold_blocks_merged(six_fold):
+    """The 6-fold state is 3-fold: on the 3-fold grid (the same period
+    points, twice the harmonics a period) its Bloch block 0 (harmonics 3k)
+    holds the 6-fold blocks 0 and 3 (6k, 6k + 3), and block 1 (3k + 1)
+    the 6-fold blocks 1 (6k + 1) and 4 (6k + 4, the mirror of block 2):
+    each 3-fold block's lowest eigenvalue is the lower of its two 6-fold
+    ones, a whole-period assembly on another period against itself."""
+    s = six_fold.steps[0]
+    disc = six_fold.grid(s)
+    half = half_sector(disc)
+    six = {b.j: b for b in verdicts(disc, s.q, s.d_over_h)}
+    three = {b.j: b for b in verdicts(half, transfer(disc, s.q, half), s.d_over_h)}
+    assert sorted(six) == [0, 1, 2, 3] and sorted(three) == [0, 1]
+    for j, (a, b) in {0: (0, 3), 1: (1, 2)}.items():
+        low = min(six[a].lowest, six[b].lowest)
+        assert three[j].lowest == pytest.approx(low, rel=1e-6, abs=1e-9), j
+        assert three[j].harmonic % 3 in {j, -j % 3}          # |3k + j|
+
+
+def test_the_doubled_branch_against_its_own_bloch_blocks(doubled):
+    """with_stability: the 3-fold state's blocks j = 0, 1 at every step
+    (every angular perturbation of the disk); block 0 holds the 3-fold
+    sector pencil's eigenvalues (its modes even about theta = 0, another
+    assembly on another grid), and the verdict is stored and printed."""
+    sb = with_stability(doubled)
+    (s,), (st,) = sb.steps, sb.bloch.steps
+    assert st.d_over_h == s.d_over_h and [b.j for b in st.blocks] == [0, 1]
+    sector = sector_spectrum(sb.grid, s.q, s.d_over_h)
+    block0 = np.real(np.array(st.blocks[0].values))
+    for v in sector.values[:3]:
+        assert np.abs(block0 - v).min() < 1e-6 * abs(v) + 1e-9
+    assert st.stable == all(b.lowest > 0 for b in st.blocks)
+    d = sb.to_dict()
+    assert d["bloch"]["steps"][0]["bloch_min"] == [b.lowest for b in st.blocks]
+    assert doubled.bloch is None and "bloch" not in doubled.to_dict()
 
 
 @pytest.mark.parametrize("event, message", [

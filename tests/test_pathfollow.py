@@ -86,11 +86,36 @@ def test_equilibrated_factors_solve_a_badly_scaled_system():
         pf.Factors.of(np.zeros((3, 3)))
     with pytest.raises(pf.SingularMatrix):
         pf.Factors.of(np.array([[1.0, np.nan], [0.0, 1.0]]))
+    with pytest.raises(pf.SingularMatrix, match="pivot"):     # rank one: a zero pivot
+        pf.Factors.of(np.array([[1.0, 2.0], [2.0, 4.0]]))
 
 
-def test_real_factors_solve_a_complex_right_hand_side_as_its_parts():
+def test_equilibration_makes_every_row_and_column_peak_at_one():
+    """D_r A D_c has largest entry 1 in every row and every column (rows
+    first); without equilibration the scalings are 1 and the solve the same."""
+    rng = np.random.default_rng(3)
+    A = rng.standard_normal((12, 12)) * 10.0 ** rng.uniform(-5, 5, (12, 1))
+    F = pf.Factors.of(A)
+    scaled = F.r[:, None] * A * F.c[None, :]
+    assert np.allclose(np.abs(scaled).max(axis=0), 1.0, rtol=1e-14)
+    assert np.abs(scaled).max(axis=1).max() <= 1.0 + 1e-14
+    assert np.allclose(np.abs(F.r[:, None] * A).max(axis=1), 1.0, rtol=1e-14)
+    plain = pf.Factors.of(A, equilibrate=False)
+    assert np.array_equal(plain.r, np.ones(12)) and np.array_equal(plain.c, np.ones(12))
+    b = rng.standard_normal(12)
+    assert np.allclose(plain.solve(b), F.solve(b), rtol=1e-9, atol=0)
+
+
+def test_real_factors_solve_a_complex_right_hand_side_as_its_parts(monkeypatch):
     """A complex b (a vector or columns) against real factors: the complex
-    solution of A x = b, through the real LU (the factors stay real)."""
+    solution of A x = b, through the real LU (LAPACK sees only real
+    right-hand sides, so it never converts the factors to complex)."""
+    import pathfollow.linalg as linalg
+    seen = []
+    real_solve = linalg.sla.lu_solve
+    monkeypatch.setattr(linalg.sla, "lu_solve",
+                        lambda lu, b, **kw: seen.append(np.iscomplexobj(b)) or
+                        real_solve(lu, b, **kw))
     rng = np.random.default_rng(2)
     A = rng.standard_normal((20, 20))
     F = pf.Factors.of(A)
@@ -101,6 +126,10 @@ def test_real_factors_solve_a_complex_right_hand_side_as_its_parts():
         assert np.max(np.abs(A @ x - b)) < 1e-12 * np.linalg.cond(A)
         assert np.max(np.abs(x.imag - F.solve(b.imag))) < 1e-15 * np.abs(x).max()
     assert not np.iscomplexobj(F.lu[0])
+    assert seen and not any(seen)
+    C = A + 1j * rng.standard_normal((20, 20))          # complex factors: solved directly
+    b = rng.standard_normal(20) + 1j * rng.standard_normal(20)
+    assert np.max(np.abs(C @ pf.Factors.of(C).solve(b) - b)) < 1e-12 * np.linalg.cond(C)
 
 
 def test_bracketed_root_and_narrow():

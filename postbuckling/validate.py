@@ -54,12 +54,22 @@ def _e(value):
     return error_cell(value, FLOOR, digits=2)
 
 
+#: the reproducibility of the branch table's indicators: the energy identity
+#: of the same state reached along other continuation paths, or by the same
+#: path after a change that moves the states by Newton's tolerance, differs
+#: by a few 1e-6 (at 0.80 d_w 4.6e-6 to 5.0e-6; at 1.4 d_w on (80, 30, 18)
+#: 7e-6 and 5e-6 on 2026-12-20 and -21; one step of iterative refinement
+#: of the tangent moves it by 2.5e-6 at (128, 57, 32)): below this it is
+#: printed as the bound
+INDICATOR_FLOOR = 1e-5
+
+
 def _indicator(value):
-    """An indicator to one digit: the energy identity of the same state reached
-    along other continuation paths differs by a few per cent (at 0.80 d_w:
-    4.6e-6 to 5.0e-6; the state itself by ~1e-8, amplified by the punch
-    force's third derivative), so a second digit is not reproducible."""
-    return error_cell(value, FLOOR, digits=1)
+    """An indicator to one digit, or the bound below INDICATOR_FLOOR: the
+    state differs by ~1e-8 between paths, amplified by the punch force's
+    third derivative, so neither a second digit nor a value below a few
+    1e-6 is reproducible."""
+    return error_cell(value, INDICATOR_FLOOR, digits=1)
 
 
 def _pct(value, ref):
@@ -328,7 +338,9 @@ def render() -> str:
         "the same lift (d in units of the linear d_w), with each state's error indicators "
         "(`postbuckling.indicators`): the energy identity |F~ - dE/d delta| / F~ and the "
         "largest coefficient tail of W and Phi; converged: both within the default "
-        f"tolerances (energy_tol = {d.energy_tol:g}, tail_tol = {d.tail_tol:g}); stable: "
+        f"tolerances (energy_tol = {d.energy_tol:g}, tail_tol = {d.tail_tol:g}; below "
+        f"{INDICATOR_FLOOR:.0e}, which they do not reproduce from one path to another, "
+        "they are printed as bounds); stable: "
         "every eigenvalue of the sector's stability pencil nearest zero is positive "
         "(`postbuckling.sector`); grid: "
         "n_in, n_out, n_theta of the state (adaptive resolution).",

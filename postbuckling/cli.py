@@ -489,19 +489,16 @@ def _double(args) -> int:
         from tqdm import tqdm
         bar = tqdm(total=len(d_range), desc=f"{branch.m} -> {branch.m // 2}-fold", unit="lift",
                    file=sys.stderr)
+    tick = None if bar is None else (lambda n: (setattr(bar, "n", n), bar.refresh()))
     try:
         with computing():
             sb = follow_secondary(branch, doubling[0], d_range, rotate=rotate,
-                                  n_theta=args.n_theta,
-                                  progress=None if bar is None else
-                                  (lambda n: (setattr(bar, "n", n), bar.refresh())))
+                                  n_theta=args.n_theta, progress=tick)
             if args.stability and sb.steps:
                 if bar is not None:
                     bar.reset(total=len(sb.steps))
                     bar.set_description(f"{sb.symmetry}-fold Bloch stability")
-                sb = with_stability(sb, args.eigenvalues, args.backend,
-                                    progress=None if bar is None else
-                                    (lambda n: (setattr(bar, "n", n), bar.refresh())))
+                sb = with_stability(sb, args.eigenvalues, args.backend, progress=tick)
     finally:
         if bar is not None:
             bar.close()

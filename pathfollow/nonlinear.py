@@ -15,7 +15,10 @@ otherwise, after ``max_iter`` iterations, :class:`NewtonError`.  Options:
 (a chord step, the common case from a continuation predictor),
 ``settle`` keeps them once a full Newton step is below that scaled size and
 while the chord steps shrink the update tenfold (the last iterations of a
-quadratically converging solve, where a fresh Jacobian buys nothing),
+quadratically converging solve, where a fresh Jacobian buys nothing); a
+chord step that stalls below ``floor`` on factors whose chord step before
+shrank the update tenfold is the rounding floor (the factors contract, so
+the stall is rounding: the solve ends there, with no fresh Jacobian),
 ``damping``
 halves a step whose residual does not decrease, ``admissible`` refuses
 iterates outside the problem's domain (a trial step is shortened, a
@@ -126,8 +129,9 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
     settle : float
         Reuse the LU factors after a full step whose scaled update is at most
         ``settle``, while each chord step's update is at most a tenth of the
-        one before (0: never).  The solution is the same to within the
-        tolerance; fewer Jacobians are assembled.  Those chord steps do not
+        one before (0: never); a chord step below ``floor`` that stalls
+        after one that shrank tenfold is the rounding floor.  The solution
+        is the same to within the tolerance; fewer Jacobians are assembled.  Those chord steps do not
         count against ``max_iter`` (a refused one is not a step at all);
         they are bounded by 4 max_iter steps in all.
     damping : bool
@@ -155,6 +159,7 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
     factors = J = None
     size = np.inf
     age = 0
+    contracted = False      # the last settled chord step, on these factors, shrank tenfold
     reason = "the iterations ran out"
     it = spent = 0          # steps taken; steps that count against max_iter
     while spent < tolerances.max_iter and it < 4 * tolerances.max_iter:
@@ -203,20 +208,25 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
             factors_next = factors
         new_size = float(np.max(np.abs(step * dx) / s))
         settled_step = settle and not fresh and not chord
-        if settled_step and new_size > 0.1 * size:
+        stalled = settled_step and new_size > 0.1 * size
+        if stalled and not (contracted and new_size < tolerances.floor):
             factors = None                  # the chord step did not shrink: refresh J;
             it -= 1                         # not a step (a fresh one follows)
             spent -= 1
             continue
         if settled_step:
             spent -= 1                      # a settled chord step is free: it shrinks tenfold
+        contracted = settled_step and not stalled   # these factors contract tenfold
         x, F, norm, size = trial, Ft, nt, new_size
         age += 1
         if settle and step == 1.0 and size <= settle:
             factors_next = factors          # settled: a chord step is as good
         if step == 1.0 and size <= tolerances.tol:
             reason = "update below tol"
-        elif step == 1.0 and tolerances.tol < size < tolerances.floor and size > previous / 3:
+        elif stalled or (step == 1.0 and tolerances.tol < size < tolerances.floor
+                         and size > previous / 3):
+            # (stalled: below the floor on factors whose chord step shrank
+            # the update tenfold; the stall is rounding, not the factors)
             reason = "rounding floor"
         else:
             previous = size

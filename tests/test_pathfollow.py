@@ -2,6 +2,7 @@
 pseudo-arclength continuation with events, branch switching: on problems
 whose answers are known in closed form."""
 import math
+import zlib
 
 import numpy as np
 import pytest
@@ -502,6 +503,30 @@ def test_a_settle_chord_step_that_does_not_shrink_is_refused_for_a_fresh_jacobia
     settled = pf.newton(F, J, [1.0], tol, settle=1.0)
     assert settled.x[0] == pytest.approx(math.tan(0.5), rel=1e-13)
     assert len(calls) <= n_plain
+
+
+def test_a_settled_solve_ends_on_the_chord_step_that_stalls_at_the_rounding_floor():
+    """A residual with a rounding floor (noise of 1e-11, a hash of x): once
+    a chord step has shrunk the update tenfold on the kept factors, a chord
+    step that stalls below the floor is rounding, and the solve ends there
+    (no fresh Jacobian to confirm it: jacobian_age > 1), at the root to the
+    floor's accuracy and with fewer Jacobians than plain Newton."""
+    calls = []
+    noise = lambda x: 1e-11 * (zlib.crc32(np.asarray(x, float).tobytes()) / 2 ** 31 - 1)
+    F = lambda x: np.array([np.arctan(x[0]) - 0.5 + noise(x)])
+
+    def J(x):
+        calls.append(1)
+        return np.array([[1 / (1 + x[0] ** 2)]])
+    tol = pf.Tolerances(tol=1e-15, floor=1e-8, max_iter=40)
+    plain = pf.newton(F, J, [0.6], tol)
+    n_plain = len(calls)
+    calls.clear()
+    settled = pf.newton(F, J, [0.6], tol, settle=1e-1)
+    assert settled.converged and settled.reason == "rounding floor"
+    assert settled.x[0] == pytest.approx(math.tan(0.5), abs=1e-9)
+    assert settled.jacobian_age > 1 and len(calls) < n_plain
+    assert plain.reason == "rounding floor" and plain.jacobian_age == 1
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2, 3])

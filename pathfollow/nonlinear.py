@@ -108,7 +108,7 @@ def _default_scale(x):
 
 def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, scale=None,
            chord: bool = False, settle: float = 0.0, damping: bool = False,
-           admissible=None,
+           admissible=None, factors: Factors | None = None,
            equilibrate: bool = True, what: str = "", remedy: str = "") -> NewtonResult:
     """Solve ``residual(x) = 0`` by Newton's method from ``x0``.
 
@@ -139,6 +139,12 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
     admissible : callable(x) -> bool, optional
         False for an x outside the domain: a trial step is shortened (with
         ``damping``) and a converged x outside is a failure.
+    factors : Factors, optional
+        The LU factors of a Jacobian near x0 (e.g. at the state x0 was
+        predicted from): the first step is a chord step on them, kept as
+        ``settle`` keeps factors (it needs ``settle`` > 0 to go on with
+        them; a chord step that does not shrink tenfold takes a fresh
+        Jacobian).  The first step establishes no contraction of its own.
     equilibrate : bool
         Row and column equilibration before the LU (:class:`Factors`).
     what, remedy : str
@@ -156,7 +162,8 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
     F = np.asarray(residual(x), dtype=float)
     norm = float(np.abs(F).max())
     previous = np.inf
-    factors = J = None
+    J = None
+    rfloor = 0.0
     size = np.inf
     age = 0
     contracted = False      # the last settled chord step, on these factors, shrank tenfold
@@ -216,7 +223,8 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
             continue
         if settled_step:
             spent -= 1                      # a settled chord step is free: it shrinks tenfold
-        contracted = settled_step and not stalled   # these factors contract tenfold
+        # these factors contract tenfold (a first step on given factors: unknown)
+        contracted = settled_step and not stalled and np.isfinite(size)
         x, F, norm, size = trial, Ft, nt, new_size
         age += 1
         if settle and step == 1.0 and size <= settle:

@@ -2,17 +2,18 @@
 state itself (docs/postbuckling.md section 5).
 
 * The energy identity: at an equilibrium the indenter force is the slope of
-  the energy along the branch, F~ = dE/d delta.  Along the tangent t = dq/d
-  delta (G_q t = -G_delta, one solve with the converged Jacobian)
+  the energy along the branch, F~ = dE/d delta.  Between the equilibria
+  q_-+ at delta -+ h (Newton from q -+ h t, t = dq/d delta the tangent, on
+  the factors of the Jacobian at q)
 
-      dE/d delta = [E(q + h t, delta + h) - E(q - h t, delta - h)] / (2 h),
+      dE/d delta = [E(q_+, delta + h) - E(q_-, delta - h)] / (2 h),
 
-  exact to O(h^2) (h = 1e-4 delta: 1e-9 relative, below every tolerance).
+  exact to O(h^2) (h = 1e-3 delta: 4e-8 relative, below every tolerance).
   The gap |F~ - dE/d delta| / F~ is zero for the exact solution and falls
   with resolution (F~ comes from the shear at the punch, E from integrals
   over the whole sheet: two independent functionals).  With friction the
   identity is F~ = dE/d delta + D, D the friction's dissipation rate
-  (:func:`postbuckling.sliding.dissipation`, along the same tangent).
+  (:func:`postbuckling.sliding.dissipation`, along the secant of q_-+).
 * Coefficient tails: the Chebyshev (s) x cosine (m theta) coefficients of W
   and Phi on each patch; the radial tail is the largest of the last two
   Chebyshev rows relative to the largest coefficient, the angular tail the
@@ -31,10 +32,10 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from basestates import chebyshev
-from pathfollow import tangent
+from pathfollow import Factors, tangent
 
 from .fvk import Discretisation, jacobian
-from .newton import delta_column
+from .newton import LiftOff, NewtonError, delta_column, solve
 from .observables import energy
 from .sliding import dissipation
 
@@ -86,16 +87,45 @@ class EnergyBalance:
         return float(abs(F - self.slope - self.dissipation) / abs(F))
 
 
-def energy_balance(disc: Discretisation, q, delta: float, rel: float = 1e-4,
+#: the half-width h / delta of the energy's central difference between the
+#: equilibria at delta -+ h (measured at (80, 30, 16), d/h = 20: the
+#: truncation 4e-8 at 1e-3 against 4e-6 at 1e-2; the states' rounding 4e-7
+#: at 1e-4)
+REL = 1e-3
+
+
+def energy_balance(disc: Discretisation, q, delta: float, rel: float = REL,
                    J=None) -> EnergyBalance:
-    """dE/d delta and D along the branch's tangent (module docstring), the
-    tangent solved with the Jacobian at (q, delta) itself: a Jacobian from
-    elsewhere (Newton's last, at the iterate before q) would make the value
-    depend on the path that reached q.  ``J``: that Jacobian (or its
-    :class:`pathfollow.Factors`), when the caller has it already."""
+    """dE/d delta and D at a state, between the equilibria q_-+ at delta -+ h
+    (h = rel delta):
+
+        dE/d delta = [E(q_+, delta + h) - E(q_-, delta - h)] / (2 h),
+        D = D(q; (q_+ - q_-) / (2 h)),
+
+    exact to O(h^2).  q_-+ are Newton's from q -+ h t (t = dq/d delta: G_q t
+    = -G_delta) on the LU factors of G_q at (q, delta) itself, chord steps
+    (a fresh Jacobian only if they do not contract), so that the value does
+    not depend on the path that reached q.  The tangent alone is not used
+    for the slope: it is the solve of an ill-conditioned system (collocated
+    fourth derivatives) whose forward error reaches 2e-5 in the top modes
+    where the states are good to 1e-10, and the slope along it carried that
+    (3e-6 .. 8e-6 at one state solved from four starts; between converged
+    states 5e-8).  Where q_-+ do not converge (a fold in delta at hand, h
+    too long) h is cut tenfold, then the slope is the tangent's,
+    [E(q + h t, delta + h) - E(q - h t, delta - h)] / (2 h).  ``J``: the
+    Jacobian at (q, delta) or its :class:`pathfollow.Factors`, when the
+    caller has it already."""
     J = jacobian(disc, q, delta) if J is None else J
-    t = tangent(J, delta_column(disc))
-    h = rel * delta
+    factors = J if isinstance(J, Factors) else Factors.of(J)
+    t = tangent(factors, delta_column(disc))
+    for h in (rel * delta, 0.1 * rel * delta):
+        try:
+            plus, minus = (solve(disc, q + sign * h * t, delta + sign * h, factors=factors).q
+                           for sign in (1.0, -1.0))
+        except (NewtonError, LiftOff):
+            continue
+        slope = (energy(disc, plus, delta + h) - energy(disc, minus, delta - h)) / (2 * h)
+        return EnergyBalance(float(slope), float(dissipation(disc, q, (plus - minus) / (2 * h))))
     slope = (energy(disc, q + h * t, delta + h) - energy(disc, q - h * t, delta - h)) / (2 * h)
     return EnergyBalance(float(slope), float(dissipation(disc, q, t)))
 

@@ -92,11 +92,12 @@ SETTLE = 1e-3
 
 
 def solve(disc: Discretisation, q0, delta: float, tol: float = 1e-10,
-          max_iter: int = 12) -> Solution:
-    """Newton at fixed delta from q0."""
+          max_iter: int = 12, factors=None) -> Solution:
+    """Newton at fixed delta from q0 (``factors``: the LU factors of a
+    Jacobian near q0 to start on, ``pathfollow.newton``'s)."""
     r = newton(lambda q: residual(disc, q, delta), lambda q: jacobian(disc, q, delta), q0,
                _tolerances(tol, max_iter), scale=lambda q: _scale(disc, q), settle=SETTLE,
-               what=f"near d/h = {delta:.6g}", remedy=_REMEDY)
+               factors=factors, what=f"near d/h = {delta:.6g}", remedy=_REMEDY)
     return _accepted(disc, r.x, delta, r.iterations, r.residual, _last_jacobian(r))
 
 

@@ -54,21 +54,21 @@ def _e(value):
     return error_cell(value, FLOOR, digits=2)
 
 
-#: the reproducibility of the branch table's indicators: the energy identity
-#: of the same state reached along other continuation paths, or by the same
-#: path after a change that moves the states by Newton's tolerance, differs
-#: by a few 1e-6 (at 0.80 d_w 4.6e-6 to 5.0e-6; at 1.4 d_w on (80, 30, 18)
-#: 7e-6 and 5e-6 on 2026-12-20 and -21; one step of iterative refinement
-#: of the tangent moves it by 2.5e-6 at (128, 57, 32)): below this it is
-#: printed as the bound
+#: the reproducibility of the branch table's indicators.  Along the tangent
+#: (until 2026-12-21) the energy identity of one state varied by a few 1e-6
+#: with the path that reached it (3.2e-6 .. 8.2e-6 at (80, 30, 16), d/h = 20:
+#: the tangent's error along the Jacobian's near-null Airy mode,
+#: docs/postbuckling.md section 5, "Reproducibility"); between the
+#: equilibria at delta -+ h it varies by 7e-8 there.  The table keeps the
+#: floor until it has been regenerated on more than one machine: below it
+#: an identity is printed as the bound
 INDICATOR_FLOOR = 1e-5
 
 
 def _indicator(value):
-    """An indicator to one digit, or the bound below INDICATOR_FLOOR: the
-    state differs by ~1e-8 between paths, amplified by the punch force's
-    third derivative, so neither a second digit nor a value below a few
-    1e-6 is reproducible."""
+    """An indicator to one digit, or the bound below INDICATOR_FLOOR (the
+    tails and the identity of states reached along other paths differ in
+    their second digit)."""
     return error_cell(value, INDICATOR_FLOOR, digits=1)
 
 

@@ -529,6 +529,30 @@ def test_a_settled_solve_ends_on_the_chord_step_that_stalls_at_the_rounding_floo
     assert plain.reason == "rounding floor" and plain.jacobian_age == 1
 
 
+def test_given_factors_start_the_solve_and_a_fresh_jacobian_follows_when_they_do_not_contract():
+    """factors=: the first step is a chord step on them.  The factors of the
+    Jacobian at a nearby root (arctan x = 0.5 from that of 0.5 + 1e-4) carry
+    the solve with no Jacobian at all; the factors of a matrix ten times too
+    large do not contract (each step a tenth of the distance), so the solve
+    takes a fresh Jacobian, and reaches the same root."""
+    calls = []
+    F = lambda x: np.array([np.arctan(x[0]) - 0.5])
+
+    def J(x):
+        calls.append(1)
+        return np.array([[1 / (1 + x[0] ** 2)]])
+    tol = pf.Tolerances(tol=1e-14, floor=1e-8, max_iter=20)
+    near = math.tan(0.5 + 1e-4)
+    good = pf.Factors.of(J([near]))
+    calls.clear()
+    res = pf.newton(F, J, [near], tol, settle=1e-2, factors=good)
+    assert res.x[0] == pytest.approx(math.tan(0.5), rel=1e-14) and calls == []
+    bad = pf.Factors.of(10 * J([near]))
+    calls.clear()
+    res = pf.newton(F, J, [near], tol, settle=1e-2, factors=bad)
+    assert res.x[0] == pytest.approx(math.tan(0.5), rel=1e-14) and len(calls) >= 1
+
+
 @pytest.mark.parametrize("seed", [0, 1, 2, 3])
 def test_the_factors_give_numpys_log_determinant_after_equilibration(seed):
     rng = np.random.default_rng(seed)

@@ -222,17 +222,18 @@ def test_energy_identity_falls_with_the_radial_resolution():
 
 
 def test_energy_identity_is_a_property_of_the_state_not_of_its_path():
-    """The same state reached along three continuation paths: the energy
-    identity (its tangent from the Jacobian at the state) agrees to the one
-    digit the README prints.  The states themselves differ by ~3e-11 (the
-    rounding floor of the discrete problem: two more Newton steps leave it),
-    and the gap answers to that by +-6 % (measured 2026-12-19 with numpy 2.4.6:
-    5.2e-6, 4.9e-6, 4.7e-6; 4.6e-6 to 5.0e-6 on an earlier machine)."""
+    """The same state reached along three continuation paths: the states
+    differ by ~5e-11 (the rounding floor of the discrete problem), and the
+    energy identity, between the equilibria at delta -+ h, by 2e-4 of
+    itself (measured 2026-12-21: 4.9693e-6, 4.9696e-6, 4.9704e-6).  Along
+    the tangent (until then) it answered to the states' rounding by +-6 %
+    (5.2e-6, 4.9e-6, 4.7e-6): the tangent's error along the Jacobian's
+    near-null Airy mode (docs/postbuckling.md section 5)."""
     from postbuckling.indicators import indicators
     one = discretisation(FIG2, 7, Settings(), 1)
     gaps = []
     for targets in ([12.29], [6.0, 12.29], [0.3, 1.0, 3.0, 12.29]):
         s = axisymmetric_branch(one, targets)[-1]
         gaps.append(indicators(one, s.q, 12.29, force(one, s.q)).energy_gap)
-    assert max(gaps) - min(gaps) < 0.25 * min(gaps), gaps
+    assert max(gaps) - min(gaps) < 0.01 * min(gaps), gaps
     assert 1e-6 < min(gaps) < 1e-5, gaps          # the discretisation error, not noise

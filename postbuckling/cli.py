@@ -502,9 +502,9 @@ def _double(args) -> int:
     finally:
         if bar is not None:
             bar.close()
-    text = json.dumps(jsonable(sb.to_dict()), indent=1) if args.json else _double_text(sb)
-    if args.out and not save(args.out, lambda tmp: _write_text(tmp, json.dumps(
-            jsonable(sb.to_dict()), indent=1)), text):
+    as_json = json.dumps(jsonable(sb.to_dict()), indent=1) if args.json or args.out else ""
+    text = as_json if args.json else _double_text(sb)
+    if args.out and not save(args.out, lambda tmp: _write_text(tmp, as_json), text):
         return EXIT_WRITE
     print(text)
     unresolved = [s for s in sb.steps if not (s.converged and s.feasible)]

@@ -178,15 +178,23 @@ class Analyses:
         self.disc, self.keep = disc, keep
         self._done = []                     # [(key, (J, spectrum)), ...], newest last
 
-    def __call__(self, point) -> tuple:
+    def _kept(self, point):
         key = (float(point.p), np.asarray(point.x).tobytes())
-        for k, value in self._done:
-            if k == key:
-                return value
+        return key, next((value for k, value in self._done if k == key), None)
+
+    def __call__(self, point) -> tuple:
+        key, value = self._kept(point)
+        if value is not None:
+            return value
         J = jacobian(self.disc, point.x, point.p)
         value = (J, sector_spectrum(self.disc, point.x, point.p, J))
         self._done = (self._done + [(key, value)])[-self.keep:]
         return value
+
+    def jacobian(self, point) -> np.ndarray:
+        """J at the point: the kept one, else assembled (no spectrum)."""
+        value = self._kept(point)[1]
+        return value[0] if value is not None else jacobian(self.disc, point.x, point.p)
 
 
 def log_det(J) -> tuple:
@@ -234,7 +242,7 @@ class SectorWatch:
         self.analyses = Analyses(disc) if analyses is None else analyses
 
     def _J(self, point):
-        return self.analyses(point)[0]
+        return self.analyses.jacobian(point)
 
     def _spectrum(self, point) -> SectorSpectrum:
         return self.analyses(point)[1]

@@ -95,6 +95,11 @@ def test_analyses_compute_each_state_once_and_only_that_state(monkeypatch):
     memo(Point(d + 0.1, q))
     memo(Point(d, q))                       # evicted (keep = 2): computed again
     assert len(calls) == 4
+    spectra = []
+    monkeypatch.setattr(sector, "sector_spectrum", lambda *a: spectra.append(1))
+    assert memo.jacobian(Point(d, q)) is memo(Point(d, q))[0] and len(calls) == 4
+    assert not np.array_equal(memo.jacobian(Point(d, other)), J_ref)   # its own state's
+    assert len(calls) == 5 and spectra == []     # not kept: J alone, no spectrum
 
 
 def test_the_lowest_sector_eigenvalue_crosses_zero_at_the_bifurcation():

@@ -63,7 +63,7 @@ def tangent(jacobian, dp, equilibrate: bool = True) -> np.ndarray:
 
 
 def bordered(residual, jacobian, dp, tolerances: Tolerances = Tolerances(), *, scale=None,
-             settle: float = 0.0, what: str = "", remedy: str = ""):
+             settle: float = 0.0, broyden: int = 0, what: str = "", remedy: str = ""):
     """The bordered corrector of a problem G(x, p) = 0 (for :func:`arclength`
     and :func:`switch`): Newton on z = (x, p) for
 
@@ -73,7 +73,7 @@ def bordered(residual, jacobian, dp, tolerances: Tolerances = Tolerances(), *, s
     ``jacobian(x, p)`` (G_x) and ``dp(x, p)`` (G_p) are the problem's; the
     scale of p in the update is max(1, |p|).  Returns ``correct(guess_x,
     guess_p, row_x, row_p, target) -> Point`` whose ``result`` is the
-    NewtonResult on z; ``settle``: as in :func:`pathfollow.newton`.  A row
+    NewtonResult on z; ``settle``, ``broyden``: as in :func:`pathfollow.newton`.  A row
     that fixes p alone (row_x = 0) is the natural corrector: Newton on x at
     p = target / row_p exactly (the point's p is that value, bit for bit)."""
     def correct(guess_x, guess_p, row_x, row_p, target):
@@ -82,7 +82,8 @@ def bordered(residual, jacobian, dp, tolerances: Tolerances = Tolerances(), *, s
         if row_p and not np.any(row_x):
             p = float(target / row_p)
             res = newton(lambda x: residual(x, p), lambda x: jacobian(x, p), guess_x,
-                         tolerances, scale=scale, settle=settle, what=what, remedy=remedy)
+                         tolerances, scale=scale, settle=settle, broyden=broyden, what=what,
+                         remedy=remedy)
             return Point(p, res.x, res)
 
         def F(z):
@@ -97,7 +98,7 @@ def bordered(residual, jacobian, dp, tolerances: Tolerances = Tolerances(), *, s
             return np.append(np.broadcast_to(inner, (n,)), max(1.0, abs(z[n])))
 
         res = newton(F, K, np.append(guess_x, guess_p), tolerances, scale=size,
-                     settle=settle, what=what, remedy=remedy)
+                     settle=settle, broyden=broyden, what=what, remedy=remedy)
         return Point(float(res.x[n]), res.x[:n], res)
     return correct
 

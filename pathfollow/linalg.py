@@ -1,4 +1,5 @@
-"""Dense LU factors, optionally after row and column equilibration.
+"""Dense LU factors, optionally after row and column equilibration, and
+Broyden's rank-one updates on them.
 
 Collocation matrices mix rows of fourth derivatives with boundary rows and
 unknowns of very different size (the 2-D FvK rows and the Airy unknowns
@@ -14,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-__all__ = ["Factors", "SingularMatrix"]
+__all__ = ["Factors", "Broyden", "SingularMatrix"]
 
 
 class SingularMatrix(np.linalg.LinAlgError):
@@ -89,3 +90,38 @@ class Factors:
         swaps = int(np.count_nonzero(piv != np.arange(len(piv))))
         sign = float(np.prod(np.sign(u))) * (-1.0) ** swaps
         return sign, float(np.log(np.abs(u)).sum() - np.log(self.r).sum() - np.log(self.c).sum())
+
+
+@dataclass(frozen=True)
+class Broyden:
+    """The LU factors of a Jacobian B_0 with Broyden's rank-one updates: the
+    inverse of B_k = B_(k-1) + (y_k - B_(k-1) s_k) w_k^T / (w_k . s_k),
+    applied by Sherman and Morrison,
+
+        H_k v = H_(k-1) v + c_k (w_k . H_(k-1) v) / d_k,
+        c_k = s_k - H_(k-1) y_k,   d_k = w_k . H_(k-1) y_k,
+
+    for the steps s_k and the residual changes y_k = F(x + s_k) - F(x)
+    (Broyden's "good" update with the weight w_k, e.g. s_k scaled by the
+    unknowns' size).  B_k agrees with the secant y_k on s_k: where the factors'
+    error along a direction is as large as the step (a near-null mode whose
+    Jacobian carries rounding of its size), one secant corrects it.
+    """
+    factors: Factors
+    updates: tuple = ()                 # ((c_k, w_k, d_k), ...)
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        """``H_k b``."""
+        z = self.factors.solve(b)
+        for c, w, d in self.updates:
+            z = z + c * ((w @ z) / d)
+        return z
+
+    def updated(self, s, y, w) -> "Broyden":
+        """These factors with one more update (s, y, w); themselves when the
+        update is singular (|d| below 1e-12 |w . s|, or not finite)."""
+        Hy = self.solve(y)
+        d = float(w @ Hy)
+        if not (np.isfinite(d) and abs(d) > 1e-12 * abs(float(w @ s))):
+            return self
+        return Broyden(self.factors, self.updates + ((s - Hy, w, d),))

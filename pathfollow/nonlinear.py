@@ -19,7 +19,9 @@ quadratically converging solve, where a fresh Jacobian buys nothing); a
 chord step that stalls below ``floor`` on factors whose chord step before
 shrank the update tenfold is the rounding floor (the factors contract, so
 the stall is rounding: the solve ends there, with no fresh Jacobian),
-``damping``
+``broyden`` adds Broyden's rank-one update of kept factors from each
+step's secant (factors wrong along one direction, e.g. a near-null mode
+whose Jacobian carries rounding of its size, then contract), ``damping``
 halves a step whose residual does not decrease, ``admissible`` refuses
 iterates outside the problem's domain (a trial step is shortened, a
 converged one is a failure).
@@ -30,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .linalg import Factors, SingularMatrix
+from .linalg import Broyden, Factors, SingularMatrix
 
 __all__ = ["Tolerances", "NewtonResult", "NewtonError", "newton"]
 
@@ -102,13 +104,18 @@ class NewtonError(RuntimeError):
         self.result = result
 
 
+def _lu(J, factors):
+    """The LU factors of the result's Jacobian J (None without one)."""
+    return factors.factors if J is not None and factors is not None else None
+
+
 def _default_scale(x):
     return max(1.0, float(np.abs(x).max()))
 
 
 def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, scale=None,
            chord: bool = False, settle: float = 0.0, damping: bool = False,
-           admissible=None, factors: Factors | None = None,
+           admissible=None, factors: Factors | None = None, broyden: int = 0,
            equilibrate: bool = True, what: str = "", remedy: str = "") -> NewtonResult:
     """Solve ``residual(x) = 0`` by Newton's method from ``x0``.
 
@@ -145,6 +152,13 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
         ``settle`` keeps factors (it needs ``settle`` > 0 to go on with
         them; a chord step that does not shrink tenfold takes a fresh
         Jacobian).  The first step establishes no contraction of its own.
+    broyden : int
+        While factors are kept (``chord``, ``settle``, ``factors``), each step
+        above ``floor`` adds Broyden's rank-one update of them from its
+        secant, up to this many (:class:`pathfollow.Broyden`; 0: plain
+        chord steps).  Where the factors' error along one direction is of
+        the size of the step (a near-null mode of an ill-conditioned
+        Jacobian), the chord steps then contract instead of stalling.
     equilibrate : bool
         Row and column equilibration before the LU (:class:`Factors`).
     what, remedy : str
@@ -163,10 +177,13 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
     norm = float(np.abs(F).max())
     previous = np.inf
     J = None
+    if factors is not None and not isinstance(factors, Broyden):
+        factors = Broyden(factors)
     rfloor = 0.0
     size = np.inf
     age = 0
     contracted = False      # the last settled chord step, on these factors, shrank tenfold
+    updated = False         # the factors of the next step have a new Broyden update
     reason = "the iterations ran out"
     it = spent = 0          # steps taken; steps that count against max_iter
     while spent < tolerances.max_iter and it < 4 * tolerances.max_iter:
@@ -178,7 +195,7 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
             age = 0
             J = np.asarray(jacobian(x), dtype=float)
             try:
-                factors = Factors.of(J, equilibrate)
+                factors = Broyden(Factors.of(J, equilibrate))
             except SingularMatrix as exc:
                 reason = f"a singular Jacobian ({exc})"
                 break
@@ -215,7 +232,10 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
             factors_next = factors
         new_size = float(np.max(np.abs(step * dx) / s))
         settled_step = settle and not fresh and not chord
-        stalled = settled_step and new_size > 0.1 * size
+        # the first step after a Broyden update corrects the step before it
+        # (by up to its size): it must only be shorter; the next one shrinks
+        probation = settled_step and updated
+        stalled = settled_step and new_size > (1.0 if probation else 0.1) * size
         if stalled and not (contracted and new_size < tolerances.floor):
             factors = None                  # the chord step did not shrink: refresh J;
             it -= 1                         # not a step (a fresh one follows)
@@ -223,12 +243,20 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
             continue
         if settled_step:
             spent -= 1                      # a settled chord step is free: it shrinks tenfold
-        # these factors contract tenfold (a first step on given factors: unknown)
-        contracted = settled_step and not stalled and np.isfinite(size)
+        # these factors contract: the step shrank tenfold (a first step on
+        # given factors has nothing to shrink from)
+        contracted = settled_step and np.isfinite(size) and new_size <= 0.1 * size
+        taken, change = trial - x, Ft - F
         x, F, norm, size = trial, Ft, nt, new_size
         age += 1
         if settle and step == 1.0 and size <= settle:
             factors_next = factors          # settled: a chord step is as good
+        updated = False
+        if factors_next is not None and len(factors_next.updates) < broyden \
+                and size > tolerances.floor:  # (below it the secant is rounding)
+            before = factors_next
+            factors_next = factors_next.updated(taken, change, taken / s ** 2)
+            updated = factors_next is not before
         if step == 1.0 and size <= tolerances.tol:
             reason = "update below tol"
         elif stalled or (step == 1.0 and tolerances.tol < size < tolerances.floor
@@ -243,8 +271,8 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
         if admissible is not None and not admissible(x):
             reason = "converged outside the domain"
             break
-        return NewtonResult(x, it, norm, size, True, reason, tolerances, J, factors, age)
-    last = NewtonResult(x, it, norm, size, False, reason, tolerances, J, factors, age)
+        return NewtonResult(x, it, norm, size, True, reason, tolerances, J, _lu(J, factors), age)
+    last = NewtonResult(x, it, norm, size, False, reason, tolerances, J, _lu(J, factors), age)
     raise NewtonError(f"Newton did not converge{' ' + what if what else ''}: {reason} after "
                       f"{it} iterations (last update {size:.2e} of the unknowns' size, "
                       f"residual {norm:.2e})" + (f". {remedy}" if remedy else ""), last)

@@ -89,6 +89,11 @@ _REMEDY = "reduce the step or raise the resolution"
 #: below this scaled update Newton keeps its LU factors while the chord steps
 #: shrink tenfold (pathfollow.newton's ``settle``)
 SETTLE = 1e-3
+#: and adds up to this many Broyden updates to them (pathfollow.Broyden): the
+#: Jacobian's near-null Airy mode carries rounding of its size, so a chord
+#: step on it stalls where one secant corrects it (docs/postbuckling.md
+#: section 5, "Reproducibility")
+BROYDEN = 4
 
 
 def solve(disc: Discretisation, q0, delta: float, tol: float = 1e-10,
@@ -97,7 +102,8 @@ def solve(disc: Discretisation, q0, delta: float, tol: float = 1e-10,
     Jacobian near q0 to start on, ``pathfollow.newton``'s)."""
     r = newton(lambda q: residual(disc, q, delta), lambda q: jacobian(disc, q, delta), q0,
                _tolerances(tol, max_iter), scale=lambda q: _scale(disc, q), settle=SETTLE,
-               factors=factors, what=f"near d/h = {delta:.6g}", remedy=_REMEDY)
+               broyden=BROYDEN, factors=factors, what=f"near d/h = {delta:.6g}",
+               remedy=_REMEDY)
     return _accepted(disc, r.x, delta, r.iterations, r.residual, _last_jacobian(r))
 
 
@@ -107,8 +113,8 @@ def corrector(disc: Discretisation, tol: float = 1e-10, max_iter: int = 12):
     ``result`` is the :class:`Solution`."""
     raw = bordered(lambda q, d: residual(disc, q, d), lambda q, d: jacobian(disc, q, d),
                    lambda q, d: delta_column(disc), _tolerances(tol, max_iter),
-                   scale=lambda q: _scale(disc, q), settle=SETTLE, what="(continuation step)",
-                   remedy=_REMEDY)
+                   scale=lambda q: _scale(disc, q), settle=SETTLE, broyden=BROYDEN,
+                   what="(continuation step)", remedy=_REMEDY)
 
     def correct(q, delta, row_q, row_delta, target) -> Point:
         p = raw(q, delta, row_q, row_delta, target)

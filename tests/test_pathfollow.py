@@ -553,6 +553,44 @@ def test_given_factors_start_the_solve_and_a_fresh_jacobian_follows_when_they_do
     assert res.x[0] == pytest.approx(math.tan(0.5), rel=1e-14) and len(calls) >= 1
 
 
+def test_broyden_updates_correct_factors_that_are_wrong_along_one_direction():
+    """Factors of the identity for F = (2 x + x^2 / 10 - 1, x_1 - 2), whose
+    Jacobian is 2 + x / 5 along x_0: the chord steps overshoot by a factor
+    two there and do not contract (a fresh Jacobian is needed), while one
+    secant (broyden > 0) corrects the factors and the solve converges on
+    them alone, to the same root."""
+    calls = []
+    F = lambda x: np.array([2 * x[0] + 0.1 * x[0] ** 2 - 1, x[1] - 2.0])
+
+    def J(x):
+        calls.append(1)
+        return np.array([[2 + 0.2 * x[0], 0.0], [0.0, 1.0]])
+    root = (-2 + math.sqrt(4.4)) / 0.2
+    tol = pf.Tolerances(tol=1e-14, floor=1e-9, max_iter=20)
+    eye = pf.Factors.of(np.eye(2))
+    plain = pf.newton(F, J, [0.47, 2.0], tol, settle=1.0, factors=eye)
+    assert plain.x[0] == pytest.approx(root, rel=1e-13) and len(calls) >= 1
+    calls.clear()
+    res = pf.newton(F, J, [0.47, 2.0], tol, settle=1.0, factors=eye, broyden=3)
+    assert res.x[0] == pytest.approx(root, rel=1e-13) and res.x[1] == 2.0
+    assert calls == [] and res.jacobian is None
+
+
+def test_the_broyden_factors_are_the_secant_on_their_step():
+    """B_1 = B_0 + (y - B_0 s) w^T / (w . s): H_1 y = s (the secant), and on
+    a vector orthogonal to w, H_1 = H_0 (Sherman-Morrison)."""
+    rng = np.random.default_rng(1)
+    A = rng.standard_normal((5, 5)) + 5 * np.eye(5)
+    s, y, w = rng.standard_normal(5), rng.standard_normal(5), rng.standard_normal(5)
+    b0 = pf.Broyden(pf.Factors.of(A))
+    b1 = b0.updated(s, y, w)
+    assert b1.solve(y) == pytest.approx(s, rel=1e-12)
+    B1 = A + np.outer(y - A @ s, w) / (w @ s)
+    v = rng.standard_normal(5)
+    assert b1.solve(v) == pytest.approx(np.linalg.solve(B1, v), rel=1e-10)
+    assert b0.updated(s, A @ s, np.zeros(5)) is b0          # w . H y = 0: no update
+
+
 @pytest.mark.parametrize("seed", [0, 1, 2, 3])
 def test_the_factors_give_numpys_log_determinant_after_equilibration(seed):
     rng = np.random.default_rng(seed)

@@ -589,6 +589,22 @@ def test_the_broyden_factors_are_the_secant_on_their_step():
     v = rng.standard_normal(5)
     assert b1.solve(v) == pytest.approx(np.linalg.solve(B1, v), rel=1e-10)
     assert b0.updated(s, A @ s, np.zeros(5)) is b0          # w . H y = 0: no update
+    small = b0.updated(s, 0.1 * (A @ s), w)                 # w . H y = w . s / 10: updated
+    assert small is not b0 and small.solve(0.1 * (A @ s)) == pytest.approx(s, rel=1e-12)
+
+
+def test_a_stall_below_the_floor_on_factors_that_never_contracted_takes_a_fresh_jacobian():
+    """Factors ten times too large, from a start 1e-9 off the root: each chord
+    step is nine tenths of the one before, below the floor; no step has
+    shown that the factors contract, so the stall is not taken for
+    rounding: a fresh Jacobian, and the root to 1e-15."""
+    F = lambda x: np.array([np.arctan(x[0]) - 0.5])
+    J = lambda x: np.array([[1 / (1 + x[0] ** 2)]])
+    root = math.tan(0.5)
+    bad = pf.Factors.of(10 * J([root]))
+    tol = pf.Tolerances(tol=1e-15, floor=1e-8, max_iter=20)
+    res = pf.newton(F, J, [root + 1e-9], tol, settle=1.0, factors=bad)
+    assert res.x[0] == pytest.approx(root, abs=1e-15) and res.jacobian is not None
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2, 3])

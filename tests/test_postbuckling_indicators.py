@@ -60,3 +60,72 @@ def test_an_envelope_that_does_not_fall_says_nothing():
     spectrum = np.where(np.arange(13) % 2 == 0, 0.5 ** np.arange(13.0), 0.0)
     assert 21 <= length_for(spectrum, 0.99 * 2.0 ** -20) <= 24
     assert length_for(np.zeros(8), 1e-4) is None
+
+
+FRICTION = Problem(nu=0.47, x0=0.32, A=33.5, tau=2.0, slip="complete")
+
+
+@pytest.fixture(scope="module")
+def sliding_state():
+    """The axisymmetric state of the sheet with friction at d/h = 8 (n_in = 64)."""
+    from postbuckling.axisymmetric import axisymmetric_branch
+    disc = Discretisation(FRICTION, 5, 64, 24, 1)
+    return disc, axisymmetric_branch(disc, [8.0])[0]
+
+
+def test_the_energy_balance_is_between_equilibria_solved_on_the_factors_at_the_state(
+        sliding_state, monkeypatch):
+    """The equilibria at delta -+ h (h = REL delta) start on the LU at the state
+    (given as the Jacobian or as its Factors: the same balance) and need no
+    Jacobian of their own (Broyden's updates carry them); both ends are
+    equilibria: F~ = dE/d delta + D there to the discretisation's error."""
+    from pathfollow import Factors
+    import postbuckling.newton as pn
+    from postbuckling import indicators as ind
+    from postbuckling.fvk import jacobian
+    from postbuckling.observables import force
+    disc, s = sliding_state
+    J = jacobian(disc, s.q, s.delta)
+    calls, lifts = [], []
+    real_jacobian, real_solve = pn.jacobian, ind.solve
+    monkeypatch.setattr(pn, "jacobian", lambda *a: calls.append(1) or real_jacobian(*a))
+    monkeypatch.setattr(ind, "solve", lambda d, q, delta, **kw: lifts.append(delta)
+                        or real_solve(d, q, delta, **kw))
+    a = ind.energy_balance(disc, s.q, s.delta, J=J)
+    b = ind.energy_balance(disc, s.q, s.delta, J=Factors.of(J))
+    assert calls == [] and a == b
+    h = ind.REL * s.delta
+    assert lifts[:2] == [pytest.approx(s.delta + h, rel=1e-15), pytest.approx(s.delta - h,
+                                                                              rel=1e-15)]
+    F = force(disc, s.q)
+    assert a.gap(F) < 1e-5 and a.dissipation > 0.1 * F
+
+
+def test_the_energy_balance_falls_back_on_a_shorter_step_then_on_the_tangent(
+        sliding_state, monkeypatch):
+    """Where the equilibria at delta -+ h do not converge, h is cut tenfold,
+    then the slope is the tangent's difference (an estimate of the same
+    slope: within 1e-5 of F~ here, as between the equilibria)."""
+    from postbuckling import indicators as ind
+    from postbuckling.newton import NewtonError
+    from postbuckling.observables import force
+    disc, s = sliding_state
+    lifts = []
+
+    def fails(d, q, delta, **kw):
+        lifts.append(delta)
+        raise NewtonError("no equilibrium here")
+    monkeypatch.setattr(ind, "solve", fails)
+    b = ind.energy_balance(disc, s.q, s.delta)
+    h = ind.REL * s.delta
+    assert lifts == [pytest.approx(s.delta + h, rel=1e-15),
+                     pytest.approx(s.delta + 0.1 * h, rel=1e-15)]
+    F = force(disc, s.q)
+    assert b.gap(F) < 1e-5 and b.dissipation > 0.1 * F
+    monkeypatch.undo()
+    between = ind.energy_balance(disc, s.q, s.delta)
+    assert b.slope == pytest.approx(between.slope, rel=1e-5)
+    # D answers to the states' rounding through the Airy function (measured
+    # 2026-12-21: 25.7860-25.7862 between the equilibria from two paths,
+    # 25.7863-25.7865 along their tangents; D / F~ = 0.16)
+    assert b.dissipation == pytest.approx(between.dissipation, rel=1e-4)

@@ -10,6 +10,22 @@ import pytest
 import pathfollow as pf
 
 
+def _counting(F, J):
+    calls = []
+
+    def jac(x):
+        calls.append(1)
+        return J(x)
+    return jac, calls
+
+
+def _arctan(noise=lambda x: 0.0):
+    """arctan x = 1/2 (plus ``noise(x)``), its Jacobian counting its calls."""
+    F = lambda x: np.array([np.arctan(x[0]) - 0.5 + noise(x)])
+    jac, calls = _counting(F, lambda x: np.array([[1 / (1 + x[0] ** 2)]]))
+    return F, jac, calls
+
+
 def _sqrt2(**kw):
     return pf.newton(lambda x: x ** 2 - 2, lambda x: np.array([[2 * x[0]]]), [1.0], **kw)
 
@@ -490,12 +506,7 @@ def test_a_settle_chord_step_that_does_not_shrink_is_refused_for_a_fresh_jacobia
     """A chord step whose update is not a tenth of the last is not taken: the
     solve never costs more Jacobians than plain Newton (here settle applies
     from the first step, where the chord steps cannot contract tenfold)."""
-    calls = []
-    F = lambda x: np.array([np.arctan(x[0]) - 0.5])
-
-    def J(x):
-        calls.append(1)
-        return np.array([[1 / (1 + x[0] ** 2)]])
+    F, J, calls = _arctan()
     tol = pf.Tolerances(tol=1e-13, floor=1e-8, max_iter=40)
     plain = pf.newton(F, J, [1.0], tol)
     n_plain = len(calls)
@@ -511,13 +522,8 @@ def test_a_settled_solve_ends_on_the_chord_step_that_stalls_at_the_rounding_floo
     step that stalls below the floor is rounding, and the solve ends there
     (no fresh Jacobian to confirm it: jacobian_age > 1), at the root to the
     floor's accuracy and with fewer Jacobians than plain Newton."""
-    calls = []
-    noise = lambda x: 1e-11 * (zlib.crc32(np.asarray(x, float).tobytes()) / 2 ** 31 - 1)
-    F = lambda x: np.array([np.arctan(x[0]) - 0.5 + noise(x)])
-
-    def J(x):
-        calls.append(1)
-        return np.array([[1 / (1 + x[0] ** 2)]])
+    F, J, calls = _arctan(lambda x: 1e-11 * (zlib.crc32(np.asarray(x, float).tobytes())
+                                             / 2 ** 31 - 1))
     tol = pf.Tolerances(tol=1e-15, floor=1e-8, max_iter=40)
     plain = pf.newton(F, J, [0.6], tol)
     n_plain = len(calls)
@@ -535,12 +541,7 @@ def test_given_factors_start_the_solve_and_a_fresh_jacobian_follows_when_they_do
     the solve with no Jacobian at all; the factors of a matrix ten times too
     large do not contract (each step a tenth of the distance), so the solve
     takes a fresh Jacobian, and reaches the same root."""
-    calls = []
-    F = lambda x: np.array([np.arctan(x[0]) - 0.5])
-
-    def J(x):
-        calls.append(1)
-        return np.array([[1 / (1 + x[0] ** 2)]])
+    F, J, calls = _arctan()
     tol = pf.Tolerances(tol=1e-14, floor=1e-8, max_iter=20)
     near = math.tan(0.5 + 1e-4)
     good = pf.Factors.of(J([near]))
@@ -598,8 +599,7 @@ def test_a_stall_below_the_floor_on_factors_that_never_contracted_takes_a_fresh_
     step is nine tenths of the one before, below the floor; no step has
     shown that the factors contract, so the stall is not taken for
     rounding: a fresh Jacobian, and the root to 1e-15."""
-    F = lambda x: np.array([np.arctan(x[0]) - 0.5])
-    J = lambda x: np.array([[1 / (1 + x[0] ** 2)]])
+    F, J, _ = _arctan()
     root = math.tan(0.5)
     bad = pf.Factors.of(10 * J([root]))
     tol = pf.Tolerances(tol=1e-15, floor=1e-8, max_iter=20)
@@ -656,15 +656,6 @@ def test_a_bordered_row_on_p_alone_is_the_natural_corrector():
     pt = correct(np.array([-0.9]), 0.4, np.zeros(1), 2.0, 0.8)
     assert pt.p == 0.4 and pt.x[0] == pytest.approx(-math.sqrt(0.84), abs=1e-13)
     assert pt.result.jacobian.shape == (1, 1)            # on x alone: p is not an unknown
-
-
-def _counting(F, J):
-    calls = []
-
-    def jac(x):
-        calls.append(1)
-        return J(x)
-    return jac, calls
 
 
 def test_settle_costs_no_iterations_of_its_own():

@@ -259,10 +259,11 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
             updated = factors_next is not before
         if step == 1.0 and size <= tolerances.tol:
             reason = "update below tol"
-        elif stalled or (step == 1.0 and tolerances.tol < size < tolerances.floor
-                         and size > previous / 3):
+        elif stalled or (step == 1.0 and not probation
+                         and tolerances.tol < size < tolerances.floor and size > previous / 3):
             # (stalled: below the floor on factors whose chord step shrank
-            # the update tenfold; the stall is rounding, not the factors)
+            # the update tenfold; the stall is rounding, not the factors.  A
+            # step after an update corrects the one before: the next decides)
             reason = "rounding floor"
         else:
             previous = size

@@ -110,18 +110,23 @@ def energy_balance(disc: Discretisation, q, delta: float, rel: float = REL,
     fourth derivatives) whose forward error reaches 2e-5 in the top modes
     where the states are good to 1e-10, and the slope along it carried that
     (3e-6 .. 8e-6 at one state solved from four starts; between converged
-    states 5e-8).  Where q_-+ do not converge (a fold in delta at hand, h
-    too long) h is cut tenfold, then the slope is the tangent's,
+    states 5e-8).  Where q_-+ do not converge, or their guesses leave the
+    annulus x0 < R < A (a fold in delta at hand, h too long), h is cut
+    tenfold, then the slope is the tangent's,
     [E(q + h t, delta + h) - E(q - h t, delta - h)] / (2 h).  ``J``: the
     Jacobian at (q, delta) or its :class:`pathfollow.Factors`, when the
     caller has it already."""
     J = jacobian(disc, q, delta) if J is None else J
     factors = J if isinstance(J, Factors) else Factors.of(J)
     t = tangent(factors, delta_column(disc))
+    pr = disc.problem
     for h in (rel * delta, 0.1 * rel * delta):
+        guesses = [q + sign * h * t for sign in (1.0, -1.0)]
+        if not all(np.all((R > pr.x0) & (R < pr.A)) for R in (disc.unpack(g).R for g in guesses)):
+            continue                    # the tangent leaves the annulus within h (a fold)
         try:
-            plus, minus = (solve(disc, q + sign * h * t, delta + sign * h, factors=factors).q
-                           for sign in (1.0, -1.0))
+            plus, minus = (solve(disc, g, delta + sign * h, factors=factors).q
+                           for g, sign in zip(guesses, (1.0, -1.0)))
         except (NewtonError, LiftOff):
             continue
         slope = (energy(disc, plus, delta + h) - energy(disc, minus, delta - h)) / (2 * h)

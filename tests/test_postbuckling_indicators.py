@@ -129,3 +129,20 @@ def test_the_energy_balance_falls_back_on_a_shorter_step_then_on_the_tangent(
     # 2026-12-21: 25.7860-25.7862 between the equilibria from two paths,
     # 25.7863-25.7865 along their tangents; D / F~ = 0.16)
     assert b.dissipation == pytest.approx(between.dissipation, rel=1e-4)
+
+
+def test_the_energy_balance_does_not_solve_from_guesses_outside_the_annulus(
+        sliding_state, monkeypatch):
+    """A tangent that carries R past the edge within h (as near a fold, where
+    it grows without bound): no Newton solve from there, the tangent's
+    difference instead (finite: no NaN from a patch of negative length)."""
+    from postbuckling import indicators as ind
+    disc, s = sliding_state
+    n = disc.size
+    wild = np.zeros(n)
+    wild[-disc.n_theta:] = 1e6              # dR/d delta: R beyond A and x0 within h, h / 10
+    monkeypatch.setattr(ind, "tangent", lambda factors, g: wild)
+    monkeypatch.setattr(ind, "solve", lambda *a, **k: pytest.fail("solved from outside"))
+    with np.errstate(all="raise"):
+        b = ind.energy_balance(disc, s.q, s.delta)
+    assert np.isfinite(b.slope) and np.isfinite(b.dissipation)

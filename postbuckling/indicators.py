@@ -35,7 +35,7 @@ from basestates import chebyshev
 from pathfollow import Factors, tangent
 
 from .fvk import Discretisation, jacobian
-from .newton import LiftOff, NewtonError, delta_column, solve
+from .newton import LiftOff, NewtonError, delta_column, in_annulus, solve
 from .observables import energy
 from .sliding import dissipation
 
@@ -119,10 +119,9 @@ def energy_balance(disc: Discretisation, q, delta: float, rel: float = REL,
     J = jacobian(disc, q, delta) if J is None else J
     factors = J if isinstance(J, Factors) else Factors.of(J)
     t = tangent(factors, delta_column(disc))
-    pr = disc.problem
     for h in (rel * delta, 0.1 * rel * delta):
         guesses = [q + sign * h * t for sign in (1.0, -1.0)]
-        if not all(np.all((R > pr.x0) & (R < pr.A)) for R in (disc.unpack(g).R for g in guesses)):
+        if not all(in_annulus(disc, g) for g in guesses):
             continue                    # the tangent leaves the annulus within h (a fold)
         try:
             plus, minus = (solve(disc, g, delta + sign * h, factors=factors).q
@@ -131,6 +130,7 @@ def energy_balance(disc: Discretisation, q, delta: float, rel: float = REL,
             continue
         slope = (energy(disc, plus, delta + h) - energy(disc, minus, delta - h)) / (2 * h)
         return EnergyBalance(float(slope), float(dissipation(disc, q, (plus - minus) / (2 * h))))
+    h = 0.1 * rel * delta                 # the tangent's difference, on the shorter step
     slope = (energy(disc, q + h * t, delta + h) - energy(disc, q - h * t, delta - h)) / (2 * h)
     return EnergyBalance(float(slope), float(dissipation(disc, q, t)))
 

@@ -25,7 +25,7 @@ from pathfollow import tangent as pathfollow_tangent
 from .fvk import Discretisation, jacobian, residual
 
 __all__ = ["NewtonError", "LiftOff", "tangent", "Solution", "solve", "solve_bordered",
-           "STAGNATION"]
+           "in_annulus", "STAGNATION"]
 
 #: updates below this (relative) that no longer shrink threefold are rounding
 #: noise (the fourth derivatives' rounding grows as n^8)
@@ -69,6 +69,13 @@ def delta_column(disc) -> np.ndarray:
 def _last_jacobian(result):
     """Newton's last Jacobian if it was taken at the iterate before x."""
     return result.jacobian if result.jacobian_age <= 1 else None
+
+
+def in_annulus(disc, q) -> bool:
+    """The detachment line of q lies in the annulus x0 < R < A (the model's
+    domain; :func:`_accepted` refuses a converged state outside it)."""
+    R, pr = disc.unpack(q).R, disc.problem
+    return bool(np.all((R > pr.x0) & (R < pr.A)))
 
 
 def _accepted(disc, q, delta, iterations, res, J) -> Solution:

@@ -32,7 +32,7 @@ from .bloch import FRICTION_REFUSED
 from .continuation import (check_problem, check_range, check_settings, check_slip, discretisation,
                            follow)
 from .newton import LiftOff, NewtonError
-from .indicators import indicators
+from .indicators import Indicators, indicators
 from .observables import energy, force
 from .refine import TOLERANCES as RESOLUTION_TOLERANCES, resolution_check
 from .secondary import along
@@ -58,17 +58,20 @@ ADAPT = ("n_theta_max", "n_in_max")
 
 def _resolution(p, names=RESOLUTION + TOLERANCES + ADAPT) -> None:
     g = p.add_argument_group("resolution and its tolerances (docs/postbuckling.md section 5)")
-    for name in names:
+    for name in names:      # not set unless given: Settings() holds the defaults
         default = getattr(DEFAULTS, name)
         g.add_argument("--" + name.replace("_", "-"),
-                       type=int if name in RESOLUTION + ADAPT else parse_float, default=default,
+                       type=int if name in RESOLUTION + ADAPT else parse_float,
+                       default=argparse.SUPPRESS,
                        help=HELP[name] + ("" if default is None else f" (default {default})"))
     if "n_theta" in names:                      # the angular form: only with angular points
         form = g.add_mutually_exclusive_group()
-        form.add_argument("--dealias", dest="dealias", action="store_true", default=True,
+        form.add_argument("--dealias", dest="dealias", action="store_true",
+                          default=argparse.SUPPRESS,
                           help=HELP["dealias"] + " (the default; the Bloch blocks stay "
                                "collocated)")
         form.add_argument("--collocate", dest="dealias", action="store_false",
+                          default=argparse.SUPPRESS,
                           help="collocation on the n_theta angular points instead of the "
                                "3/2 rule")
     if "n_theta_max" in names:
@@ -132,12 +135,23 @@ def _parser() -> argparse.ArgumentParser:
                     "(docs/postbuckling.md section 7).",
         epilog="example:\n  python -m postbuckling stability --m 7 --d-over-h 17 --nu 0.47 "
                "--x0 0.32 --a-over-lg 33.5 --tau 0\n" + EXIT_CODES)
-    b.add_argument("--m", type=int, required=True, help="number of folds (>= 2)")
-    b.add_argument("--d-over-h", type=parse_float, required=True, help="the lift d/h (> 0)")
+    b.add_argument("--m", type=int, default=None,
+                   help="number of folds (>= 2; not with --branch, which stores it)")
+    b.add_argument("--d-over-h", type=parse_float, required=True,
+                   help="the lift d/h (> 0; with --branch one of its steps' lifts)")
+    b.add_argument("--branch", metavar="FILE.h5", default=None,
+                   help="take the state from a branch stored by follow --out instead of "
+                        "following one: its step at --d-over-h on that step's grid (the "
+                        "problem and the resolution options come from the file)")
     add_problem_arguments(b, outer=False)
     _resolution(b)
     _bloch(b, switch=False)
+    b.add_argument("--blocks", type=_block_list, default=None, metavar="J,J,...",
+                   help="only these Bloch blocks (default: every j = 0 .. floor(m/2)); "
+                        "with a subset no verdict on the whole disk is given")
     b.add_argument("--json", action="store_true", help="print the verdicts as JSON")
+    b.add_argument("--out", metavar="FILE.json", help="write the verdicts (JSON)")
+    b.add_argument("--overwrite", action="store_true", help="replace an existing FILE")
     b.set_defaults(run=_stability)
     a = sub.add_parser("axisymmetric", help="one axisymmetric state of the 2-D discretisation")
     a.add_argument("--d-over-h", type=parse_float, required=True, help="the lift d/h (> 0)")
@@ -408,57 +422,159 @@ def _follow(args) -> int:
     return EXIT_NOT_CONVERGED
 
 
-def _stability(args) -> int:
+def _block_list(text: str) -> tuple:
+    """'0,1,3' -> (0, 1, 3): Bloch indices, each once (checked against m later)."""
+    try:
+        blocks = tuple(int(part) for part in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: Bloch indices j separated by commas, "
+                                         "e.g. 1 or 0,2") from None
+    if len(set(blocks)) != len(blocks):
+        raise argparse.ArgumentTypeError(f"{text!r}: each block once")
+    return blocks
+
+
+#: the options that --branch takes from the stored file
+_FROM_BRANCH = (("m", "--m"), ("nu", "--nu"), ("x0", "--x0"), ("a_over_lg", "--a-over-lg"),
+                ("tau", "--tau"), ("slip", "--slip"), ("material", "--material"),
+                ("E", "--E"), ("rho", "--rho"), ("h", "--h"), ("a", "--a"), ("mu", "--mu"),
+                ("r_ind", "--r-ind"), ("g", "--g")) + tuple(
+    (n, "--" + n.replace("_", "-")) for n in RESOLUTION + TOLERANCES + ADAPT) + (
+    ("dealias", "--dealias / --collocate"), ("fixed_grid", "--fixed-grid"))
+
+
+def _given(args, dest: str) -> bool:
+    """Was the option given? (The resolution options are unset unless given;
+    the others default to None, or False for a switch.)"""
+    if dest in RESOLUTION + TOLERANCES + ADAPT + ("dealias",):
+        return hasattr(args, dest)
+    return getattr(args, dest, None) not in (None, False)
+
+
+def _stored_state(args):
+    """(branch, step, sheet) of ``stability --branch``: the stored step at --d-over-h."""
+    given = [flag for dest, flag in _FROM_BRANCH if _given(args, dest)]
+    if given:
+        raise ValueError(f"{', '.join(given)}: with --branch the problem, m and the grid "
+                         "come from the stored file (drop them, or drop --branch)")
+    path = check_output(args.branch, "--branch", overwrite=True, suffixes=store.SUFFIXES)
+    if not path.exists():
+        raise ValueError(f"--branch {args.branch!r} does not exist (write it with follow "
+                         "--out)")
+    branch = store.read(path)
+    lifts = [s.d_over_h for s in branch.steps]
+    hit = [s for s in branch.steps
+           if abs(s.d_over_h - args.d_over_h) <= 1e-9 * max(1.0, abs(args.d_over_h))]
+    if not hit:
+        have = (f"{len(lifts)} steps, d/h = " + ", ".join(f"{d:g}" for d in lifts)
+                if lifts else "no steps")
+        raise ValueError(f"--d-over-h {args.d_over_h:g}: --branch {args.branch!r} has no step "
+                         f"at that lift ({have}); give one of them")
+    return branch, hit[0], None
+
+
+def _followed_state(args):
+    """(branch, step, sheet) of ``stability --m M ...``: the branch followed to --d-over-h."""
     problem, sheet = problem_from_args(args)
-    settings = _settings(args)
+    if args.m is None:
+        raise ValueError("--m is required (the number of folds), unless --branch gives the "
+                         "state")
     check_problem(problem, args.m)
+    settings = _settings(args)
     check_settings(settings)
-    if not (math.isfinite(args.d_over_h) and args.d_over_h > 0):
-        raise ValueError(f"--d-over-h {args.d_over_h:g}: the lift must be finite and > 0")
     _check_bloch(args, problem)
     check_slip(problem, [args.d_over_h])
+    _check_blocks(args, args.m)
+    _check_out(args)
     with computing():
         branch = follow(problem, args.m, [args.d_over_h], settings)
-        if not branch.steps:
-            raise ComputationFailed(f"no state at d/h = {args.d_over_h:g}: {branch.message}")
-        s = branch.steps[-1]
-        blocks = verdicts(branch.grid(s), s.q, s.d_over_h, args.eigenvalues, args.backend)
-    stable = all_stable(blocks)
+    if not branch.steps:
+        raise ComputationFailed(f"no state at d/h = {args.d_over_h:g}: {branch.message}")
+    return branch, branch.steps[-1], sheet
+
+
+def _check_blocks(args, m: int) -> None:
+    if args.blocks is not None:
+        bad = [j for j in args.blocks if not 0 <= j <= m // 2]
+        if bad:
+            raise ValueError(f"--blocks {','.join(map(str, args.blocks))}: j = "
+                             f"{', '.join(map(str, bad))} outside 0 .. floor(m/2) = {m // 2} "
+                             f"for m = {m}")
+
+
+def _check_out(args) -> None:
+    if args.out:
+        check_output(args.out, overwrite=args.overwrite, suffixes=(".json",))
+    elif args.overwrite:
+        raise ValueError("--overwrite applies to --out: give --out FILE.json (or drop "
+                         "--overwrite)")
+
+
+def _stability(args) -> int:
+    if not (math.isfinite(args.d_over_h) and args.d_over_h > 0):
+        raise ValueError(f"--d-over-h {args.d_over_h:g}: the lift must be finite and > 0")
+    if args.branch is not None:
+        branch, s, sheet = _stored_state(args)
+        _check_bloch(args, branch.problem)
+        _check_blocks(args, branch.m)
+        _check_out(args)
+    else:
+        branch, s, sheet = _followed_state(args)
+    m = branch.m
+    with computing():
+        blocks = verdicts(branch.grid(s), s.q, s.d_over_h, args.eigenvalues, args.backend,
+                          blocks=args.blocks)
+    every = args.blocks is None or sorted(args.blocks) == list(range(m // 2 + 1))
+    stable = all_stable(blocks) if every else None
     ok = s.converged and s.feasible
-    out = {"m": args.m, "d_over_h": s.d_over_h, "d_w_over_h": branch.d_w_over_h,
+    out = {"m": m, "d_over_h": s.d_over_h, "d_w_over_h": branch.d_w_over_h,
            "wrinkled": s.wrinkled, "converged": ok, "stable": stable,
+           "blocks_computed": [b.j for b in blocks],
            "bloch_min": [b.lowest for b in blocks],
            "bloch_harmonic": [b.harmonic for b in blocks],
-           "rotation": blocks[0].rotation, "blocks": [b.to_dict() for b in blocks],
+           "rotation": next((b.rotation for b in blocks if b.j == 0), None),
+           "blocks": [b.to_dict() for b in blocks],
            "eigenvalues": args.eigenvalues, "backend": args.backend,
-           "state": s.to_dict()}
+           "source": args.branch or "followed", "state": s.to_dict()}
     if sheet is not None:
         out["si"] = _si(sheet, s.to_dict())
-    if args.json:
-        print(json.dumps(jsonable(out), indent=1))
-    else:
-        kind = "wrinkled" if s.wrinkled else "axisymmetric"
-        verdict = "stable against every angular perturbation" if stable else "unstable"
-        print(f"m = {args.m}, d/h = {s.d_over_h:g}: the {kind} state (F~ = {s.F_tilde:.6g}, "
-              f"a/h = {s.amplitude_over_h:.4f}; grid {s.n_in}/{s.n_out}/{s.n_theta}) is "
-              f"{verdict}")
-        print(f"{'j':>3} {'lowest':>12} {'harmonic':>8} {'stable':>6}")
-        for b in blocks:
-            print(f"{b.j:3d} {b.lowest:12.5e} {b.harmonic:8d} {'yes' if b.stable else 'no':>6}")
-        if blocks[0].rotation is not None:
-            print(f"rotation mode (j = 0, left out): eigenvalue {blocks[0].rotation:.1e} "
-                  "(zero in the continuous problem: the angular aliasing)")
+    as_json = json.dumps(jsonable(out), indent=1)
+    text = as_json if args.json else _stability_text(out, s, m, every)
+    if args.out and not save(args.out, lambda tmp: _write_text(tmp, as_json), text):
+        return EXIT_WRITE
+    print(text)
     if not ok:
-        failed = branch.unresolved()
+        failed = Indicators(s.energy_gap, s.radial_tail, s.angular_tail).failed(branch.settings)
         why = "; ".join(f"{name} {value:.1e} > {tol:g} ({remedy})"
-                        for _, f in failed for name, value, tol, remedy in f)
+                        for name, value, tol, remedy in failed)
         print(f"error: the state at d/h = {s.d_over_h:g} is not resolved"
               + (f": {why}" if why else ": it fails the contact checks"), file=sys.stderr)
         return EXIT_NOT_CONVERGED
-    if not branch.complete:
+    if args.branch is None and not branch.complete:
         print(f"error: the branch is not complete: {branch.message}", file=sys.stderr)
         return EXIT_NOT_CONVERGED
     return EXIT_OK
+
+
+def _stability_text(out: dict, s, m: int, every: bool) -> str:
+    kind = "wrinkled" if s.wrinkled else "axisymmetric"
+    if every:
+        verdict = ("stable against every angular perturbation" if out["stable"]
+                   else "unstable")
+    else:
+        verdict = (f"given for blocks j = {', '.join(map(str, out['blocks_computed']))} only "
+                   "(no verdict on the whole disk)")
+    lines = [f"m = {m}, d/h = {s.d_over_h:g}: the {kind} state (F~ = {s.F_tilde:.6g}, "
+             f"a/h = {s.amplitude_over_h:.4f}; grid {s.n_in}/{s.n_out}/{s.n_theta}) is "
+             f"{verdict}",
+             f"{'j':>3} {'lowest':>12} {'harmonic':>8} {'stable':>6}"]
+    for b in out["blocks"]:
+        lines.append(f"{b['j']:3d} {b['lowest']:12.5e} {b['harmonic']:8d} "
+                     f"{'yes' if b['lowest'] > 0 else 'no':>6}")
+    if out["rotation"] is not None:
+        lines.append(f"rotation mode (j = 0, left out): eigenvalue {out['rotation']:.1e} "
+                     "(zero in the continuous problem: the angular aliasing)")
+    return "\n".join(lines)
 
 
 def _double(args) -> int:

@@ -43,7 +43,8 @@ COMMANDS = {
     "pb-stability": (pb_cli.main, ["stability"], ["--m", "7", "--d-over-h", "17",
                                                   "--a-over-lg", "33.5", "--tau", "0"],
                      PROBLEM + ["--m", "--n-in", "--n-out", "--n-theta", "--d-over-h",
-                                "--eigenvalues", "--backend", "--slip"]),
+                                "--eigenvalues", "--backend", "--slip", "--blocks", "--branch",
+                                "--out"]),
     "axisymmetric": (pb_cli.main, ["axisymmetric"], ["--d-over-h", "8", "--a-over-lg", "33.5",
                                                      "--tau", "0"],
                      PROBLEM + ["--n-in", "--n-out", "--d-over-h", "--slip"]),
@@ -55,7 +56,8 @@ GOOD = {"--nu": "0.47", "--x0": "0.32", "--a-over-lg": "33.5", "--tau": "0", "--
         "--g": "9.81", "--N": "48", "--N-base": "96", "--modes": "5:9", "--d-max": "60",
         "--dpi": "100", "--d-range": "12:20:3", "--m": "7", "--n-in": "40", "--n-out": "16",
         "--n-theta": "4", "--energy-tol": "1e-2", "--tail-tol": "0.1", "--d-over-h": "8",
-        "--d": "4e-3", "--eigenvalues": "4"}
+        "--d": "4e-3", "--eigenvalues": "4", "--blocks": "0,2",
+        "--branch": "/tmp/never-a-branch.h5", "--out": "/tmp/never-pb-stability.json"}
 CHOICES = {"--material": ["mold_star_15", "ecoflex_00_20", "wood"], "--outer": ["sliding", "clamped"],
            "--slip": ["partial", "complete", "none"], "--model": ["coupled", "paper"],
            "--backend": ["dense", "sparse", "scipy"], "--method": ["newton", "sweep"]}

@@ -362,3 +362,88 @@ def test_the_angular_form_and_the_grid_reach_the_settings_of_follow_and_stabilit
     fixed = settings("--n-theta", "8", "--fixed-grid")
     assert not fixed.adapts and (fixed.n_theta_max, fixed.n_in_max) == (8, 64)
     assert settings("--n-theta-max", "12").largest_n_theta == 12
+
+
+@pytest.fixture(scope="module")
+def stored(tmp_path_factory):
+    """A coarse 7-fold branch stored by follow --out, with its step at 15.6."""
+    target = tmp_path_factory.mktemp("stored") / "seven.h5"
+    code = main(["follow", "--m", "7", "--d-range", "15.6", *FIG2, *COARSE, "--out",
+                 str(target), "--no-progress"])
+    assert code == 0
+    return target
+
+
+@pytest.mark.parametrize("extra, words", [
+    (["--m", "7"], ["--m: with --branch the problem, m and the grid come from the stored file"]),
+    (["--nu", "0.47", "--n-in", "40"], ["--nu, --n-in: with --branch", "drop them"]),
+    (["--collocate"], ["--dealias / --collocate: with --branch"]),
+    (["--fixed-grid"], ["--fixed-grid: with --branch"]),
+    (["--material", "mold_star_15"], ["--material: with --branch"]),
+    (["--d-over-h", "15.7"], ["--d-over-h 15.7", "no step at that lift", "d/h = 15.6",
+                              "give one of them"]),
+    (["--blocks", "4"], ["--blocks 4", "j = 4 outside 0 .. floor(m/2) = 3", "m = 7"]),
+    (["--blocks", "1,x"], ["--blocks", "Bloch indices j separated by commas"]),
+    (["--blocks", "1,1"], ["--blocks", "each block once"]),
+    (["--overwrite"], ["--overwrite applies to --out"]),
+    (["--out", "v.csv"], ["--out", ".json"]),
+    (["--eigenvalues", "0"], ["--eigenvalues 0", "between 1 and 50"]),
+])
+def test_stability_of_a_stored_state_refuses_bad_input_by_name(stored, extra, words, capsys,
+                                                               tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    argv = ["stability", "--branch", str(stored), "--d-over-h", "15.6"]
+    if "--d-over-h" in extra:
+        argv = argv[:-2]
+    code, out, err = run(argv + extra, capsys)
+    assert code == 2, err
+    for w in words:
+        assert w in err, (w, err)
+    assert out == "" and not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["stability", "--branch", "{d}/none.h5", "--d-over-h", "15.6"], ["--branch", "does not exist"]),
+    (["stability", "--branch", "{d}/x.json", "--d-over-h", "15.6"], ["--branch", ".h5"]),
+    (["stability", "--d-over-h", "15.6", *FIG2], ["--m is required", "unless --branch"]),
+])
+def test_stability_without_a_state_to_take_is_refused(argv, words, capsys, tmp_path):
+    code, out, err = run([a.format(d=tmp_path) for a in argv], capsys)
+    assert code == 2, err
+    for w in words:
+        assert w in err, (w, err)
+
+
+def test_stability_of_a_stored_state_is_that_of_the_followed_one(stored, capsys, tmp_path):
+    """--branch takes the stored step and its grid: the same blocks as following
+    the same lifts afresh; --blocks gives a subset with no verdict; --out
+    writes what is printed and is not overwritten without --overwrite."""
+    code, out, err = run(["stability", "--m", "7", "--d-over-h", "15.6", *FIG2, *COARSE,
+                          "--json"], capsys)
+    assert code == 0, err
+    fresh = json.loads(out)
+    target = tmp_path / "v.json"
+    code, out, err = run(["stability", "--branch", str(stored), "--d-over-h", "15.6",
+                          "--json", "--out", str(target)], capsys)
+    assert code == 0, err
+    mine = json.loads(out)
+    assert json.loads(target.read_text()) == mine
+    assert mine["source"] == str(stored) and mine["stable"] is True
+    assert mine["blocks_computed"] == [0, 1, 2, 3]
+    assert mine["bloch_min"] == pytest.approx(fresh["bloch_min"], rel=1e-6, abs=1e-9)
+    assert mine["bloch_harmonic"] == fresh["bloch_harmonic"]
+    assert (mine["state"]["n_in"], mine["state"]["n_theta"]) == (40, 4)
+    code, out, err = run(["stability", "--branch", str(stored), "--d-over-h", "15.6",
+                          "--blocks", "2,1", "--out", str(target)], capsys)
+    assert code == 2 and "--overwrite" in err
+    code, out, err = run(["stability", "--branch", str(stored), "--d-over-h", "15.6",
+                          "--blocks", "2,1"], capsys)
+    assert code == 0, err
+    assert "blocks j = 2, 1 only (no verdict on the whole disk)" in out
+    rows = {int(r.split()[0]): float(r.split()[1]) for r in out.splitlines()[2:4]}
+    assert rows == pytest.approx({2: mine["bloch_min"][2], 1: mine["bloch_min"][1]}, rel=1e-5)
+    code, out, err = run(["stability", "--branch", str(stored), "--d-over-h", "15.6",
+                          "--blocks", "3", "--json"], capsys)
+    d = json.loads(out)
+    assert code == 0 and d["stable"] is None and d["rotation"] is None
+    assert d["blocks_computed"] == [3]

@@ -34,32 +34,41 @@ class Factors:
     c: np.ndarray
 
     @classmethod
-    def of(cls, A: np.ndarray, equilibrate: bool = True) -> "Factors":
+    def of(cls, A: np.ndarray, equilibrate: bool = True, overwrite: bool = False) -> "Factors":
         """Factor ``A`` (after equilibration unless ``equilibrate`` is False).
+
+        The scaled matrix is built once, in Fortran order, and LAPACK
+        factors it in place (one copy of A, not three).  ``overwrite``: A
+        itself may be scaled and factored when it is already a Fortran-ordered
+        float or complex array (the caller no longer needs it).
 
         Raises :class:`SingularMatrix` on a zero row or column, a zero or a
         non-finite pivot.
         """
         A = np.asarray(A)
-        A = A.astype(np.result_type(A.dtype, float), copy=False)      # real or complex
+        dtype = np.result_type(A.dtype, float)                        # real or complex
         n = A.shape[0]
         if not np.all(np.isfinite(A)):
             raise SingularMatrix("a non-finite entry")
+        if overwrite and A.dtype == dtype and A.flags.f_contiguous:
+            As = A
+        else:
+            As = np.empty(A.shape, dtype=dtype, order="F")
+            As[...] = A
         if equilibrate:
             with np.errstate(divide="ignore"):
-                r = 1.0 / np.abs(A).max(axis=1)
+                r = 1.0 / np.abs(As).max(axis=1)
                 if not np.all(np.isfinite(r)):
                     raise SingularMatrix("a zero row")
-                As = A * r[:, None]
+                As *= r[:, None]
                 c = 1.0 / np.abs(As).max(axis=0)
             if not np.all(np.isfinite(c)):
                 raise SingularMatrix("a zero column")
-            As = As * c[None, :]
+            As *= c[None, :]
         else:
             r = c = np.ones(n)
-            As = A
         try:
-            lu = sla.lu_factor(As, check_finite=False)
+            lu = sla.lu_factor(As, overwrite_a=True, check_finite=False)
         except (ValueError, np.linalg.LinAlgError) as exc:
             raise SingularMatrix(str(exc)) from exc
         pivots = np.diag(lu[0])

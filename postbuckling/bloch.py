@@ -36,6 +36,7 @@ from functools import cached_property
 
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse as sp
 
 from harness.blas import single_threaded
 
@@ -48,7 +49,7 @@ __all__ = ["WaveBasis", "WaveDiscretisation", "Block", "block", "wave_jacobian",
            "rotation"]
 
 #: the entries (unknowns x batch) of one tangent array in an assembly chunk
-_CHUNK = 4_000_000
+_CHUNK = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -120,10 +121,10 @@ class Block:
     """Bloch block j at one state: J y = lambda M y.
 
     disc : the block's WaveDiscretisation (period grid)
-    J : (S, S), complex unless j = 0 or 2 j = m; M : real (S, S), the
+    J : (S, S), complex unless j = 0 or 2 j = m; M : real sparse (S, S), the
         collocated Eulerian W on the W-equation rows (:func:`postbuckling.pencil.mass`)
-    C : (size, S): the block's unknowns y in those of ``disc`` (q = C y); for
-        j = 0 without the unpaired harmonic n m / 2 (:func:`_paired`), else I
+    C : sparse (size, S): the block's unknowns y in those of ``disc`` (q = C y);
+        for j = 0 without the unpaired harmonic n m / 2 (:func:`_paired`), else I
     residual : the state's residual on the period grid (a check: it is the
         sector's at the sector's points, and its mirror image)
     """
@@ -198,7 +199,7 @@ def _jacobian(wd: WaveDiscretisation, f: Fields, delta: float) -> tuple:
     S = wd.size
     t = wd.n_theta
     a, b, c = np.cumsum(wd.sizes[:3])
-    cols, base = [], None
+    J, base = np.empty((S, S), dtype=complex, order="F"), None      # filled chunk by chunk
     width = max(1, _CHUNK // max(1, wd.n_in * t))
     for c0 in range(0, S, width):
         c1 = min(S, c0 + width)
@@ -209,10 +210,10 @@ def _jacobian(wd: WaveDiscretisation, f: Fields, delta: float) -> tuple:
                        Dual(f.phi_out, E[b:c].reshape(wd.n_out, t, -1)),
                        Dual(f.R, E[c:]))
         out = row_blocks(wd, duals, delta)
-        cols.append(np.concatenate([x.t.reshape(-1, c1 - c0) for x in out]))
+        J[:, c0:c1] = np.concatenate([x.t.reshape(-1, c1 - c0) for x in out])
         if base is None:
             base = np.concatenate([np.ravel(x.b) for x in out])
-    return np.hstack(cols), base
+    return J, base
 
 
 @single_threaded
@@ -222,11 +223,11 @@ def block(disc: Discretisation, q, delta: float, j: int) -> Block:
     f = on_period(disc, q)
     J, base = _jacobian(wd, f, delta)
     M = mass(wd, wd.basis.state, f)
-    C = np.eye(wd.size)
+    C = sp.identity(wd.size, format="csr")
     if j == 0:
         rows, cols = _paired(wd)
-        J, M = _reduce(J, rows, cols), _reduce(M, rows, cols).real
-        C = sla.block_diag(*([cols] * (wd.size // wd.n_theta)))
+        J, M = _reduce(J, rows, cols), sp.csr_matrix(_reduce(M.toarray(), rows, cols).real)
+        C = sp.block_diag([cols] * (wd.size // wd.n_theta), format="csr")
     if j == 0 or 2 * j == disc.m:
         J = J.real.copy() if np.abs(J.imag).max() <= 1e-12 * np.abs(J).max() else J
     return Block(wd, J, M, C, base)

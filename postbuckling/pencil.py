@@ -49,33 +49,39 @@ def carried(n_in: int, basis, x0: float, f: Fields) -> np.ndarray:
     return inner.dx(f.W) * (1 + inner.s[:, None]) / 2
 
 
-def mass(disc, basis, f: Fields) -> np.ndarray:
-    """M (disc.size, disc.size): (l / 2)^4 P (dW - carried dR) on the
+def mass(disc, basis, f: Fields) -> sp.csr_matrix:
+    """M (disc.size, disc.size), sparse: (l / 2)^4 P (dW - carried dR) on the
     W-equation rows of ``disc`` (module docstring), for the state's values
     ``f`` on the angular points of ``basis``; zero elsewhere."""
     n, t = disc.n_in, disc.n_theta
     P = projection(n)
     sc = ((f.R - disc.problem.x0) / 2) ** 4
-    M = np.zeros((disc.size, disc.size))
-    M[:(n - 4) * t, :n * t] = np.kron(P, np.diag(sc))
+    rows = (n - 4) * t
     start = sum(disc.sizes[:3])
-    M[:(n - 4) * t, start:] = -np.einsum("ik,kt,tu->itu", P, carried(n, basis, disc.problem.x0, f),
-                                         np.diag(sc)).reshape((n - 4) * t, t)
-    return M
+    on_w = sp.kron(P, sp.diags(sc))                                   # (rows, n t)
+    on_r = -np.einsum("ik,kt,tu->itu", P, carried(n, basis, disc.problem.x0, f),
+                      np.diag(sc)).reshape(rows, t)
+    M = sp.hstack([on_w, sp.csr_matrix((rows, start - n * t)), sp.csr_matrix(on_r)])
+    return sp.vstack([M, sp.csr_matrix((disc.size - rows, disc.size))], format="csr")
 
 
 def nearest(J, M, k: int, shift: float, factors: Factors | None = None,
             tol: float = 1e-13) -> tuple:
-    """(values, vectors): the k eigenvalues of J y = lambda M y nearest
+    """(values, vectors): the k eigenvalues of J y = lambda M y (M dense or
+    sparse) nearest
     ``shift`` and their eigenvectors, by shift-invert: ARPACK's largest
     theta of (J - shift M)^(-1) M v = theta v, lambda = shift + 1 / theta, on
     the equilibrated LU (:class:`pathfollow.Factors`), from a fixed start
     vector (the same eigenvectors on every run).  ``factors``: that LU
     when the caller has it (then J is not used: None will do)."""
     n = M.shape[0]
-    if factors is None:
-        factors = Factors.of(J - shift * M)
     Ms = sp.csr_matrix(M)
+    if factors is None:           # J - shift M built once, in the order LAPACK factors in place
+        A = np.array(J, dtype=np.result_type(J.dtype, Ms.dtype, float), order="F")
+        C = Ms.tocoo()                                   # no duplicate entries: a plain update
+        A[C.row, C.col] -= shift * C.data
+        factors = Factors.of(A, overwrite=True)
+        del A
     dtype = np.result_type(factors.lu[0].dtype, complex)
     op = spla.LinearOperator((n, n), matvec=lambda v: factors.solve(Ms @ v), dtype=dtype)
     v0 = np.random.default_rng(0).standard_normal(n)      # ARPACK's start: reproducible

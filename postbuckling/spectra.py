@@ -27,6 +27,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 
 from harness.blas import single_threaded
 
@@ -60,7 +61,8 @@ def _slepc(J, M, k):
     from stability.eigen import solve
     r = 1.0 / np.abs(J).max(axis=1)                 # the same equilibration as Factors
     c = 1.0 / np.abs(J * r[:, None]).max(axis=0)
-    Js, Ms = J * r[:, None] * c[None, :], M * r[:, None] * c[None, :]
+    Js = J * r[:, None] * c[None, :]
+    Ms = (sp.diags(r) @ sp.csr_matrix(M) @ sp.diags(c)).toarray()
     n = J.shape[0]
     if np.iscomplexobj(Js):        # PETSc here is real: the realified pencil, each value twice
         Jr = np.block([[Js.real, -Js.imag], [Js.imag, Js.real]])

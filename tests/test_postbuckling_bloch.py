@@ -149,7 +149,7 @@ def test_bloch_shift_equals_periodic_differentiation_on_a_longer_period():
     q2 = two.pack(Fields(f4.W @ A.T, f4.phi_in @ A.T, f4.phi_out @ A.T, A @ f4.R))
 
     def finite(b):
-        w = sla.eigvals(b.J, b.M)
+        w = sla.eigvals(b.J, b.M.toarray())
         w = w[np.isfinite(w) & (np.abs(w) < 50)]
         return np.sort_complex(np.round(w, 6))
 

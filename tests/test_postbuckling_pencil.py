@@ -20,7 +20,7 @@ def pencil():
     d = 14.0
     q = spread(disc, axisymmetric_branch(disc.with_theta(1), [d])[0].q)
     J = jacobian(disc, q, d)
-    return J, mass(disc, disc.basis, disc.unpack(q))
+    return J, mass(disc, disc.basis, disc.unpack(q)).toarray()
 
 
 def _dense(J, M, shift, k):

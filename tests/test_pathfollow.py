@@ -123,6 +123,29 @@ def test_equilibration_makes_every_row_and_column_peak_at_one():
     assert np.allclose(plain.solve(b), F.solve(b), rtol=1e-9, atol=0)
 
 
+@pytest.mark.parametrize("dtype", [float, complex])
+def test_factors_leave_the_matrix_alone_unless_told_to_overwrite_it(dtype):
+    """Without ``overwrite`` A is untouched (C or Fortran order); with it a
+    Fortran-ordered A becomes the factors' storage (no copy) and the factors
+    are those of the copy, bit for bit; a C-ordered A is copied all the same."""
+    rng = np.random.default_rng(4)
+    A = (rng.standard_normal((25, 25)) * 10.0 ** rng.uniform(-6, 6, (25, 1))).astype(dtype)
+    if dtype is complex:
+        A += 1j * rng.standard_normal((25, 25))
+    kept = A.copy()
+    F = pf.Factors.of(A)
+    assert np.array_equal(A, kept)
+    AF = np.asfortranarray(A)
+    G = pf.Factors.of(AF, overwrite=True)
+    assert np.shares_memory(G.lu[0], AF) and not np.array_equal(AF, kept)
+    assert np.array_equal(G.lu[0], F.lu[0]) and np.array_equal(G.lu[1], F.lu[1])
+    C = A.copy()
+    H = pf.Factors.of(C, overwrite=True)
+    assert np.array_equal(C, kept) and np.array_equal(H.lu[0], F.lu[0])
+    b = rng.standard_normal(25)
+    assert np.allclose(G.solve(b), np.linalg.solve(kept, b), rtol=1e-8, atol=0)
+
+
 def test_real_factors_solve_a_complex_right_hand_side_as_its_parts(monkeypatch):
     """A complex b (a vector or columns) against real factors: the complex
     solution of A x = b, through the real LU (LAPACK sees only real

@@ -19,7 +19,7 @@ import math
 import os
 import sys
 
-from basestates.arguments import add_problem_arguments, problem_from_args
+from basestates.arguments import GROUPS, SI_ONLY, add_problem_arguments, problem_from_args
 from harness.files import OutputError, check_output, save
 from harness.jsonable import jsonable
 from harness.options import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGED, EXIT_OK,
@@ -435,12 +435,19 @@ def _block_list(text: str) -> tuple:
 
 
 #: the options that --branch takes from the stored file
-_FROM_BRANCH = (("m", "--m"), ("nu", "--nu"), ("x0", "--x0"), ("a_over_lg", "--a-over-lg"),
-                ("tau", "--tau"), ("slip", "--slip"), ("material", "--material"),
-                ("E", "--E"), ("rho", "--rho"), ("h", "--h"), ("a", "--a"), ("mu", "--mu"),
-                ("r_ind", "--r-ind"), ("g", "--g")) + tuple(
-    (n, "--" + n.replace("_", "-")) for n in RESOLUTION + TOLERANCES + ADAPT) + (
-    ("dealias", "--dealias / --collocate"), ("fixed_grid", "--fixed-grid"))
+_FROM_BRANCH = tuple((d, "--" + d.replace("_", "-")) for d in (
+    ("m",) + tuple(GROUPS) + ("slip", "material", "E") + SI_ONLY
+    + RESOLUTION + TOLERANCES + ADAPT)) + (("dealias", "--dealias / --collocate"),
+                                           ("fixed_grid", "--fixed-grid"))
+
+
+def _read_branch(name: str, how: str) -> Branch:
+    """The branch stored at --branch ``name`` (refused by name if it is not one;
+    ``how``: the command that writes one)."""
+    path = check_output(name, "--branch", overwrite=True, suffixes=store.SUFFIXES)
+    if not path.exists():
+        raise ValueError(f"--branch {name!r} does not exist (write it with {how})")
+    return store.read(path)
 
 
 def _given(args, dest: str) -> bool:
@@ -457,11 +464,7 @@ def _stored_state(args):
     if given:
         raise ValueError(f"{', '.join(given)}: with --branch the problem, m and the grid "
                          "come from the stored file (drop them, or drop --branch)")
-    path = check_output(args.branch, "--branch", overwrite=True, suffixes=store.SUFFIXES)
-    if not path.exists():
-        raise ValueError(f"--branch {args.branch!r} does not exist (write it with follow "
-                         "--out)")
-    branch = store.read(path)
+    branch = _read_branch(args.branch, "follow --out")
     lifts = [s.d_over_h for s in branch.steps]
     hit = [s for s in branch.steps
            if abs(s.d_over_h - args.d_over_h) <= 1e-9 * max(1.0, abs(args.d_over_h))]
@@ -579,14 +582,10 @@ def _stability_text(out: dict, s, m: int, every: bool) -> str:
 
 def _double(args) -> int:
     from .switching import check, follow_secondary, with_stability
-    path = check_output(args.branch, "--branch", overwrite=True, suffixes=store.SUFFIXES)
-    if not path.exists():
-        raise ValueError(f"--branch {args.branch!r} does not exist (write it with follow "
-                         "--stability --out)")
+    branch = _read_branch(args.branch, "follow --stability --out")
     if args.out:
         check_output(args.out, overwrite=args.overwrite, suffixes=(".json",))
     d_range = check_range(args.d_range)
-    branch = store.read(path)
     if branch.bloch is None:
         raise ValueError(f"--branch {args.branch!r} has no Bloch stability: write it with "
                          "follow ... --stability --out")

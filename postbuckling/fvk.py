@@ -43,10 +43,18 @@ from .angular import Sector
 from .dual import ZERO, act, materialise, stack
 from .mapped import Patch, along_s, along_theta
 
-__all__ = ["Discretisation", "Fields", "residual", "jacobian", "harmonic_rows", "punch_jets",
+__all__ = ["Discretisation", "Fields", "EXTENDED", "residual", "jacobian", "harmonic_rows", "punch_jets",
            "punch_rows", "row_blocks", "projection"]
 
 _STEP = 1e-30          # complex step in R
+#: the precision of :func:`residual` at a real state.  The collocated rows of
+#: fourth derivatives make the equilibrated Jacobian's condition number grow
+#: like N^7 (7e12 at (80, 30, 16)), and the rounding of the residual's own
+#: evaluation, through it, sets the update at which Newton stops shrinking:
+#: about 3e-10 of the unknowns at (64, 24, 12), 4e-7 at (128, 57, 42).  Long
+#: double (a 64-bit mantissa on x86-64, eps 1.1e-19) lowers that floor by the
+#: ratio of the epsilons; where long double is double, it is float64's floor.
+EXTENDED = np.longdouble
 #: the entries (points x columns) of one batch of the Jacobian's field columns
 _CHUNK = 1_500_000
 
@@ -284,12 +292,22 @@ def residual(disc: Discretisation, q, delta: float) -> np.ndarray:
     series (and R's) evaluated on the finer grid of ``disc.quadrature``, the
     equations there, and their cosine coefficients 0 .. n_theta - 1 by that
     grid's transform (the 3/2 rule: exact for the quadratic bracket of two
-    resolved fields), as values at the n_theta points."""
-    f = disc.unpack(q)
+    resolved fields), as values at the n_theta points.
+
+    A real q is evaluated in :data:`EXTENDED` precision and the residual
+    returned in float64: the rounding of the evaluation, amplified by the
+    Jacobian's condition number, is Newton's floor (docs/postbuckling.md
+    section 5, "Newton's floor").  A complex q (the complex step of
+    :func:`jacobian`) is evaluated in complex128."""
+    q = np.asarray(q)
+    real = not np.iscomplexobj(q)
+    f = disc.unpack(q.astype(EXTENDED) if real else q)
     if disc.dealias and disc.n_theta > 1:
         fine, I, P = disc.quadrature
-        return _flat(_projected(disc, row_blocks(fine, _on_fine(f, I), delta), P))
-    return _flat(row_blocks(disc, f, delta))
+        G = _flat(_projected(disc, row_blocks(fine, _on_fine(f, I), delta), P))
+    else:
+        G = _flat(row_blocks(disc, f, delta))
+    return G.astype(float) if real else G
 
 
 def jacobian(disc: Discretisation, q, delta: float) -> np.ndarray:

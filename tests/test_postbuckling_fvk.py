@@ -9,7 +9,8 @@ import pytest
 import basestates
 from basestates import Problem
 from postbuckling.axisymmetric import axisymmetric_branch, spread
-from postbuckling.fvk import Discretisation, Fields, harmonic_rows, jacobian, residual, row_blocks
+from postbuckling.fvk import (Discretisation, Fields, _flat, harmonic_rows, jacobian, residual,
+                              row_blocks)
 from postbuckling.observables import energy, force
 
 FIG2 = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0)
@@ -223,3 +224,35 @@ def test_the_jacobian_in_column_batches_is_the_jacobian(dealias, monkeypatch):
     monkeypatch.setattr(fvk, "_CHUNK", 14 * 5 * 7)          # 7 columns a batch
     np.testing.assert_allclose(jacobian(d, q, 3.0), whole, rtol=0,
                                atol=1e-13 * np.abs(whole).max())
+
+
+def _floor(disc, q, delta, evaluate, steps=6):
+    """The largest scaled update of Newton steps 3 .. ``steps`` from a
+    converged state on fixed LU factors (the first two finish the solve to
+    below its tolerance): the update at which Newton stops shrinking."""
+    import scipy.linalg as sl
+
+    from postbuckling.newton import _scale
+    lu, s, x, out = sl.lu_factor(jacobian(disc, q, delta)), _scale(disc, q), q.copy(), []
+    for _ in range(steps):
+        dx = sl.lu_solve(lu, evaluate(x))
+        x = x - dx
+        out.append(np.abs(dx / s).max())
+    return max(out[2:])
+
+
+@pytest.mark.skipif(np.finfo(np.longdouble).eps > 1e-18,
+                    reason="long double is double on this platform: no extended residual")
+def test_the_residual_in_extended_precision_lowers_newtons_floor():
+    """The equilibrated Jacobian of (96, 36) has condition number 7e12 (N^7 of
+    the collocated fourth derivatives): evaluated in float64 the residual's
+    rounding keeps Newton's update near 1e-11..1e-10 of the unknowns, in long
+    double near 1e-14 (docs/postbuckling.md section 5, "Newton's floor")."""
+    one = Discretisation(FIG2, 7, 96, 36, 1)
+    s = axisymmetric_branch(one, [14.0])[0]
+    def plain(x):                                   # the same rows in float64
+        return _flat(row_blocks(one, one.unpack(x), s.delta))
+    assert residual(one, s.q, s.delta).dtype == np.float64
+    extended = _floor(one, s.q, s.delta, lambda x: residual(one, x, s.delta))
+    double = _floor(one, s.q, s.delta, plain)
+    assert extended < 1e-12 and extended < double / 30, (extended, double)

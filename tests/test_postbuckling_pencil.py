@@ -26,12 +26,23 @@ def pencil():
 def _dense(J, M, shift, k):
     """QZ on the pencil equilibrated as Factors does (the same eigenvalues;
     on the raw pencil, whose rows span ten orders of magnitude, QZ is off by
-    1e-7 and varies between runs)."""
+    1e-7 and varies between runs): the k eigenvalues nearest the shift and
+    the bound eps kappa of each one's rounding, kappa its condition number
+    ||y|| ||x|| (||A|| + |lambda| ||B||) / |y^H B x| in the equilibrated
+    pencil (x, y its right and left vectors; 4e6 .. 3e8 here)."""
     r = 1.0 / np.abs(J).max(axis=1)
     c = 1.0 / np.abs(J * r[:, None]).max(axis=0)
-    lam = sla.eig(J * r[:, None] * c, M * r[:, None] * c, right=False)
-    lam = lam[np.isfinite(lam)]
-    return np.sort_complex(lam[np.argsort(np.abs(lam - shift))[:k]])
+    A, B = J * r[:, None] * c, M * r[:, None] * c
+    lam, left, right = sla.eig(A, B, left=True, right=True)
+    keep = np.isfinite(lam)
+    lam, left, right = lam[keep], left[:, keep], right[:, keep]
+    pick = np.argsort(np.abs(lam - shift))[:k]
+    pick = pick[np.argsort(lam[pick].real)]
+    norms = np.linalg.norm(A, 2), np.linalg.norm(B, 2)
+    kappa = [np.linalg.norm(right[:, i]) * np.linalg.norm(left[:, i])
+             * (norms[0] + abs(lam[i]) * norms[1]) / abs(left[:, i].conj() @ B @ right[:, i])
+             for i in pick]
+    return lam[pick], np.finfo(float).eps * np.array(kappa)
 
 
 @pytest.mark.parametrize("shift, given", [(0.0, True), (-0.05, False), (1.0, False)])
@@ -39,7 +50,9 @@ def test_the_eigenvalues_nearest_the_shift_are_the_dense_solvers(pencil, shift, 
     J, M = pencil
     factors = Factors.of(J - shift * M) if given else None
     values, vectors = nearest(J, M, 4, shift, factors)
-    assert np.allclose(np.sort_complex(values), _dense(J, M, shift, 4), rtol=1e-9, atol=1e-10)
+    exact, bound = _dense(J, M, shift, 4)
+    # both solvers are backward stable: each eigenvalue agrees to its rounding bound
+    assert np.all(np.abs(np.sort_complex(values) - exact) <= bound), (values, exact, bound)
     again, _ = nearest(J, M, 4, shift, factors)
     assert np.array_equal(again, values)                  # a fixed start: reproducible
 

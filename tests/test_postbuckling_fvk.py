@@ -168,14 +168,13 @@ def _band_limited(disc, R0=6.0):
     return q
 
 
-@pytest.mark.parametrize("tau", [0.0, 1.0])
-def test_dealiased_rows_are_the_exact_galerkin_projection_of_the_residual(tau):
+@pytest.mark.parametrize("tau, n", [(0.0, 4), (1.0, 4), (0.0, 2)])
+def test_dealiased_rows_are_the_exact_galerkin_projection_of_the_residual(tau, n):
     """On a circle the equations are quadratic in band-limited fields
     (harmonics < n): the 3/2 rule projects their residual exactly.  The
     reference is the projection computed on four times the points; the
     collocated residual differs from it by the aliasing."""
     pr = Problem(nu=0.47, x0=0.32, A=12.0, tau=tau)
-    n = 4
     disc = Discretisation(pr, 5, 14, 10, n, True)
     colloc = Discretisation(pr, 5, 14, 10, n)
     wide = Discretisation(pr, 5, 14, 10, 4 * n)
@@ -192,7 +191,14 @@ def test_dealiased_rows_are_the_exact_galerkin_projection_of_the_residual(tau):
     got = residual(disc, q, 2.0)
     scale = np.abs(exact).max()
     assert np.abs(got - exact).max() < 1e-11 * scale
-    assert np.abs(residual(colloc, q, 2.0) - exact).max() > 1e-3 * scale
+    if n > 2:
+        assert np.abs(residual(colloc, q, 2.0) - exact).max() > 1e-3 * scale
+    else:
+        # on two points the aliased harmonic 2m of a circle's quadratic
+        # terms vanishes at the points: collocation is exact there; a wavy
+        # line (the mapping is not quadratic in R) tells the two forms apart
+        q[-n:] = 6.0 + 0.5 * np.cos(disc.basis.phi)
+        assert np.abs(residual(disc, q, 2.0) - residual(colloc, q, 2.0)).max() > 1e-6 * scale
 
 
 def test_dealiasing_leaves_an_axisymmetric_state_and_its_bifurcation_alone():

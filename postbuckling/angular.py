@@ -91,6 +91,13 @@ class Sector:
         sin = np.sin(np.outer(self.phi, k))
         return (k * self.m * np.cos(np.outer(self.phi, k))) @ np.linalg.inv(sin)
 
+    def filtered(self, gain) -> np.ndarray:
+        """The map from the values of an even function to those of the even
+        function whose coefficient of cos(k m theta) is gain(k m) times its
+        own (``gain``: a function of the wavenumber array)."""
+        return self.evaluate(gain(self.wavenumbers.astype(float))[:, None]
+                             * self.to_coefficients, self.points)
+
     def mean(self, values) -> np.ndarray:
         """The angular mean of an even function (its coefficient c_0), axis -1."""
         return np.asarray(values) @ self.to_coefficients[0]
@@ -176,6 +183,13 @@ class Period:
             ik[self.k == -self.n // 2] = 0.0
         D = (self._exp * ik[None, :]) @ self.to_coefficients
         return D.real.copy() if self.j == 0 else D
+
+    def filtered(self, gain) -> np.ndarray:
+        """The map from the values of v to those of the wave whose coefficient
+        of harmonic k m + j is gain(|k m + j|) times its own (``gain``: a
+        function of the wavenumber array; real for j = 0)."""
+        F = (self._exp * gain(self.wavenumbers.astype(float))[None, :]) @ self.to_coefficients
+        return F.real.copy() if self.j == 0 else F
 
     @property
     def d_even(self) -> np.ndarray:

@@ -215,7 +215,9 @@ def _bloch(p, switch: bool) -> None:
 
 
 def _check_bloch(args, problem) -> None:
-    if getattr(args, "stability", True) and problem.friction:
+    blocks = getattr(args, "blocks", None)      # only `stability` takes a subset
+    if getattr(args, "stability", True) and problem.friction and (blocks is None
+                                                                  or 1 in blocks):
         raise ValueError(f"tau = {problem.tau:g}: {FRICTION_REFUSED}")
     if getattr(args, "stability", True) is False:
         for name, default in (("eigenvalues", 6), ("backend", BACKENDS[0])):

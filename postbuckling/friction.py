@@ -43,13 +43,26 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["jumps", "flat_source", "edge_slope"]
+from .dual import Dual, act
+
+__all__ = ["jumps", "resonant", "flat_source", "edge_slope"]
 
 
-def _filtered(basis, values, gain):
-    """The even function whose cosine coefficients are ``gain`` (per wavenumber)
-    times those of ``values``."""
-    return basis.evaluate(gain * (basis.to_coefficients @ values), basis.points)
+def _along(D, u):
+    """The angular map D (an array or a :class:`~postbuckling.dual.Pair`) on
+    values along the line (an array or a :class:`~postbuckling.dual.Dual`)."""
+    return act(D, u, lambda M, v: np.tensordot(M, v, axes=(1, 0)))
+
+
+def _g_gain(w):
+    """g'' + g = R^2 + (R^2)'' / 2 harmonic by harmonic: g_k = gain(k) (R^2)_k."""
+    return (1 - w ** 2 / 2) / (1 - w ** 2)
+
+
+def resonant(wavenumbers) -> bool:
+    """True where the line's equation for g has harmonic 1 to solve (the
+    net friction force on a lifted region that is not m-fold symmetric)."""
+    return bool(np.any(np.abs(np.asarray(wavenumbers)) == 1))
 
 
 def jumps(basis, R, f: float, nu: float) -> list:
@@ -58,8 +71,10 @@ def jumps(basis, R, f: float, nu: float) -> list:
 
     Parameters
     ----------
-    basis : Sector      the angular basis (m >= 2: no harmonic 1)
-    R : array           R(theta) at the basis points (real or complex)
+    basis : Sector or bloch.WaveBasis   the angular basis (``d_even``,
+                        ``d_odd``, ``filtered``; no harmonic 1: :func:`resonant`)
+    R : array or Dual   R(theta) at the basis points (real or complex; a Dual
+                        in a Bloch block's assembly)
     f : float           the friction traction per unit area, tau / A
     nu : float          Poisson's ratio
 
@@ -76,25 +91,24 @@ def jumps(basis, R, f: float, nu: float) -> list:
     [d_n psi] = 0 with n ~ (1, -R' / R^2) in (d_r, d_t), [psi] = -(1 + nu) f R
     and [psi_r] = [d_r grad^2 Phi] + (1 - nu) f fixes J3.
     """
-    R = np.asarray(R)
+    R = R if isinstance(R, Dual) else np.asarray(R)
     d_even, d_odd = basis.d_even, basis.d_odd
-    w = basis.wavenumbers.astype(float)
-    R1 = d_even @ R
-    g = _filtered(basis, R * R, (1 - w ** 2 / 2) / (1 - w ** 2))
+    R1 = _along(d_even, R)
+    g = _along(basis.filtered(_g_gain), R * R)
     J0 = -f * (g * R - R ** 3 / 3)
     J1 = -f * g
-    K = -f * R * (d_even @ g - R * R1)
+    K = -f * R * (_along(d_even, g) - R * R1)
     stretch = 1 + (R1 / R) ** 2                      # |grad(r - R(theta))|^2
-    J1t = d_even @ J1
-    Ptt_part = d_odd @ K - R1 * J1t                  # [Phi_tt] without its R'^2 J2 term
+    J1t = _along(d_even, J1)
+    Ptt_part = _along(d_odd, K) - R1 * J1t           # [Phi_tt] without its R'^2 J2 term
     J2 = (-2 * f * R - J1 / R - Ptt_part / R ** 2) / stretch
     Ptt = Ptt_part + R1 ** 2 * J2                    # [Phi_tt]
     L = J1t - R1 * J2                                # [Phi_rt]
-    J2t = d_even @ J2
+    J2t = _along(d_even, J2)
     P = -(1 + nu) * f * R                            # [psi] on the line
-    Q = R1 * (d_even @ P) / (R ** 2 + R1 ** 2) - (1 - nu) * f     # [d_r grad^2 Phi]
+    Q = R1 * _along(d_even, P) / (R ** 2 + R1 ** 2) - (1 - nu) * f     # [d_r grad^2 Phi]
     # [d_r grad^2 Phi] = J3 + J2/R - J1/R^2 + [Phi_rtt]/R^2 - 2 [Phi_tt]/R^3
-    J3 = (Q - J2 / R + J1 / R ** 2 - (d_odd @ L - R1 * J2t) / R ** 2
+    J3 = (Q - J2 / R + J1 / R ** 2 - (_along(d_odd, L) - R1 * J2t) / R ** 2
           + 2 * Ptt / R ** 3) / stretch
     return [J0, J1, J2, J3]
 

@@ -103,8 +103,11 @@ def _state(disc, rng):
     return q
 
 
-def test_block_zero_on_even_perturbations_is_the_sector_jacobian():
-    disc = Discretisation(FIG2, 7, 14, 10, 3)
+@pytest.mark.parametrize("tau", [0.0, 1.0])
+def test_block_zero_on_even_perturbations_is_the_sector_jacobian(tau):
+    """With friction the line's jumps (postbuckling.friction) enter the
+    block through the dual arithmetic, the sector's R columns by complex step."""
+    disc = Discretisation(FIG2.with_(tau=tau), 7, 14, 10, 3)
     q = _state(disc, np.random.default_rng(3))
     wd, J, res = wave_jacobian(disc, q, 3.0, 0)
     t, N = disc.n_theta, wd.n_theta
@@ -193,6 +196,41 @@ def test_each_block_holds_the_toolkit_eigenvalues_of_its_harmonics(axisymmetric_
     # and not the harmonics of another block
     other = _toolkit(base, 7, 1)[0]
     assert np.abs(found - other).min() > 1e-3
+
+
+FRICTION = FIG2.with_(tau=2.0, slip="complete")
+
+
+@pytest.fixture(scope="module")
+def sliding_18():
+    d = 18.0
+    disc = Discretisation(FRICTION, 7, 96, 24, 2)
+    q = spread(disc, axisymmetric_branch(disc.with_theta(1), [d])[0].q)
+    return disc, q, d, basestates.solve(FRICTION, d)
+
+
+@pytest.mark.parametrize("j, harmonics", [(2, (5, 9)), (3, (4, 10))])
+def test_with_friction_each_block_but_j_1_holds_the_toolkit_eigenvalues(sliding_18, j,
+                                                                        harmonics):
+    """tau = 2, complete slip: the toolkit's coupled operator carries the
+    moving line's friction jumps (docs/derivation.md section 4), the block
+    the 2-D jumps linearised by the dual arithmetic; without friction the
+    eigenvalues differ by more than 1e-3."""
+    disc, q, d, base = sliding_18
+    s = spectrum(block(disc, q, d, j), k=8)
+    found = s.values.real
+    assert np.abs(s.values.imag).max() < 1e-6
+    free = basestates.solve(FIG2, d)
+    for i, m in enumerate(harmonics):
+        for lam in _toolkit(base, m, 2 if i == 0 else 1):
+            assert np.abs(found - lam).min() < 2e-5 * max(1.0, lam), (j, m, lam, found)
+        assert np.abs(found - _toolkit(free, m, 1)[0]).min() > 1e-3
+
+
+def test_with_friction_block_j_1_is_refused_by_name(sliding_18):
+    disc, q, d, _ = sliding_18
+    with pytest.raises(ValueError, match="j = 1: with friction Bloch block j = 1 is not built"):
+        block(disc, q, d, 1)
 
 
 def test_block_zero_of_an_axisymmetric_state_holds_the_m_harmonic_twice(axisymmetric_14):

@@ -177,7 +177,7 @@ def test_the_lifts_below_the_slip_onset_and_the_bloch_blocks_are_refused_with_fr
     check_slip(pr, [1.01 * d_star])                          # complete slip there
     check_slip(pr.with_(slip="complete"), [1.0])             # asked for
     disc = Discretisation(pr, 7, 16, 8, 2)
-    with pytest.raises(ValueError, match="frictionless only"):
+    with pytest.raises(ValueError, match="j = 1: with friction Bloch block j = 1 is not built"):
         block(disc, np.zeros(disc.size), 20.0, 1)
 
 

@@ -417,7 +417,11 @@ def arclength(correct, a: Point, b: Point, projection: Projection, *, step: floa
         A corrector that needed at most this many iterations grows the step by 3/2.
     events : sequence of callable(a, b) -> Found | None
         Checked in order on every accepted step; a Found with ``stop`` True
-        ends the path.
+        ends the path.  An event that raises NewtonError (its own solve
+        inside the step, e.g. a :class:`SignChange` locating a root, did not
+        converge) refuses the step, which is halved as after a failed
+        corrector; what the events found on it is dropped (so an event that
+        may raise goes before those that act on the step, as Crossings does).
     done : callable() -> bool
         True when the path has reached what it is for (e.g. every crossing).
     on_point : callable(Point), optional
@@ -488,8 +492,22 @@ def arclength(correct, a: Point, b: Point, projection: Projection, *, step: floa
                 found.append(snap)
                 return Path(tuple(points), tuple(found), False, snap.message, n)
             continue
+        mark = len(found)
+        try:
+            stop = _events(events, b, new, found)
+        except NewtonError as exc:
+            # an event's solve inside the step (a root located between b and
+            # new) did not converge: the step is too long to locate it on,
+            # refused and halved as a failed corrector is
+            del found[mark:]
+            ds /= 2
+            if ds < min_step:
+                return Path(tuple(points), tuple(found), False,
+                            f"the arclength step fell below min_step = {min_step:g} near "
+                            f"{label} = {b.p:.4g} (locating an event inside the step: {exc})",
+                            n, exc)
+            continue
         n += 1
-        stop = _events(events, b, new, found)
         if stop is not None:
             return Path(tuple(points), tuple(found), False, stop.message, n)
         _accept(points, new, on_point)

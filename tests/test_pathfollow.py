@@ -328,6 +328,40 @@ def test_sign_change_event_locates_the_fold():
     assert abs(path.found[-1].point.x[0]) < 1e-8
 
 
+def test_an_event_whose_solve_fails_inside_a_long_step_halves_the_step():
+    """The fold's SignChange corrects points inside the step; where that solve
+    fails on a long step (mocked: inside steps longer than 0.02) the
+    step is refused and halved, the fold still located, nothing raised and
+    nothing found twice."""
+    correct = pf.bordered(**CIRCLE, tolerances=pf.Tolerances(tol=1e-13, floor=1e-8))
+    proj = pf.Projection(np.array([[0.0], [1.0]]), np.array([1.0, 0.0]))
+    failed = []
+
+    def between(a, b, w):
+        if math.hypot(b.x[0] - a.x[0], b.p - a.p) > 0.02:
+            failed.append(b.p)
+            raise pf.NewtonError("no convergence inside the step (mocked)")
+        ca, cb = proj(a.x, a.p), proj(b.x, b.p)
+        t = (cb - ca) / np.linalg.norm(cb - ca)
+        c = ca + w * (cb - ca)
+        return correct(a.x + w * (b.x - a.x), a.p + w * (b.p - a.p), t @ proj.C,
+                       float(t @ proj.c), float(t @ c))
+    seen = pf.SignChange("seen", lambda pt: pt.x[0], None)     # found before the fold's
+    fold = pf.SignChange("fold", lambda pt: pt.x[0], between, stop=True, xtol=1e-14)
+    a, b = _circle_start()
+    path = pf.arclength(correct, a, b, proj, step=0.1, min_step=1e-6, max_steps=400,
+                        events=[seen, fold])
+    assert failed                                         # the long step was refused
+    assert [f.name for f in path.found] == ["seen", "fold"]
+    assert path.found[-1].p == pytest.approx(1.0, abs=1e-10)
+    # and where the step cannot get short enough, the path stops by name
+    a, b = _circle_start()
+    short = pf.arclength(correct, a, b, proj, step=0.1, min_step=0.05, max_steps=400,
+                         events=[seen, fold])
+    assert not short.complete and "locating an event inside the step" in short.message
+    assert short.found == ()
+
+
 def test_stop_event_ends_the_path_with_its_reason():
     correct = pf.bordered(**CIRCLE)
     proj = pf.Projection(np.array([[0.0], [1.0]]), np.array([1.0, 0.0]))

@@ -281,6 +281,19 @@ def test_stability_of_one_state_json(capsys):
     assert d["state"]["d_over_h"] == 15.6
 
 
+def test_stability_with_friction_gives_the_blocks_but_j_1_and_no_verdict(capsys):
+    """tau = 1 (m* = 8, d_w/h = 18.74; d_w(6), d_w(10) = 19.72, 19.48): the
+    8-fold state at 18.9 is stable in blocks 0, 2, 3, 4, and with block 1
+    not built there is no whole-disk verdict."""
+    code, out, err = run(["stability", "--m", "8", "--d-over-h", "18.9", *FIG2[:-1], "1",
+                          "--slip", "complete", "--blocks", "0,2,3,4", *COARSE, "--json"],
+                         capsys)
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["blocks_computed"] == [0, 2, 3, 4] and d["stable"] is None
+    assert d["bloch_harmonic"] == [8, 6, 5, 4] and min(d["bloch_min"]) > 0
+
+
 def test_stability_below_a_threshold_of_another_harmonic_says_unstable(capsys):
     """The axisymmetric state of the 8-fold run past d_w(7): block 1 (harmonic
     7) is negative, the text says unstable and names the block."""

@@ -148,7 +148,8 @@ def _parser() -> argparse.ArgumentParser:
     _bloch(b, switch=False)
     b.add_argument("--blocks", type=_block_list, default=None, metavar="J,J,...",
                    help="only these Bloch blocks (default: every j = 0 .. floor(m/2)); "
-                        "with a subset no verdict on the whole disk is given")
+                        "with a subset no verdict on the whole disk is given; with "
+                        "friction every block but j = 1 is built")
     b.add_argument("--json", action="store_true", help="print the verdicts as JSON")
     b.add_argument("--out", metavar="FILE.json", help="write the verdicts (JSON)")
     b.add_argument("--overwrite", action="store_true", help="replace an existing FILE")

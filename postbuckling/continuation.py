@@ -20,6 +20,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -362,11 +363,20 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
             def hand_over(a, b):
                 return Found("finer grid", b.p, None, "", True) if finer else None
 
+            def outgrown(a, b, G=G):
+                # between reported lifts the grid follows the lift by the tails,
+                # which are cheap at every point (the energy identity is not)
+                if not finer and not fixed:
+                    grown = _outgrown(G.disc, b.x, settings)
+                    if grown is not None:
+                        finer.append(grown)     # the pass ends there (hand_over)
+                return None
+
             a, b = (Point(x.delta, x.q) for x in path[-2:])
             found = arclength(G.correct, a, b, G.projection, step=settings.step,
                               min_step=settings.min_step, max_steps=settings.max_steps,
                               easy=EASY, events=[Stop(G.contact_ok), G.watch(events),
-                                                 crossings, hand_over],
+                                                 outgrown, crossings, hand_over],
                               done=lambda: crossings.done, aim=crossings.aim,
                               on_point=lambda p, G=G: path.append(G.path_point(p)),
                               label="d/h")
@@ -431,6 +441,25 @@ def _grown(disc, step, settings):
     else:
         return None
     return Discretisation(disc.problem, disc.m, n_in, n_out, n_theta, disc.dealias)
+
+
+@dataclass(frozen=True)
+class _Tails:
+    """What :func:`_grown` reads of a step, for a path point between reports
+    (its energy identity not computed: 0)."""
+    q: np.ndarray
+    radial_tail: float
+    angular_tail: float
+    energy_gap: float = 0.0
+
+
+def _outgrown(disc, q, settings):
+    """The finer grid for a path point whose coefficient tails miss
+    Settings.tail_tol (:func:`_grown`), or None (tails met, or no growth left)."""
+    radial, angular = spectra(disc, q).tails()
+    if not Indicators(0.0, radial, angular).failed(settings):
+        return None
+    return _grown(disc, _Tails(q, radial, angular), settings)
 
 
 def _primary(bif, disc) -> np.ndarray:

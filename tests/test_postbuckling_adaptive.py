@@ -29,6 +29,18 @@ def test_the_grid_grows_where_the_angular_tail_asks(adaptive):
     assert not fixed.converged and all(s.n_theta == 3 for s in fixed.steps)
 
 
+def test_between_sparse_reports_the_grid_follows_the_lift():
+    """Lifts 14 and 20 only (the coarse LOOSE grid): the path between them
+    grows its angular grid at its own points, where the tails ask, not only
+    at the report at 20 (there the last two points would be moved, near 19)."""
+    b = follow(FIG2, 7, [14.0, 20.0], Settings(n_theta=3, n_theta_max=9, **LOOSE))
+    assert b.complete and b.converged
+    early = [p for p in b.path if p.delta < 18.0 and p.n_theta > 3]
+    assert early, [(round(p.delta, 2), p.n_theta) for p in b.path]
+    coarse = [p.delta for p in b.path if p.n_theta == 3]
+    assert max(coarse) < 18.0
+
+
 def test_the_adapted_states_are_those_of_the_final_grid(adaptive):
     fine = follow(FIG2, 7, LIFTS, Settings(n_theta=9, **LOOSE).fixed())
     for a, f in zip(adaptive.steps, fine.steps):

@@ -20,7 +20,6 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -344,7 +343,9 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
             if finer:                       # the pass ends: redone on the finer grid
                 return
             step = reported_step(G.disc, p.result, True, settings, F_axi[p.p], G.analyses(p))
-            grown = None if step.converged or fixed else _grown(G.disc, step, settings)
+            grown = None if step.converged or fixed else _grown(
+                G.disc, step.q, Indicators(step.energy_gap, step.radial_tail,
+                                           step.angular_tail), settings)
             if grown is not None:
                 finer.append(grown)
                 return
@@ -406,9 +407,10 @@ AIM = 0.1
 MOST_HARMONICS, MOST_RADIAL = 6, 1.5
 
 
-def _grown(disc, step, settings):
-    """The finer grid for an unresolved wrinkled step (None when it may not
-    grow), within Settings.largest_n_theta, largest_n_in:
+def _grown(disc, q, ind: Indicators, settings, sp=None):
+    """The finer grid for an unresolved wrinkled state q with indicators
+    ``ind`` (None when it may not grow; ``sp``: its :func:`spectra`, if at
+    hand), within Settings.largest_n_theta, largest_n_in:
 
     * the angular tail: n_theta to where the decay of the harmonics puts the
       last one at AIM tail_tol (postbuckling.indicators.length_for), at
@@ -420,11 +422,10 @@ def _grown(disc, step, settings):
       identity is limited by n_in once the angular tail is): n_in and n_out
       x 5/4 (the decay does not say how far);
     * n_theta + 2 when n_in is at its largest."""
-    failed = {name for name, *_ in Indicators(step.energy_gap, step.radial_tail,
-                                              step.angular_tail).failed(settings)}
+    failed = {name for name, *_ in ind.failed(settings)}
     t_max, i_max = settings.largest_n_theta, settings.largest_n_in
     n_in, n_out, n_theta = disc.n_in, disc.n_out, disc.n_theta
-    sp = spectra(disc, step.q)
+    sp = spectra(disc, q) if sp is None else sp
     aim = AIM * settings.tail_tol
 
     def radial(n, spectrum, most):
@@ -443,23 +444,13 @@ def _grown(disc, step, settings):
     return Discretisation(disc.problem, disc.m, n_in, n_out, n_theta, disc.dealias)
 
 
-@dataclass(frozen=True)
-class _Tails:
-    """What :func:`_grown` reads of a step, for a path point between reports
-    (its energy identity not computed: 0)."""
-    q: np.ndarray
-    radial_tail: float
-    angular_tail: float
-    energy_gap: float = 0.0
-
-
 def _outgrown(disc, q, settings):
     """The finer grid for a path point whose coefficient tails miss
-    Settings.tail_tol (:func:`_grown`), or None (tails met, or no growth left)."""
-    radial, angular = spectra(disc, q).tails()
-    if not Indicators(0.0, radial, angular).failed(settings):
-        return None
-    return _grown(disc, _Tails(q, radial, angular), settings)
+    Settings.tail_tol (:func:`_grown`; its energy identity is not computed),
+    or None (tails met, or no growth left)."""
+    sp = spectra(disc, q)
+    ind = Indicators(0.0, *sp.tails())
+    return _grown(disc, q, ind, settings, sp) if ind.failed(settings) else None
 
 
 def _primary(bif, disc) -> np.ndarray:

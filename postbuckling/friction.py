@@ -43,15 +43,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .dual import Dual, act
+from .dual import Dual
+from .mapped import along_s as _along   # a map (or Pair) along the line's first axis
 
 __all__ = ["jumps", "resonant", "flat_source", "edge_slope"]
-
-
-def _along(D, u):
-    """The angular map D (an array or a :class:`~postbuckling.dual.Pair`) on
-    values along the line (an array or a :class:`~postbuckling.dual.Dual`)."""
-    return act(D, u, lambda M, v: np.tensordot(M, v, axes=(1, 0)))
 
 
 def _g_gain(w):

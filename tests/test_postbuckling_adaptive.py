@@ -118,17 +118,16 @@ RADIAL = 10 ** (-3 / 63)                    # radial: the last row of W 1e-3 of 
     (1e-6, 1e-9, 1e-6, (1e-6, FAST), None),             # resolved: nothing grows
 ])
 def test_which_way_the_grid_grows(gap, radial, angular, decays, grid):
-    from types import SimpleNamespace
     from postbuckling.continuation import _grown
     from postbuckling.fvk import Discretisation
+    from postbuckling.indicators import Indicators
     from state_helpers import manufactured
     disc = Discretisation(FIG2, 7, 64, 24, 6)
-    step = SimpleNamespace(energy_gap=gap, radial_tail=radial, angular_tail=angular,
-                           q=manufactured(disc, *decays))
-    g = _grown(disc, step, Settings(n_theta_max=16, n_in_max=96))
+    q, ind = manufactured(disc, *decays), Indicators(gap, radial, angular)
+    g = _grown(disc, q, ind, Settings(n_theta_max=16, n_in_max=96))
     assert (None if g is None else (g.n_in, g.n_out, g.n_theta)) == grid
-    at_max = _grown(disc, step, Settings(n_theta_max=6, n_in_max=64))
+    at_max = _grown(disc, q, ind, Settings(n_theta_max=6, n_in_max=64))
     assert at_max is None
     if gap > 1e-4 and angular <= 1e-4:          # n_in at its maximum: n_theta instead
-        g = _grown(disc, step, Settings(n_theta_max=16, n_in_max=64))
+        g = _grown(disc, q, ind, Settings(n_theta_max=16, n_in_max=64))
         assert (g.n_in, g.n_theta) == (64, 8)

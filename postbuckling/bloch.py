@@ -42,7 +42,6 @@ from harness.blas import single_threaded
 
 from .angular import Period
 from .dual import Dual, Pair
-from .friction import resonant
 from .fvk import Discretisation, Fields, punch_rows, row_blocks
 from .pencil import mass
 
@@ -174,23 +173,11 @@ def _reduce(A, rows, cols) -> np.ndarray:
     return np.einsum("gtk,gtc->gkc", rows, A.reshape(g, t, -1)).reshape(g * r, -1)
 
 
-#: why block j = 1 of a sheet with friction is refused (docs/postbuckling.md section 9)
-FRICTION_REFUSED = (
-    "with friction Bloch block j = 1 is not built: it holds harmonic 1, where the "
-    "contact line's jumps (postbuckling.friction) resonate (the net friction force on a "
-    "lifted region that is not m-fold symmetric) and the indenter must hold the sheet; "
-    "`stability --blocks` without 1 gives the other blocks (no whole-disk verdict), or "
-    "give --tau 0 (or --mu 0)")
-
-
 def _wave_discretisation(disc: Discretisation, j: int) -> WaveDiscretisation:
     if not 0 <= j <= disc.m // 2:
         raise ValueError(f"j = {j}: the Bloch index runs over 0 .. floor(m / 2) = {disc.m // 2}")
-    wd = WaveDiscretisation(disc.problem, disc.m, disc.n_in, disc.n_out, 2 * disc.n_theta,
-                            j=j)
-    if disc.problem.friction and resonant(wd.basis.wave.wavenumbers):
-        raise ValueError(f"j = {j}: {FRICTION_REFUSED}")
-    return wd
+    return WaveDiscretisation(disc.problem, disc.m, disc.n_in, disc.n_out, 2 * disc.n_theta,
+                              j=j)
 
 
 def wave_jacobian(disc: Discretisation, q, delta: float, j: int) -> tuple:

@@ -28,7 +28,6 @@ from harness.options import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGE
 
 from .axisymmetric import axisymmetric_branch
 from .branch import Branch
-from .bloch import FRICTION_REFUSED
 from .continuation import (check_problem, check_range, check_settings, check_slip, discretisation,
                            follow)
 from .newton import LiftOff, NewtonError
@@ -148,8 +147,7 @@ def _parser() -> argparse.ArgumentParser:
     _bloch(b, switch=False)
     b.add_argument("--blocks", type=_block_list, default=None, metavar="J,J,...",
                    help="only these Bloch blocks (default: every j = 0 .. floor(m/2)); "
-                        "with a subset no verdict on the whole disk is given; with "
-                        "friction every block but j = 1 is built")
+                        "with a subset no verdict on the whole disk is given")
     b.add_argument("--json", action="store_true", help="print the verdicts as JSON")
     b.add_argument("--out", metavar="FILE.json", help="write the verdicts (JSON)")
     b.add_argument("--overwrite", action="store_true", help="replace an existing FILE")
@@ -216,10 +214,6 @@ def _bloch(p, switch: bool) -> None:
 
 
 def _check_bloch(args, problem) -> None:
-    blocks = getattr(args, "blocks", None)      # only `stability` takes a subset
-    if getattr(args, "stability", True) and problem.friction and (blocks is None
-                                                                  or 1 in blocks):
-        raise ValueError(f"tau = {problem.tau:g}: {FRICTION_REFUSED}")
     if getattr(args, "stability", True) is False:
         for name, default in (("eigenvalues", 6), ("backend", BACKENDS[0])):
             if getattr(args, name) != default:

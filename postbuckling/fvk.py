@@ -20,7 +20,10 @@ sigma_tt = Phi_rr), collocated on the n - 4 first-kind points of each patch
     x = R(theta): W = W_x = W_xx = 0 (contact, slope and moment continuous);
                   Phi, Phi_x, Phi_xx, Phi_xxx continuous (same material), up
                   to the jumps J0..J3 of the friction's potential
-                  (:mod:`postbuckling.friction`; 0 frictionless)
+                  (:mod:`postbuckling.friction`; 0 frictionless); where the
+                  angular basis holds harmonic 1 (Bloch block j = 1), the
+                  lifted Phi carries the Kelvin field of the friction's net
+                  force, held by the indenter as a point force at the centre
     x = A:        Phi = 0, Phi_x = f A^2 (sigma_rr = sigma_rtheta = 0, gauge).
 
 The unilateral contact is carried by the topology (lifted inside R(theta),
@@ -229,6 +232,14 @@ def row_blocks(disc, f: Fields, delta, d: Fields | None = None) -> list:
     else:
         eq_w = inner.biharmonic(W, dW0) - inner.bracket(dP0, dW0, W) + pr.gravity
         eq_p = inner.biharmonic(Pi, dP0) + ww * inner.bracket(dW0, dW0, W)
+    fr = 0.0 if lin else pr.friction          # the friction's terms are constant in the fields
+    # harmonic 1 with friction (a Bloch block j = 1): the point force's Kelvin
+    # field; its part x theta k' adds sigma_rr = -2 k / x to the bracket
+    # (friction module docstring), its part b x log(x) k is in Pi
+    k = friction.point_force(disc.basis, f.R, fr) if fr and friction.resonant(
+        disc.basis.wavenumbers) else None
+    if k is not None:
+        eq_w = eq_w + 2 * k / inner.x * dW0["xx"]
     eq_w = sc_in * along_s(P_in, eq_w)
     eq_p = sc_in * along_s(P_in, eq_p)
 
@@ -241,12 +252,14 @@ def row_blocks(disc, f: Fields, delta, d: Fields | None = None) -> list:
     jets_in = [Pi, dP_own["x"], dP_own["xx"]]
     jets_in.append(inner.dx(jets_in[-1]))
     x0 = pr.x0
-    punch = stack([x0 ** j * jets_in[j][0] for j in range(4)])         # (4, t, ...)
+    regular = [x0 ** j * jets_in[j][0] for j in range(4)]
+    if k is not None:                         # the indenter's rows see Pi less Kelvin's log part
+        regular = [a - b for a, b in zip(regular, friction.kelvin_log_jets(k, x0, pr.nu))]
+    punch = stack(regular)                                              # (4, t, ...)
     coeff = act(disc.basis.to_coefficients, punch,
                 lambda C, u: np.tensordot(C, u, axes=(1, 1)))           # (t, 4, ...)
     punch_eqs = act(disc.punch_rows, coeff, lambda P, c: np.einsum("kij,kj...->ik...", P, c))
 
-    fr = 0.0 if lin else pr.friction          # the friction's terms are constant in the fields
     eq_o = outer.biharmonic(Po)
     if fr:
         eq_o = eq_o - friction.flat_source(outer.x, fr, pr.nu)

@@ -20,7 +20,9 @@ from postbuckling.dual import Dual, Pair, act, stack
 from postbuckling.fvk import Discretisation, Fields, jacobian, residual
 from postbuckling.spectra import spectrum
 from stability import eigen
-from stability.operator import assemble
+from stability.operator import (Blocks, _bilaplacian, _bracket, _clamped_basis, _end_rows,
+                                _null, _phi_inner_rows, _power_derivs, _span_rows, assemble,
+                                discretise, reduce)
 
 FIG2 = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0)
 
@@ -209,9 +211,8 @@ def sliding_18():
     return disc, q, d, basestates.solve(FRICTION, d)
 
 
-@pytest.mark.parametrize("j, harmonics", [(2, (5, 9)), (3, (4, 10))])
-def test_with_friction_each_block_but_j_1_holds_the_toolkit_eigenvalues(sliding_18, j,
-                                                                        harmonics):
+@pytest.mark.parametrize("j, harmonics", [(1, (6, 8)), (2, (5, 9)), (3, (4, 10))])
+def test_with_friction_each_block_holds_the_toolkit_eigenvalues(sliding_18, j, harmonics):
     """tau = 2, complete slip: the toolkit's coupled operator carries the
     moving line's friction jumps (docs/derivation.md section 4), the block
     the 2-D jumps linearised by the dual arithmetic; without friction the
@@ -227,10 +228,85 @@ def test_with_friction_each_block_but_j_1_holds_the_toolkit_eigenvalues(sliding_
         assert np.abs(found - _toolkit(free, m, 1)[0]).min() > 1e-3
 
 
-def test_with_friction_block_j_1_is_refused_by_name(sliding_18):
-    disc, q, d, _ = sliding_18
-    with pytest.raises(ValueError, match="j = 1: with friction Bloch block j = 1 is not built"):
-        block(disc, q, d, 1)
+def _harmonic_one(base, N=64, kelvin=True):
+    """The eigenvalues of harmonic 1 about an axisymmetric state by an
+    independent 1-D discretisation on the toolkit's grid (its coupled model's
+    rows, which it builds for m >= 2 only): the flat region's harmonic-1 Airy
+    functions x, 1/x, x^3 and x log x (the power 2 - m = 1 degenerate), the
+    line's jumps at m = 1 derived by hand for R = X + dR cos(theta) with the
+    resonant gauge g_1 = 0 ((f X^2, f X, -nu f, -(1 - nu) f / X) per unit dR),
+    and the point force's Kelvin field with k = f X dR / 2 cos(theta): its
+    sigma_rr = -2 k / x on the base curvature in the W equation, its
+    (1 - nu) / 2 x log(x) k taken from phi at the indenter
+    (docs/postbuckling.md section 9, "Harmonic 1")."""
+    m = 1
+    grid = discretise(base.x_in, base.x_out, m, N)
+    c, PD, D, xp = grid.c, grid.PD, grid.D, grid.xp
+    w = grid.weights()[:, None]
+    fld = base.sample(xp)
+    bend = w * _bilaplacian(m, xp, PD, c)
+    stress = w * (fld["sigma_rr"][:, None] * c ** 2 * PD[2]
+                  + fld["sigma_tt"][:, None] * (c * PD[1] / xp[:, None] - (1 / xp ** 2)[:, None] * PD[0]))
+    lhs_f, rhs_f = bend - stress, w * PD[0]
+    Cf = np.array([D[0][-1], c * D[1][-1], D[0][0], c * D[1][0]])
+    Zf = _clamped_basis(grid.N)
+    brW = w * _bracket(m, xp, PD, c, fld["curvature"], fld["slope"] / xp)
+    X, A, nu = base.x_out, base.A, base.nu
+    # the flat region's harmonic-1 Airy functions x, 1/x, x^3, x log x (normalised at A)
+    # with phi(A) = A phi'(A) = 0
+    L = np.log(X / A)
+    jets = [_power_derivs(p, X) * (X / A) ** p for p in (1, -1, 3)]
+    jets.append(np.array([X / A * L, (L + 1) / A, 1 / (A * X), -1 / (A * X ** 2)]))
+    H = np.array([[1.0, 1.0, 1.0, 0.0], [1.0, -1.0, 3.0, 1.0]])
+    V = np.column_stack(jets) @ _null(H)
+    outer = _span_rows(V / np.linalg.norm(V, axis=0))
+    inner = _phi_inner_rows(m, base.x_in)
+    Cp = np.vstack([inner @ _end_rows(D, c, 0), outer @ _end_rows(D, c, -1)])
+    fr = base.friction
+    Cpf = None
+    if fr:
+        dR = c ** 2 * D[2][-1] / base.line_reaction
+        jump = outer @ (fr * np.array([X ** 2, X, -nu, -(1 - nu) / X]))
+        rows = [np.zeros((2, grid.n)), -jump[:, None] * dR[None, :]]
+        if kelvin:
+            x0 = base.x_in
+            b = (1 - nu) / 2 * fr * X / 2          # k = f X dR / 2 (cos), times (1 - nu) / 2
+            log_jets = b * np.array([x0 * np.log(x0), np.log(x0) + 1, 1 / x0, -1 / x0 ** 2])
+            rows[0] = -(inner @ log_jets)[:, None] * dR[None, :]
+            lhs_f = lhs_f + w * (fr * X / xp * fld["curvature"])[:, None] * dR[None, :]
+        Cpf = np.vstack(rows)
+    b = Blocks(lhs_f, rhs_f, Cf, Zf, brW=brW, bend=bend, Cp=Cp, Zp=_null(Cp),
+               kappa=12.0 * (1.0 - nu ** 2), Cpf=Cpf)
+    P = reduce(grid, b, "coupled")
+    s = eigen.solve(P.lhs, P.rhs, "dense")
+    return np.sort(s.values[np.abs(s.values.imag) < 1e-8].real)
+
+
+def test_with_friction_block_1_holds_harmonic_1_with_the_point_force(sliding_18):
+    """Harmonic 1 of block j = 1 (the lifted region shifted sideways, which
+    the friction resists with a net force that the indenter holds): its two
+    lowest eigenvalues are the 1-D reference's to 2e-5 (measured 1e-7 at
+    N = 96, 0.396702 and 1.899651), and without the Kelvin field they move
+    by 7 %; frictionless, the same reference without friction (0.329518)."""
+    from postbuckling.spectra import _dominant
+    disc, q, d, base = sliding_18
+    b = block(disc, q, d, 1)
+    s = spectrum(b, k=8)
+    ones = np.sort([v.real for v, y in zip(s.values, s.vectors.T) if _dominant(b, y) == 1])
+    ref = _harmonic_one(base, 96)
+    np.testing.assert_allclose(ones[:2], ref[:2], rtol=2e-5)
+    assert abs(_harmonic_one(base, 96, kelvin=False)[0] / ones[0] - 1) > 0.05
+    free = basestates.solve(FIG2, d)
+    assert abs(_harmonic_one(free, 96)[0] / ones[0] - 1) > 0.1
+
+
+def test_frictionless_block_1_holds_harmonic_1_of_the_reference(axisymmetric_14):
+    from postbuckling.spectra import _dominant
+    disc, q, d, base = axisymmetric_14
+    b = block(disc, q, d, 1)
+    s = spectrum(b, k=8)
+    ones = np.sort([v.real for v, y in zip(s.values, s.vectors.T) if _dominant(b, y) == 1])
+    np.testing.assert_allclose(ones[:2], _harmonic_one(base, 96)[:2], rtol=2e-5)
 
 
 def test_block_zero_of_an_axisymmetric_state_holds_the_m_harmonic_twice(axisymmetric_14):

@@ -26,8 +26,6 @@ def run(argv, capsys):
 @pytest.mark.parametrize("argv, words", [
     (["follow", "--m", "7", "--d-range", "1:20:5", *FIG2[:-1], "0.5"],
      ["d/h = 1 is below the slip onset", "partly stuck", "--slip complete"]),
-    (["follow", "--m", "7", "--d-range", "12:20:5", *FIG2[:-1], "0.5", "--stability"],
-     ["tau = 0.5", "block j = 1 is not built", "--blocks", "--tau 0"]),
     (["follow", "--m", "7", "--d-range", "12:20:5", "--a-over-lg", "inf", "--tau", "0"],
      ["a/l_g = inf", "finite sheet", "--a-over-lg"]),
     (["follow", "--m", "1", "--d-range", "12:20:5", *FIG2], ["m = 1", "integer >= 2"]),
@@ -86,10 +84,6 @@ def run(argv, capsys):
      ["--backend", "invalid choice"]),
     (["stability", "--m", "7", "--d-over-h", "-3", *FIG2], ["--d-over-h -3", "> 0"]),
     (["stability", "--m", "1", "--d-over-h", "17", *FIG2], ["m = 1", "integer >= 2"]),
-    (["stability", "--m", "7", "--d-over-h", "17", *FIG2[:-1], "0.5"],
-     ["tau = 0.5", "block j = 1", "--blocks"]),
-    (["stability", "--m", "7", "--d-over-h", "17", *FIG2[:-1], "0.5", "--blocks", "0,1"],
-     ["tau = 0.5", "block j = 1", "without 1"]),
     (["stability", "--m", "7", "--d-over-h", "17", *FIG2, "--stability"],
      ["unrecognized arguments: --stability"]),
 ])
@@ -281,17 +275,23 @@ def test_stability_of_one_state_json(capsys):
     assert d["state"]["d_over_h"] == 15.6
 
 
-def test_stability_with_friction_gives_the_blocks_but_j_1_and_no_verdict(capsys):
+def test_stability_with_friction_gives_every_block_and_the_verdict(capsys):
     """tau = 1 (m* = 8, d_w/h = 18.74; d_w(6), d_w(10) = 19.72, 19.48): the
-    8-fold state at 18.9 is stable in blocks 0, 2, 3, 4, and with block 1
-    not built there is no whole-disk verdict."""
+    8-fold state at 18.9 is stable in every block, j = 1 (harmonics 7, 9 and
+    1, with the point force of harmonic 1) included; a subset of the blocks
+    gives no whole-disk verdict."""
     code, out, err = run(["stability", "--m", "8", "--d-over-h", "18.9", *FIG2[:-1], "1",
-                          "--slip", "complete", "--blocks", "0,2,3,4", *COARSE, "--json"],
-                         capsys)
+                          "--slip", "complete", *COARSE, "--json"], capsys)
     assert code == 0, err
     d = json.loads(out)
-    assert d["blocks_computed"] == [0, 2, 3, 4] and d["stable"] is None
-    assert d["bloch_harmonic"] == [8, 6, 5, 4] and min(d["bloch_min"]) > 0
+    assert d["blocks_computed"] == [0, 1, 2, 3, 4] and d["stable"] is True
+    assert d["bloch_harmonic"] == [8, 7, 6, 5, 4] and min(d["bloch_min"]) > 0
+    code, out, err = run(["stability", "--m", "8", "--d-over-h", "18.9", *FIG2[:-1], "1",
+                          "--slip", "complete", "--blocks", "1,3", *COARSE, "--json"], capsys)
+    assert code == 0, err
+    part = json.loads(out)
+    assert part["blocks_computed"] == [1, 3] and part["stable"] is None
+    assert part["bloch_min"] == pytest.approx([d["bloch_min"][1], d["bloch_min"][3]], rel=1e-9)
 
 
 def test_stability_below_a_threshold_of_another_harmonic_says_unstable(capsys):

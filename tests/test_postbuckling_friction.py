@@ -90,6 +90,89 @@ def test_the_jumps_make_traction_strain_and_rotation_continuous_on_a_wavy_line(t
     assert abs(bare[2]) > 0.1 * F
 
 
+# --- harmonic 1: a line that is not m-fold symmetric ------------------------------------
+
+class _Circle(Sector):
+    """The cosine basis of the whole circle (harmonics 0, 1, 2, ...): a Sector
+    with m = 1, which the solver refuses (harmonic 1 needs the point force)."""
+
+    def __post_init__(self):
+        pass
+
+
+def _shifted_line():
+    basis = _Circle(1, 24)
+    th = basis.points
+    R = 1.2 + 0.09 * np.cos(th) + 0.05 * np.cos(2 * th) - 0.02 * np.cos(3 * th)
+    return basis, R
+
+
+def _r2_cos1(basis, R):
+    """The coefficient of cos(theta) of R^2, by quadrature of the interpolant."""
+    t = np.linspace(0, 2 * np.pi, 4001)[:-1]
+    Rt = basis.evaluate(basis.to_coefficients @ R, np.abs(np.angle(np.exp(1j * t))))
+    return 2 * np.mean(Rt ** 2 * np.cos(t))
+
+
+@pytest.mark.parametrize("t0", [0.21, 1.3, 2.6])
+def test_with_harmonic_1_the_jumps_and_the_secular_field_make_the_line_conditions_hold(t0):
+    """A line with harmonic 1 (a shifted lifted region): g resonates, and the
+    lifted Airy function carries the multivalued x theta k'(theta), k = f c1 / 4
+    cos(theta) with c1 the cos(theta) coefficient of R^2 (computed here by
+    quadrature, not by the module).  With it added to the jumps' field, the
+    traction, the trace and d_n psi are continuous; without it, or with the
+    old (non-resonant) corrections left out, they are not."""
+    basis, R = _shifted_line()
+    c1 = _r2_cos1(basis, R)
+    np.testing.assert_allclose(friction.point_force(basis, R, F),
+                               F * c1 / 4 * np.cos(basis.points), rtol=1e-10, atol=1e-14)
+    D, cR = _jump_field(basis, R)
+
+    def total(r, t, secular=1.0):
+        return D(r, t) + secular * r * t * (-F * c1 / 4 * np.sin(t))       # x theta k'
+
+    r0 = float(basis.evaluate(cR, t0)[0])
+    k = basis.wavenumbers
+    Rp = float((-k * np.sin(k * t0)) @ cR)
+    scale = F * r0
+    traction, trace, dn_psi = _physics(_jets(total, r0, t0), r0, F * r0, F, Rp)
+    np.testing.assert_allclose(traction, 0, atol=1e-9 * scale)
+    np.testing.assert_allclose(trace, 0, atol=1e-9 * scale)
+    np.testing.assert_allclose(dn_psi, 0, atol=1e-7 * F)
+    bare = _physics(_jets(lambda r, t: total(r, t, 0.0), r0, t0), r0, F * r0, F, Rp)
+    assert np.abs(bare[0]).max() > 1e-3 * scale
+
+
+def _kelvin_airy(k1, nu):
+    """x theta k' + (1 - nu) / 2 x log(x) k for k = k1 cos(theta)."""
+    return lambda r, t: k1 * (-r * t * np.sin(t) + (1 - nu) / 2 * r * np.log(r) * np.cos(t))
+
+
+@pytest.mark.parametrize("r0, t0", [(0.7, 0.4), (2.5, 2.2)])
+def test_the_kelvin_field_is_the_plane_stress_point_force_that_balances_the_friction(r0, t0):
+    """The stresses of the Kelvin field (polar jets of its Airy function by a
+    local fit) are kelvin_stresses', and are the textbook plane-stress Kelvin
+    solution of a point force P e_x, sigma_rr = -(3 + nu) P cos / (4 pi r),
+    sigma_tt = (1 - nu) P cos / (4 pi r), sigma_rt = (1 - nu) P sin / (4 pi r)
+    (single-valued displacement), with P the friction's net force on the
+    region inside the line, f int (R^2 / 2) cos(theta) dtheta (quadrature)."""
+    basis, R = _shifted_line()
+    c1 = _r2_cos1(basis, R)
+    k1 = F * c1 / 4
+    d = _jets(_kelvin_airy(k1, NU), r0, t0)
+    srr = d[1, 0] / r0 + d[0, 2] / r0 ** 2
+    stt = d[2, 0]
+    srt = -(d[1, 1] / r0 - d[0, 1] / r0 ** 2)
+    mine = friction.kelvin_stresses(k1 * np.cos(t0), -k1 * np.sin(t0), r0, NU)
+    np.testing.assert_allclose([srr, stt, srt], mine, rtol=1e-8, atol=1e-10 * abs(k1))
+    t = np.linspace(0, 2 * np.pi, 4001)[:-1]
+    Rt = basis.evaluate(basis.to_coefficients @ R, np.abs(np.angle(np.exp(1j * t))))
+    P = F * np.mean(Rt ** 2 / 2 * np.cos(t)) * 2 * np.pi
+    text = np.array([-(3 + NU) * np.cos(t0), (1 - NU) * np.cos(t0), (1 - NU) * np.sin(t0)]) \
+        * P / (4 * np.pi * r0)
+    np.testing.assert_allclose(mine, text, rtol=1e-9)
+
+
 def test_on_a_circle_the_jumps_are_the_axisymmetric_conditions():
     basis = Sector(M, 4)
     X = 7.3
@@ -164,11 +247,9 @@ def test_the_axisymmetric_2d_state_with_friction_is_basestates_complete_slip():
     assert abs(free.X / ref.X - 1) > 1e-2
 
 
-def test_the_lifts_below_the_slip_onset_and_the_bloch_blocks_are_refused_with_friction():
+def test_the_lifts_below_the_slip_onset_are_refused_with_friction():
     from basestates import Problem, slip_onset
-    from postbuckling.bloch import block
     from postbuckling.continuation import check_slip
-    from postbuckling.fvk import Discretisation
 
     pr = Problem(nu=0.47, x0=0.32, A=33.5, tau=2.0)
     d_star = slip_onset(pr)
@@ -176,9 +257,6 @@ def test_the_lifts_below_the_slip_onset_and_the_bloch_blocks_are_refused_with_fr
         check_slip(pr, [0.9 * d_star, 20.0])
     check_slip(pr, [1.01 * d_star])                          # complete slip there
     check_slip(pr.with_(slip="complete"), [1.0])             # asked for
-    disc = Discretisation(pr, 7, 16, 8, 2)
-    with pytest.raises(ValueError, match="j = 1: with friction Bloch block j = 1 is not built"):
-        block(disc, np.zeros(disc.size), 20.0, 1)
 
 
 def test_a_sheet_that_wrinkles_before_it_slides_everywhere_is_refused():

@@ -173,6 +173,17 @@ def test_the_kelvin_field_is_the_plane_stress_point_force_that_balances_the_fric
     np.testing.assert_allclose(mine, text, rtol=1e-9)
 
 
+def test_only_harmonic_1_resonates():
+    """The net friction force exists only on a line with harmonic 1: an m-fold
+    sector (m >= 2) has none, a Bloch block j = 1 has it in its changes."""
+    from postbuckling.dual import Pair
+    assert not friction.resonant(np.array([0, 7, 14, 21]))
+    assert friction.resonant(np.array([0, 1, 2]))
+    assert friction.resonant(np.array([-1, 6, 8]))
+    assert friction.resonant(Pair(np.array([0, 7]), np.array([1, 6, 8])))
+    assert not friction.resonant(Pair(np.array([0, 7]), np.array([2, 5, 9])))
+
+
 def test_on_a_circle_the_jumps_are_the_axisymmetric_conditions():
     basis = Sector(M, 4)
     X = 7.3

@@ -244,7 +244,8 @@ def test_natural_path_checks_events_on_every_step_and_stops_before_the_step():
     change = pf.SignChange("x = 1", lambda pt: pt.x[0] - 1.0, None, stop=True)
     path = pf.natural_path(solve, start, [0.5, 10.0], max_ratio=1.5, events=[change],
                            on_point=seen.append)
-    assert not path.complete and path.error is None and path.found[-1].name == "x = 1"
+    assert path.complete is False and path.error is None and path.found[-1].name == "x = 1"
+    assert path.message == path.found[-1].message and path.steps == len(path.points) - 1
     a, b = path.found[-1].bracket
     assert a.p < 2.0 < b.p and b.p / a.p <= 1.5 + 1e-12
     assert path.points[-1] is a and seen[-1] is a           # b refused, a the last accepted
@@ -258,11 +259,37 @@ def test_natural_path_reports_a_corrector_that_fails_with_its_error():
             raise pf.NewtonError("no state beyond p = 1 (mocked)")
         return pf.Point(p, guess)
     path = pf.natural_path(solve, pf.Point(0.5, np.zeros(1)), [2.0], max_ratio=1.5)
-    assert not path.complete and isinstance(path.error, pf.NewtonError)
-    assert "no converged state" in path.message
+    assert path.complete is False and isinstance(path.error, pf.NewtonError)
+    assert path.found == () and path.steps == len(path.points) - 1
+    assert path.message.startswith("no converged state at p = ")
+    assert path.message.endswith("shortened to the ratio 1 + 0.0001): no state beyond p = 1 "
+                                 "(mocked)")
     assert 1.0 / (1 + 2e-4) < path.points[-1].p <= 1.0     # shortened up to the last step
     with pytest.raises(pf.NewtonError, match="mocked"):
         pf.natural(solve, pf.Point(0.5, np.zeros(1)), [2.0], max_ratio=1.5)
+
+
+def test_natural_predicts_the_first_step_by_the_tangent_and_shortens_to_shortest():
+    """The first guess is start.x + (p - start.p) dx/dp; a corrector that fails
+    past p = 1 has its step square-rooted until the ratio is below 1 + shortest."""
+    guesses = []
+
+    def solve(guess, p):
+        guesses.append((p, guess[0]))
+        if p > 1.0:
+            raise pf.NewtonError("no state beyond p = 1 (mocked)")
+        return pf.Point(p, guess)
+    pf.natural(solve, pf.Point(0.5, np.array([1.0])), [0.6], max_ratio=1.5,
+               tangent=lambda pt: np.array([3.0]))
+    assert guesses[0] == (0.6, pytest.approx(1.0 + 0.1 * 3.0, rel=1e-14))
+    for shortest in (1e-4, 0.3):
+        guesses.clear()
+        with pytest.raises(pf.NewtonError):
+            pf.natural(solve, pf.Point(1.0, np.array([1.0])), [2.0], max_ratio=1.5,
+                       shortest=shortest)
+        ratios = [p for p, _ in guesses]
+        assert all(b == pytest.approx(math.sqrt(a)) for a, b in zip(ratios, ratios[1:]))
+        assert math.log(ratios[-1]) < math.log1p(shortest) <= math.log(ratios[-2])
 
 
 def test_secant_predictor_is_exact_on_a_line():
@@ -393,6 +420,24 @@ def test_switch_follows_the_pitchfork():
         assert pt.p == pytest.approx(1 + eps ** 2, abs=1e-12)
 
 
+def test_switch_guesses_along_the_null_vector_then_by_scaling_the_last_point():
+    """The docstring's predictor: the first guess is x_b + eps_1 v, the next
+    x_b + (eps_2 / eps_1) (x_1 - x_b) from the corrected x_1 (a square-root
+    branch's points scale with its amplitude); p starts at p_b."""
+    from types import SimpleNamespace
+    seen = []
+
+    def correct(guess, p, row, dp, eps):
+        seen.append((np.array(guess), p, eps))
+        return SimpleNamespace(x=np.array(guess) + np.array([0.0, 0.05]), p=p + eps ** 2)
+
+    x_b, v = np.array([1.0, 2.0]), np.array([0.6, -0.8])
+    pts = pf.switch(correct, x_b, 3.0, v, np.array([1.0, 0.0]), [0.1, 0.3])
+    np.testing.assert_allclose(seen[0][0], x_b + 0.1 * v, atol=1e-15)
+    np.testing.assert_allclose(seen[1][0], x_b + 3.0 * (pts[0].x - x_b), atol=1e-14)
+    assert [s[1] for s in seen] == [3.0, 3.0] and [s[2] for s in seen] == [0.1, 0.3]
+
+
 def test_a_jump_to_another_branch_is_refused_and_reported_as_a_snap():
     """x^3 - x = p followed in p alone (the projection sees only p): at the
     fold p = 2 / (3 sqrt 3) the corrector can only land on the far branch; the
@@ -449,13 +494,49 @@ def test_safeguarded_newton_says_which_bound_holds_no_root():
     with pytest.raises(pf.NoRoot) as up:
         pf.safeguarded_newton(_parabola([]), 0.1, xtol=1e-12, max_ratio=2.0, upper=1.5)
     assert up.value.side == "upper" and up.value.x == 1.5
+    assert "still > 0 at the upper bound 1.5" in str(up.value) and up.value.data == 1.5
     with pytest.raises(pf.NoRoot) as low:
         pf.safeguarded_newton(_parabola([]), 3.0, xtol=1e-12, max_ratio=2.0, upper=10.0,
                               lower=3.0)
     assert low.value.side == "lower"
+    assert "already <= 0 at the lower bound 3" in str(low.value)
+    assert low.value.x == 3.0 and low.value.data == 3.0
     with pytest.raises(pf.NewtonError, match="did not converge"):
         pf.safeguarded_newton(lambda x, prev: (1.0, 1e-3 * x, None), 1.0, xtol=1e-12,
                               max_ratio=2.0, upper=10.0, max_iter=5)
+
+
+def test_safeguarded_newton_stops_on_xtol_at_once_and_on_the_quadratic_test_after_one():
+    """|step| <= xtol x ends at the first evaluation, and the root is that
+    iterate (no correction added); a step only quadratic-small does not end
+    the first evaluation (no previous one), so the next one does."""
+    def line(x, previous):
+        return 100.0 - x, 100.0 - x, x
+    root = pf.safeguarded_newton(line, 100.0 + 1e-11, xtol=1e-12, max_ratio=2.0, upper=1e3)
+    assert root.iterations == 1 and root.x == root.at == 100.0 + 1e-11
+    root = pf.safeguarded_newton(line, 100.0 + 1e-6, xtol=1e-12, max_ratio=2.0, upper=1e3)
+    assert root.iterations == 2 and root.x == pytest.approx(100.0, abs=1e-12)
+
+
+def test_safeguarded_newton_keeps_its_iterates_above_the_lower_bound():
+    root = pf.safeguarded_newton(_parabola([]), 3.0, xtol=1e-12, max_ratio=2.0, upper=10.0,
+                                 lower=1.0)
+    assert root.x == pytest.approx(2.0, abs=1e-12)
+    # from 6 Newton's step goes to 3.33 < lower = 3.5: clamped to the bound,
+    # where the function is already negative
+    with pytest.raises(pf.NoRoot) as low:
+        pf.safeguarded_newton(_parabola([]), 6.0, xtol=1e-12, max_ratio=2.0, upper=10.0,
+                              lower=3.5)
+    assert low.value.side == "lower" and low.value.x == 3.5
+
+
+def test_quadratic_enough_is_relative_to_the_iterate():
+    """|step| <= x sqrt(xtol) / 10: the same step is small at a large x and
+    not at a small one."""
+    assert pf.quadratic_enough(3e-4, 4.0, 1e-6)
+    assert not pf.quadratic_enough(3e-4, 1.0, 1e-6)
+    assert pf.quadratic_enough(-3e-4, 4.0, 1e-6)
+    assert not pf.quadratic_enough(5e-4, 4.0, 1e-6)
 
 
 def test_safeguard_keeps_a_step_inside_the_bracket_and_refuses_nonpositive():
@@ -798,6 +879,35 @@ def test_the_crossing_guess_is_quadratic_for_any_spacing():
     crossings(pts[0], pts[1])
     crossings(pts[1], pts[2])
     assert guesses == [pytest.approx(9.0, rel=1e-13)]
+
+
+def test_the_crossing_guess_is_linear_without_a_usable_point_before():
+    """No point before, or one at the same p as the step's start (not monotone):
+    the linear interpolation of the step, not a quadratic through a repeated p."""
+    a, b = pf.Point(1.0, np.array([1.0])), pf.Point(3.0, np.array([5.0]))
+    guess = pf.Crossings._guess
+    assert guess(None, a, b, 1.5)[0] == pytest.approx(2.0, rel=1e-15)
+    same = pf.Point(1.0, np.array([4.0]))
+    assert guess(same, a, b, 1.5)[0] == pytest.approx(2.0, rel=1e-15)
+
+
+def test_a_crossing_that_does_not_converge_stops_the_path_naming_the_value():
+    def fail(guess, p):
+        raise pf.NewtonError("the iterations ran out (mocked)")
+    got = []
+    crossings = pf.Crossings([1.5, 1.7], fail, got.append, label="d/h")
+    found = crossings(pf.Point(1.0, np.array([1.0])), pf.Point(2.0, np.array([2.0])))
+    assert (found.name, found.p, found.point, found.stop) == ("stop", 1.5, None, True)
+    assert found.message == "no converged state at d/h = 1.5: the iterations ran out (mocked)"
+    assert got == [] and crossings.pending == [1.5, 1.7]
+
+
+def test_a_stop_event_is_found_at_the_steps_end():
+    stop = pf.Stop(lambda pt: "too far" if pt.p > 1 else "")
+    assert stop(pf.Point(0.5, np.zeros(1)), pf.Point(0.9, np.zeros(1))) is None
+    found = stop(pf.Point(0.9, np.zeros(1)), pf.Point(1.2, np.zeros(1)))
+    assert (found.name, found.p, found.point, found.message, found.stop) == \
+        ("stop", 1.2, None, "too far", True)
 
 
 def test_a_repeated_point_gives_the_secant_predictor_not_a_nan():

@@ -1,6 +1,7 @@
 """``python -m postbuckling validate``: the README's postbuckling table, recomputed.
 
-Checks 5 and 6 are the Bloch-Floquet stability (docs/postbuckling.md section 7),
+Checks 5, 6 and 6b are the Bloch-Floquet stability (docs/postbuckling.md sections 7
+and 9: 6b with friction),
 check 7 friction (section 9), check 8 the 1-D ruck benchmark (section 10).
 
 Every number is computed here: the 2-D solver against ``basestates`` (check 1
@@ -191,15 +192,19 @@ def bloch_rows(linear, m: int = 7):
 
 #: check 6: each branch's lift, in units of its linear d_w
 BORN_AT = 1.01
+#: check 6b (with friction): closer to onset, since the 7-fold branch with
+#: friction restabilises in block 1 between 1.005 and 1.02 d_w(7)
+FRICTION_BORN_AT = 1.002
 
 
-def born_rows(linear):
-    """Check 6: the Bloch verdicts of the branches m* - 1, m*, m* + 1 just past
-    their onset (default grid; each state's indicators stated)."""
+def born_rows(linear, problem=FIG2, born_at=BORN_AT):
+    """Checks 6 and 6b: the Bloch verdicts of the branches m* - 1, m*, m* + 1 of
+    ``problem`` at ``born_at`` times their linear d_w(m) (default grid; each
+    state's indicators stated)."""
     d_w = {mt.m: mt.d_w_over_h for mt in linear.modes}
     rows = []
     for m in (linear.m - 1, linear.m, linear.m + 1):
-        b = follow(FIG2, m, [BORN_AT * d_w[m]])
+        b = follow(problem, m, [born_at * d_w[m]])
         s = b.steps[-1]
         v = verdicts(b.grid(s), s.q, s.d_over_h)
         rows.append([str(m), f"{s.d_over_h:.4f}", "yes" if s.wrinkled else "no",
@@ -301,6 +306,8 @@ def render() -> str:
     linear = find_threshold(FIG2, StabilitySettings(table=True))
     ax_rows, (R_ref, F_ref) = axisymmetric_rows()
     br_rows, f_rows = branch_rows(linear)
+    fr = FRICTION_SHEETS[0][1]
+    fr_linear = find_threshold(fr, StabilitySettings(table=True))
     d = DEFAULTS
     parts = [
         START,
@@ -367,6 +374,15 @@ def render() -> str:
         "",
         markdown_table(("m", "d/h", "wrinkled", "lowest eigenvalue per block j (harmonic)",
                         "stable", "converged"), born_rows(linear)),
+        "",
+        f"Check 6b: the same with friction, on the {FRICTION_SHEETS[0][0]} "
+        f"(tau = {fr.tau:.4f}, a/l_g = {fr.A:.3f}, complete slip; the toolkit's m* = "
+        f"{fr_linear.m}), born at d = {FRICTION_BORN_AT:g} d_w(m); block 1 carries the "
+        "friction's net force on the lifted region (docs/postbuckling.md section 9).",
+        "",
+        markdown_table(("m", "d/h", "wrinkled", "lowest eigenvalue per block j (harmonic)",
+                        "stable", "converged"),
+                       born_rows(fr_linear, fr, FRICTION_BORN_AT)),
         "",
         "Check 7: friction (docs/postbuckling.md section 9: the contact region slides "
         "against f = tau / A, complete slip). (a) The axisymmetric 2-D state against "

@@ -507,9 +507,9 @@ def arclength(correct, a: Point, b: Point, projection: Projection, *, step: floa
                             f"{label} = {b.p:.4g} (locating an event inside the step: {exc})",
                             n, exc)
             continue
-        n += 1
-        if stop is not None:
+        if stop is not None:                # the step is refused: not counted
             return Path(tuple(points), tuple(found), False, stop.message, n)
+        n += 1
         _accept(points, new, on_point)
         if new.iterations <= easy:
             ds = min(1.5 * ds, step)

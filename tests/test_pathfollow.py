@@ -350,7 +350,8 @@ def test_sign_change_event_locates_the_fold():
     a, b = _circle_start()
     path = pf.arclength(correct, a, b, proj, step=0.1, min_step=1e-6, max_steps=200,
                         events=[fold])
-    assert not path.complete and path.found[-1].name == "fold"
+    _ended(path)
+    assert path.found[-1].name == "fold"
     assert path.found[-1].p == pytest.approx(1.0, abs=1e-10)
     assert abs(path.found[-1].point.x[0]) < 1e-8
 
@@ -385,8 +386,18 @@ def test_an_event_whose_solve_fails_inside_a_long_step_halves_the_step():
     a, b = _circle_start()
     short = pf.arclength(correct, a, b, proj, step=0.1, min_step=0.05, max_steps=400,
                          events=[seen, fold])
-    assert not short.complete and "locating an event inside the step" in short.message
+    _ended(short)
+    assert "locating an event inside the step" in short.message
     assert short.found == ()
+
+
+def _ended(path):
+    """An arclength path that ended before it was done: every field says so
+    (the points and events as tuples, a reason, the accepted steps counted
+    from the two starting points)."""
+    assert path.complete is False and path.message and isinstance(path.message, str)
+    assert isinstance(path.points, tuple) and isinstance(path.found, tuple)
+    assert path.steps == len(path.points) - 2
 
 
 def test_stop_event_ends_the_path_with_its_reason():
@@ -395,7 +406,8 @@ def test_stop_event_ends_the_path_with_its_reason():
     a, b = _circle_start()
     path = pf.arclength(correct, a, b, proj, step=0.1, min_step=1e-6, max_steps=200,
                         events=[pf.Stop(lambda pt: "p passed 0.7" if pt.p > 0.7 else "")])
-    assert not path.complete and path.message == "p passed 0.7"
+    _ended(path)
+    assert path.message == "p passed 0.7"
     assert all(pt.p <= 0.7 for pt in path.points)
 
 
@@ -405,7 +417,19 @@ def test_arclength_gives_up_below_min_step():
     a, b = _circle_start()
     proj = pf.Projection(np.array([[0.0], [1.0]]), np.array([1.0, 0.0]))
     path = pf.arclength(correct, a, b, proj, step=0.1, min_step=1e-3, max_steps=10)
-    assert not path.complete and "min_step" in path.message and path.steps == 0
+    _ended(path)
+    assert "min_step" in path.message and path.steps == 0
+    assert isinstance(path.error, pf.NewtonError) and "mocked" in path.message
+
+
+def test_arclength_stops_after_max_steps_saying_so():
+    correct = pf.bordered(**CIRCLE)
+    proj = pf.Projection(np.array([[0.0], [1.0]]), np.array([1.0, 0.0]))
+    a, b = _circle_start()
+    path = pf.arclength(correct, a, b, proj, step=0.05, min_step=1e-6, max_steps=3)
+    _ended(path)
+    assert path.steps == 3 and path.error is None
+    assert path.message == "max_steps = 3 arclength steps were not enough"
 
 
 def test_switch_follows_the_pitchfork():
@@ -451,7 +475,8 @@ def test_a_jump_to_another_branch_is_refused_and_reported_as_a_snap():
     proj = pf.Projection(np.array([[0.0]]), np.array([1.0]))
     path = pf.arclength(correct, a, b, proj, step=0.1, min_step=1e-4, max_steps=500)
     fold = 2 / (3 * math.sqrt(3))
-    assert not path.complete and path.found[-1].name == "snap" and "snap near p" in path.message
+    _ended(path)
+    assert path.found[-1].name == "snap" and "snap near p" in path.message
     assert abs(path.points[-1].p - fold) < 1e-2
     assert all(pt.x[0] < -1 / math.sqrt(3) for pt in path.points)   # never left the branch
     assert path.found[-1].point.x[0] > 0                             # what it would jump to

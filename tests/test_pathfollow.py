@@ -52,6 +52,44 @@ def test_newton_without_a_root_raises_with_the_last_iterate():
     assert err.value.result.iterations == 8
 
 
+def _left_of(limit):
+    """x - 2, defined only for x < limit (ValueError beyond)."""
+    def F(x):
+        if x[0] >= limit:
+            raise ValueError("outside")
+        return x - 2.0
+    return F
+
+
+def _nan_beyond(limit):
+    return lambda x: np.array([np.nan]) if x[0] > limit else x - 2.0
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")
+@pytest.mark.parametrize("F, J, kw, reason", [
+    (lambda x: x ** 2 + 1, lambda x: np.array([[2 * x[0]]]), dict(x0=0.5),
+     "the iterations ran out"),
+    (lambda x: x - 2.0, lambda x: np.zeros((1, 1)), {}, "a singular Jacobian"),
+    (lambda x: x + 1e10, lambda x: np.array([[1e-300]]), dict(equilibrate=False),
+     "a non-finite update"),
+    (_nan_beyond(1.5), lambda x: np.eye(1), {}, "a non-finite residual"),
+    (_left_of(1.5), lambda x: np.eye(1), dict(damping=True), "an iterate outside the domain"),
+    (lambda x: x - 2.0, lambda x: np.eye(1), dict(admissible=lambda x: x[0] < 1.5),
+     "an iterate outside the domain"),
+], ids=["ran out", "singular", "non-finite update", "non-finite residual", "domain (damping)",
+        "domain (admissible)"])
+def test_newton_says_why_it_did_not_converge(F, J, kw, reason):
+    kw = dict(kw)
+    x0 = kw.pop("x0", 1.0)
+    with pytest.raises(pf.NewtonError) as err:
+        pf.newton(F, J, [x0], pf.Tolerances(max_iter=20), what="for the test",
+                  remedy="Raise nothing.", **kw)
+    assert err.value.result.reason.startswith(reason) and not err.value.result.converged
+    message = str(err.value)
+    assert message.startswith(f"Newton did not converge for the test: {reason}")
+    assert message.endswith(". Raise nothing.")
+
+
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")        # plain Newton overflows
 def test_damping_reaches_the_root_of_arctan_where_plain_newton_diverges():
     F, J = (lambda x: np.arctan(x)), (lambda x: np.array([[1 / (1 + x[0] ** 2)]]))

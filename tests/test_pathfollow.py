@@ -52,6 +52,22 @@ def test_newton_without_a_root_raises_with_the_last_iterate():
     assert err.value.result.iterations == 8
 
 
+def test_damping_halves_the_step_until_the_residual_decreases():
+    """arctan from 3: the full Newton step and its half raise |F|, the
+    quarter step lowers it, and that is the step taken."""
+    seen = []
+
+    def F(x):
+        seen.append(float(x[0]))
+        return np.arctan(x)
+    pf.newton(F, lambda x: np.array([[1 / (1 + x[0] ** 2)]]), [3.0], damping=True,
+              tolerances=pf.Tolerances(max_iter=40))
+    dx = -np.arctan(3.0) * 10.0
+    assert seen[0] == 3.0
+    np.testing.assert_allclose(seen[1:4], [3.0 + dx, 3.0 + dx / 2, 3.0 + dx / 4], rtol=1e-14)
+    assert abs(np.arctan(seen[3])) < np.arctan(3.0) < abs(np.arctan(seen[2]))
+
+
 def _left_of(limit):
     """x - 2, defined only for x < limit (ValueError beyond)."""
     def F(x):

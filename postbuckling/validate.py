@@ -193,7 +193,8 @@ def bloch_rows(linear, m: int = 7):
 #: check 6: each branch's lift, in units of its linear d_w
 BORN_AT = 1.01
 #: check 6b (with friction): closer to onset, since the 7-fold branch with
-#: friction restabilises in block 1 between 1.005 and 1.02 d_w(7)
+#: friction restabilises in block 1 between 18.75 h and 19.1 h = 1.005 and
+#: 1.024 d_w(7) (docs/postbuckling.md section 9)
 FRICTION_BORN_AT = 1.002
 
 

@@ -196,6 +196,9 @@ BORN_AT = 1.01
 #: friction restabilises in block 1 between 18.75 h and 19.1 h = 1.005 and
 #: 1.024 d_w(7) (docs/postbuckling.md section 9)
 FRICTION_BORN_AT = 1.002
+#: the columns of checks 6 and 6b
+BORN_HEADER = ("m", "d/h", "wrinkled", "lowest eigenvalue per block j (harmonic)", "stable",
+               "converged")
 
 
 def born_rows(linear, problem=FIG2, born_at=BORN_AT):
@@ -373,17 +376,14 @@ def render() -> str:
         "mode); stable: every block positive, else the blocks that are not (default grid; "
         "converged: the state's indicators).",
         "",
-        markdown_table(("m", "d/h", "wrinkled", "lowest eigenvalue per block j (harmonic)",
-                        "stable", "converged"), born_rows(linear)),
+        markdown_table(BORN_HEADER, born_rows(linear)),
         "",
         f"Check 6b: the same with friction, on the {FRICTION_SHEETS[0][0]} "
         f"(tau = {fr.tau:.4f}, a/l_g = {fr.A:.3f}, complete slip; the toolkit's m* = "
         f"{fr_linear.m}), born at d = {FRICTION_BORN_AT:g} d_w(m); block 1 carries the "
         "friction's net force on the lifted region (docs/postbuckling.md section 9).",
         "",
-        markdown_table(("m", "d/h", "wrinkled", "lowest eigenvalue per block j (harmonic)",
-                        "stable", "converged"),
-                       born_rows(fr_linear, fr, FRICTION_BORN_AT)),
+        markdown_table(BORN_HEADER, born_rows(fr_linear, fr, FRICTION_BORN_AT)),
         "",
         "Check 7: friction (docs/postbuckling.md section 9: the contact region slides "
         "against f = tau / A, complete slip). (a) The axisymmetric 2-D state against "

@@ -29,11 +29,11 @@ from harness.options import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NOT_CONVERGE
 from .axisymmetric import axisymmetric_branch
 from .branch import Branch
 from .continuation import (check_problem, check_range, check_settings, check_slip, discretisation,
-                           follow)
+                           follow, reported_step)
 from .newton import LiftOff, NewtonError
 from .indicators import Indicators, indicators
 from .observables import energy, force
-from .refine import TOLERANCES as RESOLUTION_TOLERANCES, resolution_check
+from .refine import TOLERANCES as RESOLUTION_TOLERANCES, regrid, resolution_check
 from .secondary import along
 from .settings import DEFAULTS, HELP, Settings
 from .spectra import BACKENDS, stable as all_stable, verdicts
@@ -141,7 +141,10 @@ def _parser() -> argparse.ArgumentParser:
     b.add_argument("--branch", metavar="FILE.h5", default=None,
                    help="take the state from a branch stored by follow --out instead of "
                         "following one: its step at --d-over-h on that step's grid (the "
-                        "problem and the resolution options come from the file)")
+                        "problem, m and the tolerances come from the file); with --n-in, "
+                        "--n-out or --n-theta the step is first re-solved at its lift on "
+                        "that grid (the others kept), finer or coarser: the blocks' grid "
+                        "check")
     add_problem_arguments(b, outer=False)
     _resolution(b)
     _bloch(b, switch=False)
@@ -431,11 +434,12 @@ def _block_list(text: str) -> tuple:
     return blocks
 
 
-#: the options that --branch takes from the stored file
+#: the options that --branch takes from the stored file (the grid options
+#: RESOLUTION re-solve the stored step instead: :func:`_regridded`)
 _FROM_BRANCH = tuple((d, "--" + d.replace("_", "-")) for d in (
     ("m",) + tuple(GROUPS) + ("slip", "material", "E") + SI_ONLY
-    + RESOLUTION + TOLERANCES + ADAPT)) + (("dealias", "--dealias / --collocate"),
-                                           ("fixed_grid", "--fixed-grid"))
+    + TOLERANCES + ADAPT)) + (("dealias", "--dealias / --collocate"),
+                              ("fixed_grid", "--fixed-grid"))
 
 
 def _read_branch(name: str, how: str) -> Branch:
@@ -459,8 +463,10 @@ def _stored_state(args):
     """(branch, step, sheet) of ``stability --branch``: the stored step at --d-over-h."""
     given = [flag for dest, flag in _FROM_BRANCH if _given(args, dest)]
     if given:
-        raise ValueError(f"{', '.join(given)}: with --branch the problem, m and the grid "
-                         "come from the stored file (drop them, or drop --branch)")
+        raise ValueError(f"{', '.join(given)}: with --branch the problem, m and the "
+                         "tolerances come from the stored file (drop them, or drop --branch; "
+                         "--n-in, --n-out, --n-theta re-solve the stored step on another "
+                         "grid)")
     branch = _read_branch(args.branch, "follow --out")
     lifts = [s.d_over_h for s in branch.steps]
     hit = [s for s in branch.steps
@@ -470,7 +476,48 @@ def _stored_state(args):
                 if lifts else "no steps")
         raise ValueError(f"--d-over-h {args.d_over_h:g}: --branch {args.branch!r} has no step "
                          f"at that lift ({have}); give one of them")
-    return branch, hit[0], None
+    s = hit[0]
+    grid = _new_grid(args, branch, s)
+    return branch, s, None, grid
+
+
+def _new_grid(args, branch: Branch, s):
+    """The grid that --n-in / --n-out / --n-theta ask the stored step s to be
+    re-solved on (None when none is given), checked before anything is computed."""
+    want = {name: getattr(args, name) for name in RESOLUTION if hasattr(args, name)}
+    if not want:
+        return None
+    flags = ", ".join("--" + name.replace("_", "-") for name in want)
+    if not s.wrinkled:
+        raise ValueError(f"{flags}: the step at d/h = {s.d_over_h:g} is axisymmetric, whose "
+                         "blocks are the linear toolkit's harmonics: re-solve a wrinkled "
+                         "step (or follow afresh with these options, without --branch)")
+    stored = branch.grid(s)
+    new = {name: want.get(name, getattr(stored, name)) for name in RESOLUTION}
+    Settings(**new)                               # the grid's limits, named
+    if new["n_theta"] < 2:
+        raise ValueError(f"--n-theta {new['n_theta']}: one angular point is the axisymmetric "
+                         "grid; a wrinkled state needs n_theta >= 2")
+    if all(new[name] == getattr(stored, name) for name in RESOLUTION):
+        raise ValueError(f"{flags}: the stored step is on that grid already "
+                         f"({stored.n_in}/{stored.n_out}/{stored.n_theta}); give another "
+                         "grid, or drop them")
+    return replace(stored, **new)
+
+
+def _regridded(branch: Branch, s, grid):
+    """(step, check): the stored step s re-solved on ``grid`` at its lift
+    (postbuckling.refine.regrid), reported with its own indicators against
+    the branch's tolerances (F_axisymmetric is the stored step's), and the
+    changes of F~, a and R_max from the stored grid."""
+    sol, check = regrid(branch.grid(s), s.q, s.d_over_h, grid, branch.settings)
+    if sol is None:
+        raise ComputationFailed(
+            f"the step at d/h = {s.d_over_h:g} did not converge on the grid "
+            f"{grid.n_in}/{grid.n_out}/{grid.n_theta} from its state on "
+            f"{s.n_in}/{s.n_out}/{s.n_theta} (Newton from the interpolated state; choose a "
+            "grid nearer the stored one)")
+    return reported_step(grid, sol, True, branch.settings, s.F_axisymmetric), check
 
 
 def _followed_state(args):
@@ -490,7 +537,7 @@ def _followed_state(args):
         branch = follow(problem, args.m, [args.d_over_h], settings)
     if not branch.steps:
         raise ComputationFailed(f"no state at d/h = {args.d_over_h:g}: {branch.message}")
-    return branch, branch.steps[-1], sheet
+    return branch, branch.steps[-1], sheet, None
 
 
 def _check_blocks(args, m: int) -> None:
@@ -514,14 +561,17 @@ def _stability(args) -> int:
     if not (math.isfinite(args.d_over_h) and args.d_over_h > 0):
         raise ValueError(f"--d-over-h {args.d_over_h:g}: the lift must be finite and > 0")
     if args.branch is not None:
-        branch, s, sheet = _stored_state(args)
+        branch, s, sheet, grid = _stored_state(args)
         _check_bloch(args, branch.problem)
         _check_blocks(args, branch.m)
         _check_out(args)
     else:
-        branch, s, sheet = _followed_state(args)
+        branch, s, sheet, grid = _followed_state(args)
     m = branch.m
+    stored, check = s, None
     with computing():
+        if grid is not None:
+            s, check = _regridded(branch, stored, grid)
         blocks = verdicts(branch.grid(s), s.q, s.d_over_h, args.eigenvalues, args.backend,
                           blocks=args.blocks)
     every = args.blocks is None or sorted(args.blocks) == list(range(m // 2 + 1))
@@ -535,7 +585,9 @@ def _stability(args) -> int:
            "rotation": next((b.rotation for b in blocks if b.j == 0), None),
            "blocks": [b.to_dict() for b in blocks],
            "eigenvalues": args.eigenvalues, "backend": args.backend,
-           "source": args.branch or "followed", "state": s.to_dict()}
+           "source": args.branch or "followed", "state": s.to_dict(),
+           "regrid": None if check is None else dict(
+               check.to_dict(), stored_grid=[stored.n_in, stored.n_out, stored.n_theta])}
     if sheet is not None:
         out["si"] = _si(sheet, s.to_dict())
     as_json = json.dumps(jsonable(out), indent=1)
@@ -574,6 +626,11 @@ def _stability_text(out: dict, s, m: int, every: bool) -> str:
     if out["rotation"] is not None:
         lines.append(f"rotation mode (j = 0, left out): eigenvalue {out['rotation']:.1e} "
                      "(zero in the continuous problem: the angular aliasing)")
+    if out["regrid"] is not None:
+        g, r = out["regrid"]["stored_grid"], out["regrid"]
+        lines.append(f"re-solved from the stored grid {g[0]}/{g[1]}/{g[2]}: F~ changed by "
+                     f"{r['force_change']:.1e}, a by {r['amplitude_change']:.1e}, R_max by "
+                     f"{r['R_max_change']:.1e} (relative)")
     return "\n".join(lines)
 
 

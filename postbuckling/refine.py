@@ -8,7 +8,8 @@ x cosine content of the state, so a state of ``disc`` is a good Newton start
 on a finer one.  :func:`resolution_check` re-solves a reported state there
 (fixed lift) and measures what the issue's checkpoints ask for: the relative
 changes of F~, of the amplitude a and of R_max (docs/postbuckling.md
-section 5).
+section 5); :func:`regrid` does the same on any other grid (the Bloch
+blocks' grid check, ``stability --branch ... --n-in ...``).
 """
 from __future__ import annotations
 
@@ -23,7 +24,7 @@ from .newton import NewtonError, solve
 from .observables import amplitude, contact_extremes, force
 from .settings import LIMITS
 
-__all__ = ["transfer", "finer", "ResolutionCheck", "resolution_check", "TOLERANCES"]
+__all__ = ["transfer", "finer", "ResolutionCheck", "regrid", "resolution_check", "TOLERANCES"]
 
 
 def transfer(disc: Discretisation, q, fine: Discretisation, rotate: bool = False) -> np.ndarray:
@@ -91,17 +92,25 @@ class ResolutionCheck:
         return asdict(self)
 
 
-def resolution_check(disc: Discretisation, q, delta: float, settings) -> ResolutionCheck:
-    """Re-solve the converged state q of ``disc`` at ``delta`` on :func:`finer`
-    (Newton from :func:`transfer`) and compare F~, a and R_max."""
-    fine = finer(disc)
+def regrid(disc: Discretisation, q, delta: float, fine: Discretisation, settings) -> tuple:
+    """(solution, check): the converged state q of ``disc`` re-solved on the
+    grid ``fine`` at the same lift (Newton from :func:`transfer`), and the
+    :class:`ResolutionCheck` of F~, a and R_max between the two grids;
+    ``fine`` may be coarser in any direction.  ``solution`` is None (and the
+    check unsolved) when Newton does not converge on ``fine``."""
     try:
         sol = solve(fine, transfer(disc, q, fine), delta, settings.tol, settings.max_iter)
     except NewtonError:
-        return ResolutionCheck(fine.n_in, fine.n_out, fine.n_theta, False)
+        return None, ResolutionCheck(fine.n_in, fine.n_out, fine.n_theta, False)
 
     def measures(d, x):
         return (force(d, x), amplitude(d, x, settings.circle)[0], contact_extremes(d, x)[1])
     (F, a, R), (F2, a2, R2) = measures(disc, q), measures(fine, sol.q)
-    return ResolutionCheck(fine.n_in, fine.n_out, fine.n_theta, True, abs(F2 / F - 1),
-                           abs(a2 - a) / max(a, 1e-3), abs(R2 / R - 1))
+    return sol, ResolutionCheck(fine.n_in, fine.n_out, fine.n_theta, True, abs(F2 / F - 1),
+                                abs(a2 - a) / max(a, 1e-3), abs(R2 / R - 1))
+
+
+def resolution_check(disc: Discretisation, q, delta: float, settings) -> ResolutionCheck:
+    """Re-solve the converged state q of ``disc`` at ``delta`` on :func:`finer`
+    (:func:`regrid`) and compare F~, a and R_max."""
+    return regrid(disc, q, delta, finer(disc), settings)[1]

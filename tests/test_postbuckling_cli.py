@@ -391,8 +391,14 @@ def stored(tmp_path_factory):
 
 
 @pytest.mark.parametrize("extra, words", [
-    (["--m", "7"], ["--m: with --branch the problem, m and the grid come from the stored file"]),
-    (["--nu", "0.47", "--n-in", "40"], ["--nu, --n-in: with --branch", "drop them"]),
+    (["--m", "7"], ["--m: with --branch the problem, m and the tolerances come from the stored file",
+                    "--n-in, --n-out, --n-theta re-solve the stored step"]),
+    (["--nu", "0.47", "--energy-tol", "1e-3"], ["--nu, --energy-tol: with --branch",
+                                                 "drop them"]),
+    (["--n-in", "40", "--n-out", "24", "--n-theta", "4"],
+     ["--n-in, --n-out, --n-theta", "on that grid already (40/24/4)"]),
+    (["--n-in", "500"], ["n_in = 500"]),
+    (["--n-theta", "1"], ["--n-theta 1", "axisymmetric grid", "n_theta >= 2"]),
     (["--collocate"], ["--dealias / --collocate: with --branch"]),
     (["--fixed-grid"], ["--fixed-grid: with --branch"]),
     (["--material", "mold_star_15"], ["--material: with --branch"]),
@@ -416,6 +422,68 @@ def test_stability_of_a_stored_state_refuses_bad_input_by_name(stored, extra, wo
     for w in words:
         assert w in err, (w, err)
     assert out == "" and not list(tmp_path.iterdir())
+
+
+def test_stability_of_a_stored_state_on_another_grid_is_that_of_the_state_followed_there(
+        stored, capsys):
+    """--n-in / --n-theta with --branch re-solve the stored step at its lift on
+    that grid: the state and its blocks are those of a branch followed on
+    that grid afresh (the same equations at the same lift), and the changes
+    from the stored grid are reported."""
+    grid = ["--n-in", "56", "--n-theta", "6"]
+    code, out, err = run(["stability", "--m", "7", "--d-over-h", "15.6", *FIG2, *grid,
+                          "--energy-tol", "1e-2", "--tail-tol", "0.1", "--fixed-grid",
+                          "--json"], capsys)
+    assert code == 0, err
+    fresh = json.loads(out)
+    code, out, err = run(["stability", "--branch", str(stored), "--d-over-h", "15.6", *grid,
+                          "--json"], capsys)
+    assert code == 0, err
+    mine = json.loads(out)
+    assert (mine["state"]["n_in"], mine["state"]["n_out"], mine["state"]["n_theta"]) == (56, 24, 6)
+    for key in ("F_tilde", "amplitude_over_h", "R_max_over_lg"):
+        assert mine["state"][key] == pytest.approx(fresh["state"][key], rel=1e-8), key
+    assert mine["bloch_min"] == pytest.approx(fresh["bloch_min"], rel=1e-6, abs=1e-9)
+    assert mine["bloch_harmonic"] == fresh["bloch_harmonic"]
+    r = mine["regrid"]
+    assert r["stored_grid"] == [40, 24, 4] and r["solved"] and (r["n_in"], r["n_theta"]) == (56, 6)
+    coarse = json.loads(run(["stability", "--branch", str(stored), "--d-over-h", "15.6",
+                             "--json"], capsys)[1])
+    assert coarse["regrid"] is None
+    assert r["force_change"] == pytest.approx(abs(mine["state"]["F_tilde"]
+                                                  / coarse["state"]["F_tilde"] - 1), rel=1e-6)
+    assert r["force_change"] > 1e-5          # the coarse grid is not the fine one
+    code, out, err = run(["stability", "--branch", str(stored), "--d-over-h", "15.6", *grid],
+                         capsys)
+    assert code == 0 and "re-solved from the stored grid 40/24/4: F~ changed by" in out
+
+
+def test_an_axisymmetric_stored_step_is_not_re_solved(capsys, tmp_path):
+    target = tmp_path / "flat.h5"
+    assert main(["follow", "--m", "7", "--d-range", "14", *FIG2, *COARSE, "--out",
+                 str(target), "--no-progress"]) == 0
+    capsys.readouterr()
+    code, out, err = run(["stability", "--branch", str(target), "--d-over-h", "14",
+                          "--n-in", "48"], capsys)
+    assert code == 2 and out == ""
+    for w in ("--n-in: the step at d/h = 14 is axisymmetric", "linear toolkit's harmonics"):
+        assert w in err, (w, err)
+
+
+def test_a_stored_state_that_does_not_converge_on_the_new_grid_exits_1(stored, capsys,
+                                                                      monkeypatch):
+    from postbuckling import refine
+    from postbuckling.newton import NewtonError
+
+    def diverges(*args, **kwargs):
+        raise NewtonError("the iterations ran out")
+    monkeypatch.setattr(refine, "solve", diverges)
+    code, out, err = run(["stability", "--branch", str(stored), "--d-over-h", "15.6",
+                          "--n-in", "48"], capsys)
+    assert code == 1 and out == ""
+    for w in ("d/h = 15.6 did not converge on the grid 48/24/4", "from its state on 40/24/4",
+              "nearer the stored one"):
+        assert w in err, (w, err)
 
 
 @pytest.mark.parametrize("argv, words", [

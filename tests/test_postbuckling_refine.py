@@ -6,7 +6,7 @@ from basestates import Problem
 from postbuckling import Settings, follow
 from postbuckling.continuation import discretisation
 from postbuckling.fvk import Discretisation, Fields
-from postbuckling.refine import ResolutionCheck, finer, resolution_check, transfer
+from postbuckling.refine import TOLERANCES, ResolutionCheck, finer, resolution_check, transfer
 
 FIG2 = Problem(nu=0.47, x0=0.32, A=33.5, tau=0.0)
 
@@ -52,6 +52,7 @@ def test_a_check_that_cannot_re_solve_fails_every_measure():
                                                  "R_max_change"]
     ok = ResolutionCheck(96, 36, 10, True, 5e-5, 5e-4, 5e-5)
     assert ok.failed() == [] and ResolutionCheck(96, 36, 10, True, 2e-4, 0, 0).failed()
+    assert ResolutionCheck(96, 36, 10, True, *TOLERANCES.values()).failed() == []   # <= tol
 
 
 def test_finer_stays_within_the_settings_limits():
@@ -60,6 +61,8 @@ def test_finer_stays_within_the_settings_limits():
     f = finer(Discretisation(FIG2, 7, 150, 90, top - 2))
     assert (f.n_in, f.n_out, f.n_theta) == (LIMITS["n_in"][1], LIMITS["n_out"][1], top)
     assert (LIMITS["n_in"][1], LIMITS["n_out"][1], top) == (160, 96, 64)
+    for form in (True, False):                      # the angular form is kept
+        assert finer(Discretisation(FIG2, 7, 40, 16, 4, form)).dealias is form
 
 
 def test_the_check_measures_what_an_independent_fine_branch_gives():

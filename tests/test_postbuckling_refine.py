@@ -31,6 +31,16 @@ def test_transfer_is_exact_for_the_grid_interpolant():
     assert np.allclose(transfer(fine, up, coarse), state(coarse), atol=1e-12)
     with pytest.raises(ValueError, match="same problem, the target's m = 8 a divisor of m"):
         transfer(coarse, state(coarse), Discretisation(FIG2, 8, 20, 11, 6))
+    # turned by pi / m: cos(k m theta) -> cos(k m theta + k pi), the odd harmonics flip
+    def turned(disc):
+        s = np.cos(np.pi * np.arange(disc.n_in)[::-1] / (disc.n_in - 1))[:, None]
+        so = np.cos(np.pi * np.arange(disc.n_out)[::-1] / (disc.n_out - 1))[:, None]
+        phi = disc.basis.phi[None, :]
+        g = 1 - 0.3 * np.cos(phi) - 0.2 * np.cos(2 * phi)
+        return disc.pack(Fields((1 + s - 2 * s ** 3) * g, 2 * (1 + s - 2 * s ** 3) * g,
+                                (1 + so - 2 * so ** 3) * g, 10 - 0.5 * np.cos(disc.basis.phi)))
+    assert np.allclose(transfer(coarse, state(coarse), fine, rotate=True), turned(fine),
+                       atol=1e-12)
 
 
 def test_the_resolution_check_falls_with_the_radial_resolution():

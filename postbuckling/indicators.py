@@ -39,19 +39,20 @@ from .newton import LiftOff, NewtonError, delta_column, in_annulus, solve
 from .observables import energy
 from .sliding import dissipation
 
-__all__ = ["Indicators", "indicators", "EnergyBalance", "energy_balance", "Spectra",
-           "spectra", "length_for"]
+__all__ = ["Indicators", "indicators", "tails_only", "EnergyBalance", "energy_balance",
+           "Spectra", "spectra", "length_for"]
 
 
 @dataclass(frozen=True)
 class Indicators:
     """The error indicators of one state (all relative, >= 0).
 
-    energy_gap : |F~ - dE/d delta| / F~
+    energy_gap : |F~ - dE/d delta| / F~; None where it is not defined, at a
+        fold in delta (:func:`tails_only`)
     radial_tail : the largest radial tail of W, Phi (lifted patch), Phi (flat patch)
     angular_tail : the largest angular tail of the same fields
     """
-    energy_gap: float
+    energy_gap: float | None
     radial_tail: float
     angular_tail: float
 
@@ -64,7 +65,7 @@ class Indicators:
                 ("radial_tail", settings.tail_tol, "raise --n-in (and --n-out)"),
                 ("angular_tail", settings.tail_tol, "raise --n-theta")):
             value = getattr(self, name)
-            if not value <= tol:
+            if value is not None and not value <= tol:
                 out.append((name, value, tol, remedy))
         return out
 
@@ -140,6 +141,15 @@ def indicators(disc: Discretisation, q, delta: float, F: float, J=None) -> Indic
     ``J``: the Jacobian at (q, delta) if at hand, see :func:`energy_balance`)."""
     gap = energy_balance(disc, q, delta, J=J).gap(F)
     return Indicators(gap, *spectra(disc, q).tails())
+
+
+def tails_only(disc: Discretisation, q) -> Indicators:
+    """The :class:`Indicators` of a state at a fold in delta: the coefficient
+    tails, and no energy identity.  There F~ - dE/d delta is the discrete
+    state's non-stationarity along dq/d delta, which diverges at the fold
+    like (delta_f - delta)^(-1/2) (docs/postbuckling.md section 9), so no
+    resolution meets it; the tails do not depend on the path."""
+    return Indicators(None, *spectra(disc, q).tails())
 
 
 @dataclass(frozen=True)

@@ -48,7 +48,7 @@ from pathfollow import Factors, Found, SignChange, bracketed_root
 from .axisymmetric import spread
 from .bifurcation import harmonic_columns
 from .fvk import Discretisation, harmonic_rows, jacobian
-from .indicators import indicators
+from .indicators import indicators, tails_only
 from .newton import delta_column, solve
 from .observables import force
 from .pencil import SHIFT, mass, nearest
@@ -72,7 +72,9 @@ class Event:
     d_over_h, epsilon : where (the lift and the amplitude coordinate, in h)
     wavenumber : k m, the dominant angular wavenumber of the critical mode's W
     resolved : the state there met the indicators' tolerances
-        (postbuckling.indicators); if not, where the event lies is not converged
+        (postbuckling.indicators); if not, where the event lies is not converged.
+        At a fold, its coefficient tails (the energy identity is not defined
+        there: :func:`postbuckling.indicators.tails_only`)
     """
 
     kind: str
@@ -279,7 +281,8 @@ class SectorWatch:
                 != np.sign(lift_direction(self._J(b), g, row_q, row_p)))
         x = hit.point
         s = self._spectrum(x)
-        ind = indicators(self.disc, x.x, x.p, force(self.disc, x.x))
+        ind = (tails_only(self.disc, x.x) if fold else
+               indicators(self.disc, x.x, x.p, force(self.disc, x.x)))
         event = Event("fold" if fold else "bifurcation", float(x.p), float(self.row @ x.x),
                       s.harmonics[s.critical], not ind.failed(self.settings))
         self.events.append(event)

@@ -179,6 +179,35 @@ def test_a_fold_ends_the_path_and_says_it_is_unresolved():
     assert max(s.d_over_h for s in b.steps) <= fold[0].d_over_h
 
 
+def test_a_folds_resolution_is_its_tails_not_the_energy_identity(monkeypatch):
+    """At a fold in delta the energy identity is not defined (dq/d delta
+    diverges there): the fold event's ``resolved`` is its coefficient tails'
+    (indicators.tails_only), a bifurcation's every indicator.  With the
+    identity made to fail everywhere and the tails to pass, the coarse
+    5-fold branch's fold (an artefact of n_theta = 4, see above) is resolved
+    and its bifurcation is not; tails_only is the state's spectra tails."""
+    import postbuckling.sector as sector
+    from postbuckling import Settings, follow
+    from postbuckling.indicators import Indicators, spectra, tails_only
+    seen = []
+
+    def tails(disc, q):
+        seen.append(tails_only(disc, q))
+        assert seen[-1].energy_gap is None
+        assert (seen[-1].radial_tail, seen[-1].angular_tail) == spectra(disc, q).tails()
+        return Indicators(None, 0.0, 0.0)
+    monkeypatch.setattr(sector, "tails_only", tails)
+    monkeypatch.setattr(sector, "indicators", lambda *a, **k: Indicators(1.0, 0.0, 0.0))
+    b = follow(FIG2, 5, [26.0, 30.0],
+               Settings(n_in=40, n_theta=4, dealias=False).fixed())
+    kinds = {e.kind: e.resolved for e in b.events}
+    assert kinds == {"bifurcation": False, "fold": True} and len(seen) == 1
+    assert "unresolved" not in b.message
+    settings = Settings(tail_tol=1e-3)
+    assert Indicators(None, 1e-4, 1e-4).failed(settings) == []
+    assert [f[0] for f in Indicators(None, 1e-4, 2e-3).failed(settings)] == ["angular_tail"]
+
+
 def test_the_count_of_negative_eigenvalues_sees_a_crossing_on_an_unstable_state():
     """One eigenvalue crossing zero while another is negative already: the
     lowest keeps its sign, the count in the common window changes by one,

@@ -460,7 +460,8 @@ def _given(args, dest: str) -> bool:
 
 
 def _stored_state(args):
-    """(branch, step, sheet) of ``stability --branch``: the stored step at --d-over-h."""
+    """(branch, step, sheet, grid) of ``stability --branch``: the stored step at
+    --d-over-h, and the grid to re-solve it on (:func:`_new_grid`; None: its own)."""
     given = [flag for dest, flag in _FROM_BRANCH if _given(args, dest)]
     if given:
         raise ValueError(f"{', '.join(given)}: with --branch the problem, m and the "
@@ -521,7 +522,8 @@ def _regridded(branch: Branch, s, grid):
 
 
 def _followed_state(args):
-    """(branch, step, sheet) of ``stability --m M ...``: the branch followed to --d-over-h."""
+    """(branch, step, sheet, None) of ``stability --m M ...``: the branch followed to
+    --d-over-h (on the grid its settings give: nothing to re-solve)."""
     problem, sheet = problem_from_args(args)
     if args.m is None:
         raise ValueError("--m is required (the number of folds), unless --branch gives the "

@@ -621,10 +621,12 @@ def _stability_text(out: dict, s, m: int, every: bool) -> str:
     lines = [f"m = {m}, d/h = {s.d_over_h:g}: the {kind} state (F~ = {s.F_tilde:.6g}, "
              f"a/h = {s.amplitude_over_h:.4f}; grid {s.n_in}/{s.n_out}/{s.n_theta}) is "
              f"{verdict}",
-             f"{'j':>3} {'lowest':>12} {'harmonic':>8} {'stable':>6}"]
+             f"{'j':>3} {'lowest':>12} {'harmonic':>8} {'stable':>6}   mode tails "
+             "(radial, angular)"]
     for b in out["blocks"]:
         lines.append(f"{b['j']:3d} {b['lowest']:12.5e} {b['harmonic']:8d} "
-                     f"{'yes' if b['lowest'] > 0 else 'no':>6}")
+                     f"{'yes' if b['lowest'] > 0 else 'no':>6}   "
+                     f"{b['mode_tails'][0]:.1e}, {b['mode_tails'][1]:.1e}")
     if out["rotation"] is not None:
         lines.append(f"rotation mode (j = 0, left out): eigenvalue {out['rotation']:.1e} "
                      "(zero in the continuous problem: the angular aliasing)")

@@ -61,7 +61,9 @@ class StepStability:
     def from_dict(cls, d: dict) -> "StepStability":
         return cls(float(d["d_over_h"]), bool(d["wrinkled"]),
                    tuple(BlockVerdict(b["j"], tuple(b["values"]), b["lowest"], b["harmonic"],
-                                      b["imaginary"], b["rotation"]) for b in d["blocks"]))
+                                      b["imaginary"], b["rotation"],
+                                      None if b.get("mode_tails") is None
+                                      else tuple(b["mode_tails"])) for b in d["blocks"]))
 
 
 @dataclass(frozen=True)

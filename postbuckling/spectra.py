@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+from basestates import chebyshev
 from harness.blas import single_threaded
 
 from .bloch import Block, block, on_period, rotation
@@ -36,7 +37,7 @@ from .fvk import Discretisation
 from .pencil import SHIFT, carried, nearest
 
 __all__ = ["SHIFT", "ROTATION_OVERLAP", "BACKENDS", "Spectrum", "spectrum", "BlockVerdict",
-           "verdicts", "stable", "harmonic_eigenvalue", "Mode", "critical_mode"]
+           "verdicts", "mode_tails", "stable", "harmonic_eigenvalue", "Mode", "critical_mode"]
 
 #: |cos| between W of an eigenvector and of d q / d theta that marks the rotation
 ROTATION_OVERLAP = 0.9
@@ -102,6 +103,9 @@ class BlockVerdict:
         resolved, self-adjoint-like mode: a large one marks a spurious value)
     rotation : the rotation mode's eigenvalue (block 0 of a wrinkled state;
         None otherwise): the aliasing of the angular collocation
+    mode_tails : (radial, angular) coefficient tails of the lowest mode
+        (:func:`mode_tails`): how well the grid resolves the mode whose
+        eigenvalue is ``lowest``; None where not computed (older files)
     """
 
     j: int
@@ -110,6 +114,7 @@ class BlockVerdict:
     harmonic: int
     imaginary: float
     rotation: float | None
+    mode_tails: tuple | None = None
 
     @property
     def stable(self) -> bool:
@@ -118,7 +123,8 @@ class BlockVerdict:
     def to_dict(self) -> dict:
         return {"j": self.j, "lowest": self.lowest, "harmonic": self.harmonic,
                 "imaginary": self.imaginary, "rotation": self.rotation,
-                "values": list(self.values)}
+                "values": list(self.values),
+                "mode_tails": None if self.mode_tails is None else list(self.mode_tails)}
 
 
 def _w_part(disc, v):
@@ -159,8 +165,36 @@ def verdicts(disc: Discretisation, q, delta: float, k: int = 6, backend: str = "
         vals, vecs = s.values[keep], s.vectors[:, keep]
         i = int(np.argmin(vals.real))
         out.append(BlockVerdict(j, tuple(float(v) for v in vals.real), float(vals[i].real),
-                                _dominant(b, vecs[:, i]), float(vals[i].imag), rot))
+                                _dominant(b, vecs[:, i]), float(vals[i].imag), rot,
+                                mode_tails(b, vecs[:, i])))
     return tuple(out)
+
+
+def mode_tails(b: Block, vector) -> tuple:
+    """(radial, angular): the coefficient tails of a mode of block b, as the
+    state's (postbuckling.indicators.spectra) but for a Bloch wave.  For each
+    field F of the mode (W, Phi on the lifted patch, Phi on the flat one) the
+    coefficients C[n, k] = Chebyshev n in s of the wave's Fourier coefficient
+    k (harmonic k m + j), |C| relative to that field's largest:
+
+        radial  = max over fields of max |C[n, :]| over the last two n,
+        angular = max over fields of max |C[:, k]| over the two outermost
+                  k (k = -n_p / 2 and n_p / 2 - 1 of the n_p period points).
+
+    A mode the grid resolves has both small; they are read, not judged
+    (docs/postbuckling.md section 9: on the friction branch's far state the
+    eigenvalue moves by 4e-5 from 21 to 29 angular points)."""
+    wave = b.disc.basis.wave
+    y = b.disc.unpack(vector)
+    outer = np.isin(wave.k, (wave.k.min(), wave.k.max()))
+    radial = angular = 0.0
+    for F in (y.W, y.phi_in, y.phi_out):
+        C = np.abs(chebyshev.coefficients(F) @ wave.to_coefficients.T)
+        top = C.max()
+        if top > 0:
+            radial = max(radial, float(C[-2:].max() / top))
+            angular = max(angular, float(C[:, outer].max() / top))
+    return radial, angular
 
 
 def stable(blocks) -> bool:

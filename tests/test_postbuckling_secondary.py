@@ -37,7 +37,10 @@ def test_a_sign_change_between_wrinkled_steps_is_a_secondary_bifurcation():
     assert d["bloch_min"] == [0.1, 0.1, 0.1] and d["bloch_harmonic"] == [8, 9, 6]
     assert d["stable"] and d["wrinkled"] and d["rotation"] == 1e-9 and d["d_over_h"] == 16.0
     assert d["blocks"][1] == {"j": 1, "lowest": 0.1, "harmonic": 9, "imaginary": 0.0,
-                              "rotation": 0.0, "values": [0.1]}
+                              "rotation": 0.0, "values": [0.1], "mode_tails": None}
+    tailed = StepStability(17.0, True, (BlockVerdict(0, (0.2,), 0.2, 8, 0.0, 1e-9,
+                                                     (1e-7, 2e-6)),))
+    assert StepStability.from_dict(tailed.to_dict()) == tailed      # the tails are kept
     assert not steps[1].stable and steps[1].to_dict()["stable"] is False
 
 

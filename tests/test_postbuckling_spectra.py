@@ -76,7 +76,44 @@ def test_block_verdict_reads_its_sign():
     assert not BlockVerdict(1, (0.0,), 0.0, 7, 0.0, None).stable
     d = BlockVerdict(0, (0.2, 0.3), 0.2, 0, 1e-9, -1e-8).to_dict()
     assert d == {"j": 0, "lowest": 0.2, "harmonic": 0, "imaginary": 1e-9,
-                 "rotation": -1e-8, "values": [0.2, 0.3]}
+                 "rotation": -1e-8, "values": [0.2, 0.3], "mode_tails": None}
+
+
+def test_the_mode_tails_are_its_last_chebyshev_rows_and_outermost_harmonics():
+    """A mode built from known coefficients: W = (T_0 + 1e-3 T_{n-1})(s) x
+    (1 + 0.02 exp(i k_out phi)), k_out the outermost Fourier index of the
+    period, and the Airy parts zero: the radial tail is 1e-3 and the angular
+    0.02, each relative to the largest coefficient."""
+    from types import SimpleNamespace
+    from numpy.polynomial import chebyshev as npcheb
+    from postbuckling.bloch import WaveDiscretisation
+    from postbuckling.fvk import Fields
+    from postbuckling.spectra import mode_tails
+    wd = WaveDiscretisation(FIG2, 7, 12, 8, 6, j=2)
+    wave = wd.basis.wave
+    s = np.cos(np.pi * np.arange(wd.n_in)[::-1] / (wd.n_in - 1))          # the s nodes
+    radial = npcheb.chebval(s, [1.0] + [0.0] * (wd.n_in - 2) + [1e-3])
+    k_out = wave.k.min()
+    angular = 1 + 0.02 * np.exp(1j * k_out * wave.phi)
+    W = radial[:, None] * angular[None, :]
+    y = wd.pack(Fields(W, np.zeros((wd.n_in, wd.n_theta)), np.zeros((wd.n_out, wd.n_theta)),
+                       np.zeros(wd.n_theta)))
+    r, a = mode_tails(SimpleNamespace(disc=wd), y)
+    assert r == pytest.approx(1e-3, rel=1e-9) and a == pytest.approx(0.02, rel=1e-9)
+
+
+def test_the_mode_tails_fall_with_the_grid_that_resolves_them():
+    """The lowest mode's tails (block 1 of the 7-fold state at 15.6 h) fall
+    by more than 100 times with n_in 24 -> 40 (radial) and n_theta 4 -> 8
+    (angular), each nearly untouched by the other direction's refinement."""
+    def tails(n_in, n_theta):
+        b = follow(FIG2, 7, [15.6], Settings(n_in=n_in, n_theta=n_theta, energy_tol=1.0,
+                                             tail_tol=1.0).fixed())
+        s = b.steps[-1]
+        return verdicts(b.grid(s), s.q, s.d_over_h, blocks=(1,))[0].mode_tails
+    (r0, a0), (r1, a1), (r2, a2) = tails(24, 4), tails(40, 4), tails(24, 8)
+    assert r1 < 1e-2 * r0 and a2 < 1e-2 * a0
+    assert 0.2 < a1 / a0 < 5 and 0.5 < r2 / r0 < 2
 
 
 def test_the_critical_mode_is_a_bloch_wave_of_its_block():

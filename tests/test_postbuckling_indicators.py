@@ -146,3 +146,13 @@ def test_the_energy_balance_does_not_solve_from_guesses_outside_the_annulus(
     with np.errstate(all="raise"):
         b = ind.energy_balance(disc, s.q, s.delta)
     assert np.isfinite(b.slope) and np.isfinite(b.dissipation)
+
+
+def test_an_indicator_at_its_tolerance_passes_and_an_undefined_one_is_not_judged():
+    from postbuckling import Settings
+    from postbuckling.indicators import Indicators
+    t = Settings(energy_tol=1e-4, tail_tol=1e-4)
+    assert Indicators(1e-4, 1e-4, 1e-4).failed(t) == []
+    assert [f[0] for f in Indicators(2e-4, 1e-4, 3e-4).failed(t)] == ["energy_gap",
+                                                                      "angular_tail"]
+    assert [f[0] for f in Indicators(None, 2e-4, 0.0).failed(t)] == ["radial_tail"]

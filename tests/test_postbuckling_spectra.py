@@ -80,10 +80,11 @@ def test_block_verdict_reads_its_sign():
 
 
 def test_the_mode_tails_are_its_last_chebyshev_rows_and_outermost_harmonics():
-    """A mode built from known coefficients: W = (T_0 + 1e-3 T_{n-1})(s) x
-    (1 + 0.02 exp(i k_out phi)), k_out the outermost Fourier index of the
-    period, and the Airy parts zero: the radial tail is 1e-3 and the angular
-    0.02, each relative to the largest coefficient."""
+    """A mode built from known coefficients: W = 3 (T_0 + 0.1 T_{n-3} +
+    1e-3 T_{n-2} + 1e-5 T_{n-1})(s) x (1 + 0.02 exp(i k_out phi)), k_out the
+    outermost Fourier index of the period, and the Airy parts zero: the
+    radial tail (the last two rows) is 1e-3 and the angular 0.02, each
+    relative to the largest coefficient."""
     from types import SimpleNamespace
     from numpy.polynomial import chebyshev as npcheb
     from postbuckling.bloch import WaveDiscretisation
@@ -92,7 +93,7 @@ def test_the_mode_tails_are_its_last_chebyshev_rows_and_outermost_harmonics():
     wd = WaveDiscretisation(FIG2, 7, 12, 8, 6, j=2)
     wave = wd.basis.wave
     s = np.cos(np.pi * np.arange(wd.n_in)[::-1] / (wd.n_in - 1))          # the s nodes
-    radial = npcheb.chebval(s, [1.0] + [0.0] * (wd.n_in - 2) + [1e-3])
+    radial = 3 * npcheb.chebval(s, [1.0] + [0.0] * (wd.n_in - 4) + [0.1, 1e-3, 1e-5])
     k_out = wave.k.min()
     angular = 1 + 0.02 * np.exp(1j * k_out * wave.phi)
     W = radial[:, None] * angular[None, :]

@@ -139,7 +139,8 @@ def _parser() -> argparse.ArgumentParser:
     b.add_argument("--d-over-h", type=parse_float, required=True,
                    help="the lift d/h (> 0; with --branch one of its steps' lifts)")
     b.add_argument("--branch", metavar="FILE.h5", default=None,
-                   help="take the state from a branch stored by follow --out instead of "
+                   help="take the state from a branch stored by follow --out (or by "
+                        "double --out FILE.h5: its m/2-fold states) instead of "
                         "following one: its step at --d-over-h on that step's grid (the "
                         "problem, m and the tolerances come from the file); with --n-in, "
                         "--n-out or --n-theta the step is first re-solved at its lift on "
@@ -187,8 +188,14 @@ def _parser() -> argparse.ArgumentParser:
                          "keeps: theta = 0 or theta = pi/m ('auto', the default: the one "
                          "whose eigenvalue changes sign)")
     s2.add_argument("--json", action="store_true", help="print the new branch as JSON")
-    s2.add_argument("--out", metavar="FILE.json", help="write the new branch (JSON)")
+    s2.add_argument("--out", metavar="FILE",
+                    help="write the new branch: FILE.json (at the end) or FILE.h5 (after "
+                         "every step, with its states: --resume continues it, and "
+                         "stability --branch FILE.h5 reads its steps)")
     s2.add_argument("--overwrite", action="store_true", help="replace an existing FILE")
+    s2.add_argument("--resume", action="store_true",
+                    help="continue FILE.h5 of the same --branch and options: keep its steps "
+                         "and its located bifurcation")
     s2.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     _bloch(s2, switch=True)
     s2.set_defaults(run=_double)
@@ -327,6 +334,41 @@ def _json(branch: Branch, sheet, check=None) -> str:
     return json.dumps(jsonable(d), indent=1)
 
 
+def _resumed(args, read, suffixes=store.SUFFIXES):
+    """What --resume continues (``read`` of --out), checked before computing:
+    None without --resume, after checking that --out may be written."""
+    if not args.resume:
+        if args.out:
+            check_output(args.out, overwrite=args.overwrite, suffixes=suffixes)
+        return None
+    if not args.out:
+        raise ValueError("--resume needs --out FILE.h5 (the file to continue)")
+    if args.overwrite:
+        raise ValueError("--resume continues FILE, --overwrite replaces it: give one")
+    path = check_output(args.out, overwrite=True, suffixes=store.SUFFIXES)
+    if not path.exists():
+        raise OutputError(f"--resume: {args.out!r} does not exist (drop --resume to "
+                          "start it)")
+    return read(path)
+
+
+def _saver(out, write):
+    """on_step(partial) that rewrites the HDF5 file ``out`` after every step
+    (nothing when ``out`` is None or not HDF5); a failed write warns once and
+    the computation goes on (the end says what happened)."""
+    unsaved = []
+
+    def on_step(partial):
+        if out and not unsaved and out.lower().endswith(store.SUFFIXES):
+            try:
+                write(out, partial)
+            except OSError as exc:
+                unsaved.append(exc)
+                print(f"warning: --out {out!r} could not be written ({exc}); "
+                      "computing on", file=sys.stderr)
+    return on_step
+
+
 def _follow(args) -> int:
     problem, sheet = problem_from_args(args)
     settings = _settings(args)
@@ -334,19 +376,7 @@ def _follow(args) -> int:
     check_settings(settings)
     check_slip(problem, check_range(args.d_range))
     _check_bloch(args, problem)
-    resume = None
-    if args.resume:
-        if not args.out:
-            raise ValueError("--resume needs --out FILE.h5 (the file to continue)")
-        if args.overwrite:
-            raise ValueError("--resume continues FILE, --overwrite replaces it: give one")
-        path = check_output(args.out, overwrite=True, suffixes=store.SUFFIXES)
-        if not path.exists():
-            raise OutputError(f"--resume: {args.out!r} does not exist (drop --resume to "
-                              "start it)")
-        resume = store.read(path)
-    elif args.out:
-        check_output(args.out, overwrite=args.overwrite, suffixes=store.SUFFIXES)
+    resume = _resumed(args, store.read)
     bar = None
     if not args.no_progress:
         from tqdm import tqdm
@@ -358,16 +388,7 @@ def _follow(args) -> int:
             bar.n = n
             bar.refresh()
 
-    unsaved = []
-
-    def on_step(partial):
-        if args.out and not unsaved:
-            try:
-                store.write(args.out, partial)
-            except OSError as exc:        # keep computing; the end says what happened
-                unsaved.append(exc)
-                print(f"warning: --out {args.out!r} could not be written ({exc}); "
-                      "computing on", file=sys.stderr)
+    on_step = _saver(args.out, store.write)
     try:
         with computing():
             branch = follow(problem, args.m, args.d_range, settings, progress=progress,
@@ -442,13 +463,14 @@ _FROM_BRANCH = tuple((d, "--" + d.replace("_", "-")) for d in (
                               ("fixed_grid", "--fixed-grid"))
 
 
-def _read_branch(name: str, how: str) -> Branch:
+def _read_branch(name: str, how: str, read=store.read) -> Branch:
     """The branch stored at --branch ``name`` (refused by name if it is not one;
-    ``how``: the command that writes one)."""
+    ``how``: the command that writes one; ``read``: store.read, or
+    store.read_states for any file of stored states)."""
     path = check_output(name, "--branch", overwrite=True, suffixes=store.SUFFIXES)
     if not path.exists():
         raise ValueError(f"--branch {name!r} does not exist (write it with {how})")
-    return store.read(path)
+    return read(path)
 
 
 def _given(args, dest: str) -> bool:
@@ -468,7 +490,8 @@ def _stored_state(args):
                          "tolerances come from the stored file (drop them, or drop --branch; "
                          "--n-in, --n-out, --n-theta re-solve the stored step on another "
                          "grid)")
-    branch = _read_branch(args.branch, "follow --out")
+    branch = _read_branch(args.branch, "follow --out or double --out FILE.h5",
+                          store.read_states)
     lifts = [s.d_over_h for s in branch.steps]
     hit = [s for s in branch.steps
            if abs(s.d_over_h - args.d_over_h) <= 1e-9 * max(1.0, abs(args.d_over_h))]
@@ -639,10 +662,9 @@ def _stability_text(out: dict, s, m: int, every: bool) -> str:
 
 
 def _double(args) -> int:
-    from .switching import check, follow_secondary, with_stability
+    from .switching import check, check_resume, follow_secondary, with_stability
     branch = _read_branch(args.branch, "follow --stability --out")
-    if args.out:
-        check_output(args.out, overwrite=args.overwrite, suffixes=(".json",))
+    resume = _resumed(args, store.read_secondary, (".json",) + store.SUFFIXES)
     d_range = check_range(args.d_range)
     if branch.bloch is None:
         raise ValueError(f"--branch {args.branch!r} has no Bloch stability: write it with "
@@ -656,6 +678,8 @@ def _double(args) -> int:
                          f"bifurcations: {found}); period doubling needs one")
     rotate = {"auto": None, "0": False, "pi/m": True}[args.mirror]
     check(branch, doubling[0], args.n_theta)
+    if resume is not None:
+        check_resume(resume, branch, doubling[0], d_range, rotate, args.n_theta)
     _check_bloch(args, branch.problem)
     bar = None
     if not args.no_progress:
@@ -666,18 +690,25 @@ def _double(args) -> int:
     try:
         with computing():
             sb = follow_secondary(branch, doubling[0], d_range, rotate=rotate,
-                                  n_theta=args.n_theta, progress=tick)
+                                  n_theta=args.n_theta, progress=tick,
+                                  on_step=_saver(args.out, store.write_secondary),
+                                  resume=resume)
             if args.stability and sb.steps:
                 if bar is not None:
                     bar.reset(total=len(sb.steps))
                     bar.set_description(f"{sb.symmetry}-fold Bloch stability")
                 sb = with_stability(sb, args.eigenvalues, args.backend, progress=tick)
+            elif resume is not None and resume.bloch is not None:
+                sb = replace(sb, bloch=resume.bloch)    # kept: its steps are this branch's
     finally:
         if bar is not None:
             bar.close()
-    as_json = json.dumps(jsonable(sb.to_dict()), indent=1) if args.json or args.out else ""
+    as_json = json.dumps(jsonable(sb.to_dict()), indent=1)
     text = as_json if args.json else _double_text(sb)
-    if args.out and not save(args.out, lambda tmp: _write_text(tmp, as_json), text):
+    h5 = args.out is not None and args.out.lower().endswith(store.SUFFIXES)
+    write = (lambda tmp: store.create_secondary(tmp, sb)) if h5 else (
+        lambda tmp: _write_text(tmp, as_json))
+    if args.out and not save(args.out, write, text):
         return EXIT_WRITE
     print(text)
     unresolved = [s for s in sb.steps if not (s.converged and s.feasible)]

@@ -38,7 +38,7 @@ which for j = 1 is the whole disk): refused by name.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -46,7 +46,7 @@ from harness.blas import single_threaded
 from pathfollow import Crossings, Point, Stop, arclength, bracketed_root, switch
 
 from .axisymmetric import axisymmetric_branch
-from .branch import Branch
+from .branch import Branch, PathPoint
 from .continuation import EASY, PathGrid, reported_step
 from .fvk import Discretisation
 from .newton import LiftOff, NewtonError, solve
@@ -55,8 +55,8 @@ from .refine import transfer
 from .secondary import BranchStability, Secondary, bracket_states, sign_changes, stabilities
 from .sector import sector_spectrum
 
-__all__ = ["SecondaryBranch", "follow_secondary", "with_stability", "check", "half_sector",
-           "XTOL"]
+__all__ = ["SecondaryBranch", "follow_secondary", "with_stability", "check", "check_resume",
+           "half_sector", "XTOL"]
 
 #: the tolerance in d/h of the located secondary bifurcation
 XTOL = 1e-7
@@ -76,8 +76,15 @@ class SecondaryBranch:
     steps : the reported Steps (on the m/2 sector's grid, ``grid``)
     events : the sector watch's Events on the new branch
     complete : every requested lift was reached;  message : why not
+    grid : the m/2 sector's Discretisation (fixed along the branch)
+    settings : the parent branch's Settings (tolerances, continuation)
+    d_range : the requested lifts
+    mode : the critical mode at d_s on ``grid`` (the amplitude coordinate
+        eps is W's projection on its W)
     bloch : the new branch's own Bloch stability (blocks j = 0 ..
         floor(m/4) of the m/2-fold state; :func:`with_stability`), or None
+    path : the arclength points (postbuckling.branch.PathPoint; ``resume``
+        continues from the last two)
     """
 
     m: int
@@ -92,7 +99,25 @@ class SecondaryBranch:
     complete: bool
     message: str
     grid: Discretisation
+    settings: object
+    d_range: tuple
+    mode: np.ndarray = field(repr=False)
     bloch: object = None
+    path: tuple = ()
+
+    def __post_init__(self):
+        mode = np.array(self.mode, dtype=float)
+        mode.setflags(write=False)
+        object.__setattr__(self, "mode", mode)
+
+    def as_branch(self) -> Branch:
+        """The new branch as a :class:`~postbuckling.branch.Branch` of m/2
+        folds (its steps, path, events and Bloch stability; no primary
+        bifurcation in it), for what reads stored states (``stability
+        --branch``)."""
+        return Branch(self.grid.problem, self.symmetry, self.settings, self.d_range, None,
+                      None, None, None, None, self.steps, self.path, self.complete,
+                      self.message, self.events, self.bloch)
 
     def to_dict(self) -> dict:
         d = {"m": self.m, "symmetry": self.symmetry, "rotate": self.rotate,
@@ -161,16 +186,117 @@ def _odd(disc, q, d):
     return s.values[i], s.harmonics[i], s.modes[:, i]
 
 
+def check_resume(resume, branch: Branch, event: Secondary, d_range, rotate: bool | None = None,
+                 n_theta: int | None = None) -> None:
+    """Refuse, by name and before computing, a ``resume`` of
+    :func:`follow_secondary` that is not this doubling of this branch on this
+    grid, with these settings and requested lifts."""
+    disc = check(branch, event, n_theta)
+    d_range = tuple(float(d) for d in d_range)
+    if not isinstance(resume, SecondaryBranch):
+        raise TypeError(f"resume = {resume!r}: give the SecondaryBranch to continue, e.g. "
+                        "postbuckling.store.read_secondary(path)")
+    same = (resume.m == branch.m and resume.grid == disc and resume.settings == branch.settings
+            and tuple(resume.d_range) == d_range
+            and event.bracket[0] <= resume.d_over_h <= event.bracket[1])
+    if not same:
+        raise ValueError("resume: the stored branch doubles another branch, or has another "
+                         "grid, settings or d-range; use the same --branch and options (or a "
+                         "new file)")
+    if rotate is not None and rotate != resume.rotate:
+        raise ValueError(f"resume: the stored branch keeps the mirror line "
+                         f"{'theta = pi/m' if resume.rotate else 'theta = 0'}; drop --mirror "
+                         "or give that one")
+    if len(resume.path) < 2:
+        raise ValueError("resume: the stored branch has fewer than two path points; start it "
+                         "again (a new file)")
+
+
 @single_threaded
 def follow_secondary(branch: Branch, event: Secondary, d_range, *, rotate: bool | None = None,
-                     n_theta: int | None = None, progress=None) -> SecondaryBranch:
+                     n_theta: int | None = None, progress=None, on_step=None,
+                     resume: SecondaryBranch | None = None) -> SecondaryBranch:
     """Locate the period-doubling bifurcation ``event`` of ``branch`` on the
     m/2 sector, switch onto the branch it starts and follow it through the
-    lifts ``d_range`` (module docstring).  ``rotate``: the mode's mirror line
-    (None: the one whose eigenvalue changes sign across the bracket);
-    ``n_theta``: the m/2 sector's angular points (:func:`half_sector`);
-    ``progress(n)`` after each reported step."""
+    lifts ``d_range`` (module docstring).
+
+    Parameters
+    ----------
+    branch, event : the parent branch and its loss of stability in block m/2
+    d_range : increasing lifts d / h at which the new branch is reported
+    rotate : the mode's mirror line (None: the one whose eigenvalue changes
+        sign across the bracket)
+    n_theta : the m/2 sector's angular points (:func:`half_sector`)
+    progress : callable(n), after each reported step
+    on_step : callable(SecondaryBranch), the branch so far after each step
+    resume : a partial SecondaryBranch of the same doubling, grid, settings
+        and d_range: its located bifurcation, mode and steps are kept and its
+        path continued (nothing is located again)
+    """
     disc = check(branch, event, n_theta)
+    settings = branch.settings
+    d_range = tuple(float(d) for d in d_range)
+    if resume is not None:
+        check_resume(resume, branch, event, d_range, rotate, n_theta)
+        turn, d_s, harmonic, kappa, mode = (resume.rotate, resume.d_over_h, resume.harmonic,
+                                            resume.pitchfork, resume.mode)
+    else:
+        turn, d_s, q_s, harmonic, mode = _located(branch, event, disc, rotate)
+    G = PathGrid(disc, mode, settings)
+    seeds = []
+    if resume is None:
+        eps = (settings.seed, 2 * settings.seed)
+        s1, s2 = switch(G.correct, q_s, d_s, G.V, G.row, eps)
+        kappa = float((s2.p - s1.p) / (eps[1] ** 2 - eps[0] ** 2))
+        path = [G.path_point(s1), G.path_point(s2)]
+        seeds = [(Point(d_s, q_s), s1), (s1, s2)]
+    else:
+        path = list(resume.path)
+
+    one = disc.with_theta(1)
+    steps = list(resume.steps) if resume is not None else []
+    events = list(resume.events) if resume is not None else []
+    tick = progress or (lambda n: None)
+    done = {s.d_over_h for s in steps}
+    targets = [d for d in d_range if d not in done]
+    F_axi = {}                  # the axisymmetric force at every target: one path
+
+    def partial(complete, message=""):
+        return SecondaryBranch(branch.m, disc.m, turn, d_s, harmonic, kappa, kappa > 0,
+                               tuple(sorted(steps, key=lambda s: s.d_over_h)), tuple(events),
+                               complete, message, disc, settings, d_range, mode,
+                               path=tuple(path))
+
+    def land(p):
+        if not F_axi:
+            F_axi.update((x.delta, force(one, x.q))
+                         for x in axisymmetric_branch(one, sorted(targets)))
+        steps.append(reported_step(disc, p.result, True, settings, F_axi[p.p], G.analyses(p)))
+        tick(len(steps))
+        if on_step is not None:
+            on_step(partial(False))
+    crossings = Crossings(targets, G.at, land, label="d/h")
+    message = ""
+    try:
+        for x, y in seeds:
+            crossings(x, y)
+        a, b = (Point(x.delta, x.q) for x in path[-2:])
+        found = arclength(G.correct, a, b, G.projection, step=settings.step,
+                          min_step=settings.min_step, max_steps=settings.max_steps, easy=EASY,
+                          events=[Stop(G.contact_ok), G.watch(events), crossings],
+                          done=lambda: crossings.done, aim=crossings.aim,
+                          on_point=lambda p: path.append(G.path_point(p)), label="d/h")
+        message = found.message
+    except (NewtonError, LiftOff) as exc:
+        message = str(exc)
+    return partial(crossings.done and not message, message)
+
+
+def _located(branch: Branch, event: Secondary, disc: Discretisation, rotate):
+    """(rotate, d_s, q_s, harmonic, mode): the mirror parity whose odd
+    harmonics change sign across the event's bracket, the bifurcation located
+    there by Brent's method on that eigenvalue (module docstring, 1-2), the
+    m-fold state at d_s on the m/2 sector and its critical mode."""
     settings = branch.settings
     lo, hi = event.bracket
     parent, pa, pb = bracket_states(branch, event)
@@ -202,37 +328,4 @@ def follow_secondary(branch: Branch, event: Secondary, d_range, *, rotate: bool 
     d_s = float(bracketed_root(g, lo, hi, xtol=XTOL * hi).x)
     q_s = state(d_s)
     _, harmonic, mode = _odd(disc, q_s, d_s)
-    G = PathGrid(disc, mode, settings)
-    eps = (settings.seed, 2 * settings.seed)
-    s1, s2 = switch(G.correct, q_s, d_s, G.V, G.row, eps)
-    kappa = float((s2.p - s1.p) / (eps[1] ** 2 - eps[0] ** 2))
-
-    one = disc.with_theta(1)
-    steps, events = [], []
-    tick = progress or (lambda n: None)
-    targets = [float(d) for d in d_range]
-    F_axi = {}                  # the axisymmetric force at every target: one path
-
-    def land(p):
-        if not F_axi:
-            F_axi.update((x.delta, force(one, x.q))
-                         for x in axisymmetric_branch(one, sorted(targets)))
-        steps.append(reported_step(disc, p.result, True, settings, F_axi[p.p], G.analyses(p)))
-        tick(len(steps))
-    crossings = Crossings(targets, G.at, land, label="d/h")
-    message = ""
-    try:
-        for x, y in ((Point(d_s, q_s), s1), (s1, s2)):
-            crossings(x, y)
-        found = arclength(G.correct, s1, s2, G.projection, step=settings.step,
-                          min_step=settings.min_step, max_steps=settings.max_steps, easy=EASY,
-                          events=[Stop(G.contact_ok), G.watch(events), crossings],
-                          done=lambda: crossings.done, aim=crossings.aim, label="d/h")
-        message = found.message
-    except (NewtonError, LiftOff) as exc:
-        message = str(exc)
-    steps.sort(key=lambda s: s.d_over_h)
-    return SecondaryBranch(branch.m, disc.m, turn, d_s, harmonic, kappa, kappa > 0,
-                           tuple(steps), tuple(events), crossings.done and not message,
-                           message, disc)
-
+    return turn, d_s, q_s, harmonic, mode

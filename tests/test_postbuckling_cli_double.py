@@ -46,6 +46,15 @@ def files(tmp_path_factory):
     (["--branch", "{d}/six.h5", "--d-range", "16.9", "--out", "{d}/x.csv"], ["--out", ".json"]),
     (["--branch", "{d}/six.h5", "--d-range", "16.9", "--out", "{d}/plain.h5"], ["--out"]),
     (["--branch", "{d}/six.h5", "--d-range", "16.9", "--mirror", "left"], ["--mirror"]),
+    (["--branch", "{d}/six.h5", "--d-range", "16.9", "--resume"], ["--resume needs --out"]),
+    (["--branch", "{d}/six.h5", "--d-range", "16.9", "--resume", "--out", "{d}/x.json"],
+     ["--out", "*.h5"]),
+    (["--branch", "{d}/six.h5", "--d-range", "16.9", "--resume", "--out", "{d}/x.h5"],
+     ["--resume", "does not exist"]),
+    (["--branch", "{d}/six.h5", "--d-range", "16.9", "--resume", "--overwrite", "--out",
+      "{d}/plain.h5"], ["--resume continues FILE, --overwrite replaces it"]),
+    (["--branch", "{d}/six.h5", "--d-range", "16.9", "--resume", "--out", "{d}/plain.h5"],
+     ["plain.h5", "is not a postbuckling secondary-branch file"]),
     (["--branch", "{d}/six.h5", "--d-range", "16.9", "--eigenvalues", "4"],
      ["--eigenvalues applies to the Bloch stability", "add --stability"]),
     (["--branch", "{d}/six.h5", "--d-range", "16.9", "--stability", "--eigenvalues", "0"],
@@ -80,3 +89,27 @@ def test_double_reports_the_doubled_branch_and_saves_it(files, capsys, tmp_path)
     code, _, err = run(["double", "--branch", str(files / "six.h5"), "--d-range", "16.9",
                         "--out", str(out_file)], capsys)
     assert code == 2 and "--overwrite" in err          # never overwritten silently
+
+
+def test_double_stores_its_states_resumes_and_hands_them_to_stability(files, capsys, tmp_path):
+    """--out FILE.h5: the new branch with its states, written after every
+    step; --resume of a file that holds every requested lift computes
+    nothing new and gives the same branch; another --d-range is refused by
+    name; stability --branch FILE.h5 reads its m/2-fold states."""
+    h5 = tmp_path / "doubled.h5"
+    argv = ["double", "--branch", str(files / "six.h5"), "--d-range", "16.8,16.9", "--json",
+            "--no-progress"]
+    code, out, err = run(argv + ["--out", str(h5)], capsys)
+    assert code == 1 and "not resolved" in err             # the coarse grid
+    d = json.loads(out)
+    assert store.read_secondary(h5).to_dict() == d
+    code, again, err = run(argv + ["--out", str(h5), "--resume"], capsys)
+    assert code == 1 and json.loads(again) == d
+    code, _, err = run(["double", "--branch", str(files / "six.h5"), "--d-range", "16.85,16.9",
+                        "--out", str(h5), "--resume", "--no-progress"], capsys)
+    assert code == 2 and "resume: the stored branch" in err and "d-range" in err
+    code, out, err = run(["stability", "--branch", str(h5), "--d-over-h", "16.9", "--blocks",
+                          "0", "--json"], capsys)
+    s = json.loads(out)
+    assert s["m"] == 3 and s["state"]["F_tilde"] == pytest.approx(d["steps"][1]["F_tilde"],
+                                                                    rel=1e-12)

@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from basestates import Problem
-from postbuckling import Settings, follow
+from postbuckling import Settings, follow, store
 from postbuckling.fvk import Discretisation
 from postbuckling.newton import solve
 from postbuckling.observables import energy
@@ -170,3 +170,37 @@ def test_the_half_sectors_angular_points_are_checked_by_name(n):
     else:
         with pytest.raises(ValueError, match=r"n_theta = .*at least twice.*\(12\)"):
             half_sector(disc, n)
+
+
+def test_a_resumed_secondary_branch_is_the_uninterrupted_one(six_fold, tmp_path):
+    """on_step hands over the branch after every step; stored
+    (store.write_secondary) and given back as ``resume``, the path goes on
+    from its last two points without locating again and lands on the same
+    states as the run that was never stopped."""
+    event = Secondary(16.7, BRACKET, 3, 3, "loses", False, True)
+    seen = []
+    whole = follow_secondary(six_fold, event, [16.8, 16.9], on_step=seen.append)
+    assert [len(p.steps) for p in seen] == [1, 2] and not seen[0].complete
+    assert whole.complete and len(whole.path) >= 3
+    store.write_secondary(tmp_path / "part.h5", seen[0])
+    part = store.read_secondary(tmp_path / "part.h5")
+    assert part.d_over_h == whole.d_over_h and part.harmonic == whole.harmonic == 3
+    assert part.grid == whole.grid and part.settings == six_fold.settings
+    assert np.array_equal(part.mode, whole.mode) and len(part.path) == len(seen[0].path)
+    with_bloch = with_stability(whole)
+    store.write_secondary(tmp_path / "whole.h5", with_bloch)
+    back = store.read_secondary(tmp_path / "whole.h5")
+    assert back.to_dict() == with_bloch.to_dict()
+    resumed = follow_secondary(six_fold, event, [16.8, 16.9], resume=part)
+    assert resumed.complete and [s.d_over_h for s in resumed.steps] == [16.8, 16.9]
+    for a, b in zip(whole.steps, resumed.steps):
+        assert np.abs(a.q - b.q).max() <= 1e-10 * np.abs(a.q).max()
+    as_branch = store.read_states(tmp_path / "whole.h5")
+    assert as_branch.m == 3 and as_branch.grid(as_branch.steps[0]) == whole.grid
+    assert store.read_states(tmp_path / "part.h5").d_w_over_h is None
+    with pytest.raises(ValueError, match="resume: the stored branch .* d-range"):
+        follow_secondary(six_fold, event, [16.85, 16.9], resume=part)
+    with pytest.raises(ValueError, match="resume: the stored branch keeps the mirror line"):
+        follow_secondary(six_fold, event, [16.8, 16.9], resume=part, rotate=not part.rotate)
+    with pytest.raises(TypeError, match="SecondaryBranch"):
+        follow_secondary(six_fold, event, [16.8, 16.9], resume=six_fold)

@@ -46,7 +46,7 @@ from harness.blas import single_threaded
 from pathfollow import Crossings, Point, Stop, arclength, bracketed_root, switch
 
 from .axisymmetric import axisymmetric_branch
-from .branch import Branch, PathPoint
+from .branch import Branch
 from .continuation import EASY, PathGrid, reported_step
 from .fvk import Discretisation
 from .newton import LiftOff, NewtonError, solve

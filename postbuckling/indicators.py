@@ -98,12 +98,17 @@ REL = 1e-3
 def energy_balance(disc: Discretisation, q, delta: float, rel: float = REL,
                    J=None) -> EnergyBalance:
     """dE/d delta and D at a state, between the equilibria q_-+ at delta -+ h
-    (h = rel delta):
+    (h = rel delta), extrapolated from h and h / 3 (Richardson):
 
-        dE/d delta = [E(q_+, delta + h) - E(q_-, delta - h)] / (2 h),
-        D = D(q; (q_+ - q_-) / (2 h)),
+        S(h) = [E(q_+, delta + h) - E(q_-, delta - h)] / (2 h),
+        D(h) = D(q; (q_+ - q_-) / (2 h)),
+        dE/d delta = [9 S(h / 3) - S(h)] / 8,   D = [9 D(h / 3) - D(h)] / 8,
 
-    exact to O(h^2).  q_-+ are Newton's from q -+ h t (t = dq/d delta: G_q t
+    exact to O(h^4): the central differences' h^2 terms cancel.  Where the
+    branch bends strongly (near a bifurcation) that term is not small: on
+    the 4-fold branch with friction 0.31 h past its period doubling, D(h)
+    is 2e-4 of F~ off at h = 1e-3 delta (docs/postbuckling.md section 9).
+    q_-+ are Newton's from q -+ h t (t = dq/d delta: G_q t
     = -G_delta) on the LU factors of G_q at (q, delta) itself, chord steps
     (a fresh Jacobian only if they do not contract), so that the value does
     not depend on the path that reached q.  The tangent alone is not used
@@ -120,17 +125,22 @@ def energy_balance(disc: Discretisation, q, delta: float, rel: float = REL,
     J = jacobian(disc, q, delta) if J is None else J
     factors = J if isinstance(J, Factors) else Factors.of(J)
     t = tangent(factors, delta_column(disc))
+
+    def central(h):
+        """(S(h), D(h)) between the equilibria at delta -+ h."""
+        plus, minus = (solve(disc, q + sign * h * t, delta + sign * h, factors=factors).q
+                       for sign in (1.0, -1.0))
+        return np.array([(energy(disc, plus, delta + h) - energy(disc, minus, delta - h))
+                         / (2 * h), dissipation(disc, q, (plus - minus) / (2 * h))])
     for h in (rel * delta, 0.1 * rel * delta):
-        guesses = [q + sign * h * t for sign in (1.0, -1.0)]
-        if not all(in_annulus(disc, g) for g in guesses):
+        if not all(in_annulus(disc, q + sign * h * t) for sign in (1.0, -1.0)):
             continue                    # the tangent leaves the annulus within h (a fold)
         try:
-            plus, minus = (solve(disc, g, delta + sign * h, factors=factors).q
-                           for g, sign in zip(guesses, (1.0, -1.0)))
+            long = central(h)
+            slope, D = (9 * central(h / 3) - long) / 8
         except (NewtonError, LiftOff):
             continue
-        slope = (energy(disc, plus, delta + h) - energy(disc, minus, delta - h)) / (2 * h)
-        return EnergyBalance(float(slope), float(dissipation(disc, q, (plus - minus) / (2 * h))))
+        return EnergyBalance(float(slope), float(D))
     h = 0.1 * rel * delta                 # the tangent's difference, on the shorter step
     slope = (energy(disc, q + h * t, delta + h) - energy(disc, q - h * t, delta - h)) / (2 * h)
     return EnergyBalance(float(slope), float(dissipation(disc, q, t)))

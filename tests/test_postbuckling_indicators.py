@@ -101,6 +101,33 @@ def test_the_energy_balance_is_between_equilibria_solved_on_the_factors_at_the_s
     assert a.gap(F) < 1e-5 and a.dissipation > 0.1 * F
 
 
+def test_the_energy_balance_extrapolates_away_the_central_differences_h2_term(sliding_state):
+    """Richardson from h and h / 3: at h = 3e-2 delta the plain central
+    difference between the equilibria is off by ~7e-5 of F~ (its h^2 term;
+    measured 2026-12-25), the extrapolated slope and D agree with those at
+    h = 1e-2 delta to 1e-7 (what is left is O(h^4) and the states' rounding)."""
+    from pathfollow import Factors, tangent
+    from postbuckling import indicators as ind
+    from postbuckling.fvk import jacobian
+    from postbuckling.newton import delta_column, solve
+    from postbuckling.observables import energy, force
+    from postbuckling.sliding import dissipation
+    disc, s = sliding_state
+    F = force(disc, s.q)
+    near = ind.energy_balance(disc, s.q, s.delta, rel=1e-2)
+    far = ind.energy_balance(disc, s.q, s.delta, rel=3e-2)
+    assert abs(far.slope - near.slope) < 1e-7 * F
+    assert abs(far.dissipation - near.dissipation) < 1e-7 * F
+    factors = Factors.of(jacobian(disc, s.q, s.delta))
+    t = tangent(factors, delta_column(disc))
+    h = 3e-2 * s.delta
+    plus, minus = (solve(disc, s.q + g * h * t, s.delta + g * h, factors=factors).q
+                   for g in (1.0, -1.0))
+    plain = (energy(disc, plus, s.delta + h) - energy(disc, minus, s.delta - h)) / (2 * h)
+    assert abs(plain - near.slope) > 3e-5 * F              # what is extrapolated away
+    assert abs(dissipation(disc, s.q, (plus - minus) / (2 * h)) - near.dissipation) > 1e-5 * F
+
+
 def test_the_energy_balance_falls_back_on_a_shorter_step_then_on_the_tangent(
         sliding_state, monkeypatch):
     """Where the equilibria at delta -+ h do not converge, h is cut tenfold,

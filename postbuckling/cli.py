@@ -181,8 +181,10 @@ def _parser() -> argparse.ArgumentParser:
                     metavar="START:STOP:COUNT",
                     help="the lifts d/h to report on the new branch")
     s2.add_argument("--n-theta", type=int, default=None,
-                    help="angular points of the m/2 sector (default: twice the parent's "
-                         "grid; at least that)")
+                    help="angular points of the m/2 sector where the new branch starts "
+                         "(default: twice the parent's grid; at least that); the grid then "
+                         "adapts as the parent's settings allow, up to twice their largest "
+                         "n_theta")
     s2.add_argument("--mirror", choices=("auto", "0", "pi/m"), default="auto",
                     help="the mirror line of the m-fold state that the critical mode "
                          "keeps: theta = 0 or theta = pi/m ('auto', the default: the one "
@@ -734,16 +736,17 @@ def _double_text(sb) -> str:
     parity = "theta = pi/m" if sb.rotate else "theta = 0"
     lines = [f"the {sb.m}-fold branch doubles its period at d/h = {sb.d_over_h:.7g}: "
              f"harmonic {sb.harmonic}, mirror line kept at {parity}, {kind} "
-             f"(d - d_s = {sb.pitchfork:.4g} eps^2 h); the {sb.symmetry}-fold branch on "
+             f"(d - d_s = {sb.pitchfork:.4g} eps^2 h); the {sb.symmetry}-fold branch from "
              f"the grid {sb.grid.n_in}/{sb.grid.n_out}/{sb.grid.n_theta}",
              f"{'d/h':>8} {'F~':>10} {'a/h':>8} {'R_min':>8} {'R_max':>8} {'E gap':>8} "
-             f"{'tail':>8} {'ok':>3} {'stable':>6} {'lowest':>9}"]
+             f"{'tail':>8} {'ok':>3} {'stable':>6} {'lowest':>9} {'grid':>12}"]
     for s in sb.steps:
         ok = "yes" if s.converged and s.feasible else "no"
         lines.append(f"{s.d_over_h:8.4g} {s.F_tilde:10.5g} {s.amplitude_over_h:8.4f} "
                      f"{s.R_min_over_lg:8.4f} {s.R_max_over_lg:8.4f} {s.energy_gap:8.1e} "
                      f"{max(s.radial_tail, s.angular_tail):8.1e} {ok:>3} "
-                     f"{'yes' if s.stable else 'no':>6} {s.sector_lowest:9.2e}")
+                     f"{'yes' if s.stable else 'no':>6} {s.sector_lowest:9.2e} "
+                     f"{f'{s.n_in}/{s.n_out}/{s.n_theta}':>12}")
     for e in sb.events:
         lines.append(f"event: {e.describe(sb.symmetry)}")
     if sb.bloch is not None:

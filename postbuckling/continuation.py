@@ -42,7 +42,7 @@ from .sector import Analyses, HarmonicWatch, SectorWatch, sector_spectrum
 from .observables import amplitude, contact_extremes, energy, force
 from .settings import DEFAULTS, LIMITS, Settings
 
-__all__ = ["follow", "check_problem", "check_settings", "check_range", "check_slip",
+__all__ = ["follow", "follow_path", "check_problem", "check_settings", "check_range", "check_slip",
            "discretisation"]
 
 #: easy corrector: grow the step after this many Newton iterations or fewer
@@ -320,8 +320,8 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
     targets = [d for d in d_range if d >= d_w and d not in done and d in F_axi]
     grid = disc if len(path) < 2 else resume.grid(path[-1])
     G = PathGrid(grid, _primary(bif, grid), settings)
-    seeds = []                              # steps to check for lifts before the arclength
-    if len(path) < 2:
+    fresh = len(path) < 2                   # the seeds' segments are searched for lifts first
+    if fresh:
         eps = (settings.seed, 2 * settings.seed)
         try:
             s1, s2 = switch(G.correct, bif.q, d_w, G.V, G.row, eps)
@@ -329,33 +329,87 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
             return _branch(False, f"branch switching failed (eps = {eps[0]:g}, {eps[1]:g} h): "
                                   f"{exc}")
         path = [G.path_point(s1), G.path_point(s2)]
-        seeds = [(Point(d_w, bif.q), s1), (s1, s2)]
     p1, p2 = path[0], path[1]
     pitchfork = float((p2.delta - p1.delta) / (p2.epsilon ** 2 - p1.epsilon ** 2))
     supercritical = pitchfork > 0
     onset = _onset(disc, path, d_w, settings) if supercritical else (None, None)
 
+    def report(G, p):
+        return reported_step(G.disc, p.result, True, settings, F_axi[p.p], G.analyses(p))
+    done_all, message = follow_path(G, path, targets, report, emit, events, settings,
+                                    lambda fine: _primary(bif, fine),
+                                    (d_w, bif.q, disc) if fresh else None)
+    message = message or beyond
+    return _branch(done_all and not message, message)
+
+
+def follow_path(G, path: list, targets, report, emit, events: list, settings, mode_on,
+                origin=None, largest_n_theta=None) -> tuple:
+    """Pseudo-arclength along a wrinkled branch from its last two path points,
+    reporting the requested lifts, with adaptive resolution.
+
+    Parameters
+    ----------
+    G : PathGrid            the grid of path[-2:]
+    path : list of PathPoint  the path so far; every accepted point is appended
+                            (on its own grid)
+    targets : the lifts d/h to report (those already reported left out)
+    report : callable(G, p) -> Step  the Step at a crossed target (p: the
+                            converged Point at that lift, on G)
+    emit : callable(Step)   a reported Step that met its tolerances, or that
+                            may not grow its grid further
+    events : list           the sector watch's Events (appended)
+    settings : Settings     tolerances, continuation, the largest grid
+    mode_on : callable(Discretisation) -> V  the branch's amplitude mode on
+                            another grid (PathGrid's V)
+    origin : (delta, q, disc) or None  the bifurcation the path starts from,
+                            when path holds only its two seeds: the segments
+                            origin -> seed 1 -> seed 2 are searched for targets
+                            first
+    largest_n_theta : int or None  the largest n_theta (None: the settings')
+
+    A reported step that misses a tolerance is not emitted: the path's last
+    two points are moved onto the finer grid that the indicators ask for
+    (``_grown``; between targets the coefficient tails alone, ``_outgrown``)
+    and the pass starts again there; when they cannot be moved (Newton
+    fails), the grid is kept fixed from then on and unresolved steps are
+    emitted as they are.
+
+    Returns
+    -------
+    (done, message) : every target reached; why the path stopped ('' when
+    it did not).
+    """
     fixed = False                           # the grid may no longer grow
+    seeds = []
+    if origin is not None:
+        d0, q0, disc0 = origin
+        a, b = (Point(x.delta, x.q) for x in path[:2])
+        start = q0 if G.disc == disc0 else transfer(disc0, q0, G.disc)
+        seeds = [(Point(d0, start), a), (a, b)]
+    reported = set()
     while True:
         finer = []                          # the grid this pass hands over to
 
         def land(p, G=G):
             if finer:                       # the pass ends: redone on the finer grid
                 return
-            step = reported_step(G.disc, p.result, True, settings, F_axi[p.p], G.analyses(p))
+            step = report(G, p)
             grown = None if step.converged or fixed else _grown(
                 G.disc, step.q, Indicators(step.energy_gap, step.radial_tail,
-                                           step.angular_tail), settings)
+                                           step.angular_tail), settings, None, largest_n_theta)
             if grown is not None:
                 finer.append(grown)
                 return
+            reported.add(p.p)
             emit(step)
 
-        crossings = Crossings([d for d in targets if d not in done], G.at, land, label="d/h")
-        for a, b in seeds:                  # the lifts between d_w and the second seed
+        crossings = Crossings([d for d in targets if d not in reported], G.at, land,
+                              label="d/h")
+        for a, b in seeds:                  # the lifts between the origin and the second seed
             hit = crossings(a, b)
             if hit is not None:
-                return _branch(False, hit.message)
+                return False, hit.message
             if finer:
                 break
         if not finer:
@@ -368,7 +422,7 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
                 # between reported lifts the grid follows the lift by the tails,
                 # which are cheap at every point (the energy identity is not)
                 if not finer and not fixed:
-                    grown = _outgrown(G.disc, b.x, settings)
+                    grown = _outgrown(G.disc, b.x, settings, largest_n_theta)
                     if grown is not None:
                         finer.append(grown)     # the pass ends there (hand_over)
                 return None
@@ -383,7 +437,7 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
                               label="d/h")
             if not finer:
                 break
-        H = PathGrid(finer[0], _primary(bif, finer[0]), settings)
+        H = PathGrid(finer[0], mode_on(finer[0]), settings)
         try:                                # the last two points on the finer grid
             moved = [H.onto(G.disc, x) for x in path[-2:]]
         except NewtonError:                 # too far from resolved to move: go on as is
@@ -391,13 +445,12 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
             continue
         path.extend(H.path_point(x) for x in moved)
         if seeds:
-            seeds = [(Point(d_w, transfer(disc, bif.q, H.disc)), moved[0]), (moved[0], moved[1])]
+            seeds = [(Point(d0, transfer(disc0, q0, H.disc)), moved[0]), (moved[0], moved[1])]
         G = H
     message = found.message
     if not found.complete and "min_step" in message and G.lift_off:
         message = G.lift_off[-1]
-    message = message or beyond
-    return _branch(crossings.done and not message, message)
+    return crossings.done, message
 
 
 #: adaptive resolution aims the predicted tail at this fraction of tail_tol
@@ -407,7 +460,7 @@ AIM = 0.1
 MOST_HARMONICS, MOST_RADIAL = 6, 1.5
 
 
-def _grown(disc, q, ind: Indicators, settings, sp=None):
+def _grown(disc, q, ind: Indicators, settings, sp=None, largest_n_theta=None):
     """The finer grid for an unresolved wrinkled state q with indicators
     ``ind`` (None when it may not grow; ``sp``: its :func:`spectra`, if at
     hand), within Settings.largest_n_theta, largest_n_in:
@@ -421,9 +474,13 @@ def _grown(disc, q, ind: Indicators, settings, sp=None):
     * an energy identity whose tails are met (measured: past 1.2 d_w the
       identity is limited by n_in once the angular tail is): n_in and n_out
       x 5/4 (the decay does not say how far);
-    * n_theta + 2 when n_in is at its largest."""
+    * n_theta + 2 when n_in is at its largest.
+
+    ``largest_n_theta``: the largest n_theta instead of the settings' (the sector
+    of a divisor of m holds the same resolution in more points)."""
     failed = {name for name, *_ in ind.failed(settings)}
-    t_max, i_max = settings.largest_n_theta, settings.largest_n_in
+    t_max = settings.largest_n_theta if largest_n_theta is None else largest_n_theta
+    i_max = settings.largest_n_in
     n_in, n_out, n_theta = disc.n_in, disc.n_out, disc.n_theta
     sp = spectra(disc, q) if sp is None else sp
     aim = AIM * settings.tail_tol
@@ -444,13 +501,13 @@ def _grown(disc, q, ind: Indicators, settings, sp=None):
     return Discretisation(disc.problem, disc.m, n_in, n_out, n_theta, disc.dealias)
 
 
-def _outgrown(disc, q, settings):
+def _outgrown(disc, q, settings, largest_n_theta=None):
     """The finer grid for a path point whose coefficient tails miss
     Settings.tail_tol (:func:`_grown`; its energy identity is not computed),
     or None (tails met, or no growth left)."""
     sp = spectra(disc, q)
     ind = Indicators(0.0, *sp.tails())
-    return _grown(disc, q, ind, settings, sp) if ind.failed(settings) else None
+    return _grown(disc, q, ind, settings, sp, largest_n_theta) if ind.failed(settings) else None
 
 
 def _primary(bif, disc) -> np.ndarray:

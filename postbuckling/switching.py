@@ -31,8 +31,11 @@ those of the state turned by pi/m (``rotate``).
    path), steps reported at the requested lifts as :class:`~postbuckling.
    branch.Step` (amplitude: the harmonic m/2, the period doubling's own).
 
-The grid is fixed (the parent's finer step, twice its angular points); the
-steps carry the indicators, so an unresolved state says so.  Block j with
+The grid starts at the parent's finer step with twice its angular points
+and adapts along the new branch as ``follow``'s does (postbuckling.
+continuation.follow_path), up to the parent's largest n_in and twice its
+largest n_theta; the steps carry the indicators, so an unresolved state
+says so.  Block j with
 2 j != m needs the whole disk (or the sector of gcd(j, m)-fold symmetry,
 which for j = 1 is the whole disk): refused by name.
 """
@@ -43,11 +46,11 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from harness.blas import single_threaded
-from pathfollow import Crossings, Point, Stop, arclength, bracketed_root, switch
+from pathfollow import bracketed_root, switch
 
 from .axisymmetric import axisymmetric_branch
 from .branch import Branch
-from .continuation import EASY, PathGrid, reported_step
+from .continuation import PathGrid, follow_path, reported_step
 from .fvk import Discretisation
 from .newton import LiftOff, NewtonError, solve
 from .observables import force
@@ -56,7 +59,7 @@ from .secondary import BranchStability, Secondary, bracket_states, sign_changes,
 from .sector import sector_spectrum
 
 __all__ = ["SecondaryBranch", "follow_secondary", "with_stability", "check", "check_resume",
-           "half_sector", "XTOL"]
+           "half_sector", "largest_n_theta", "XTOL"]
 
 #: the tolerance in d/h of the located secondary bifurcation
 XTOL = 1e-7
@@ -73,10 +76,12 @@ class SecondaryBranch:
     harmonic : k m/2 (k odd), the dominant harmonic of the critical mode's W
     pitchfork : kappa of delta - d_s = kappa eps^2 (eps in h)
     supercritical : kappa > 0
-    steps : the reported Steps (on the m/2 sector's grid, ``grid``)
+    steps : the reported Steps (each on its own grid of the m/2 sector)
     events : the sector watch's Events on the new branch
     complete : every requested lift was reached;  message : why not
-    grid : the m/2 sector's Discretisation (fixed along the branch)
+    grid : the m/2 sector's Discretisation where the branch starts (the
+        steps carry their own grids: the resolution adapts as ``follow``'s,
+        up to :func:`largest_n_theta` and the parent's largest n_in)
     settings : the parent branch's Settings (tolerances, continuation)
     d_range : the requested lifts
     mode : the critical mode at d_s on ``grid`` (the amplitude coordinate
@@ -137,10 +142,11 @@ def with_stability(sb: SecondaryBranch, k: int = 6, backend: str = "scipy",
                    progress=None) -> SecondaryBranch:
     """``sb`` with its own Bloch stability: the m/2-fold state of every step
     against every angular perturbation, blocks j = 0 .. floor(m/4) of its
-    symmetry (postbuckling.spectra.verdicts on the branch's grid), and the
+    symmetry (postbuckling.spectra.verdicts on each step's grid), and the
     sign changes between steps (postbuckling.secondary.Secondary, bracketed
     by the steps, not located)."""
-    steps = stabilities([(sb.grid, s) for s in sb.steps], k, backend, progress)
+    as_branch = sb.as_branch()
+    steps = stabilities([(as_branch.grid(s), s) for s in sb.steps], k, backend, progress)
     return replace(sb, bloch=BranchStability(k, backend, steps, sign_changes(steps)))
 
 
@@ -242,16 +248,17 @@ def follow_secondary(branch: Branch, event: Secondary, d_range, *, rotate: bool 
                                             resume.pitchfork, resume.mode)
     else:
         turn, d_s, q_s, harmonic, mode = _located(branch, event, disc, rotate)
-    G = PathGrid(disc, mode, settings)
-    seeds = []
-    if resume is None:
+    seeded = resume is None
+    if seeded:
+        G = PathGrid(disc, mode, settings)
         eps = (settings.seed, 2 * settings.seed)
         s1, s2 = switch(G.correct, q_s, d_s, G.V, G.row, eps)
         kappa = float((s2.p - s1.p) / (eps[1] ** 2 - eps[0] ** 2))
         path = [G.path_point(s1), G.path_point(s2)]
-        seeds = [(Point(d_s, q_s), s1), (s1, s2)]
     else:
         path = list(resume.path)
+        last = resume.as_branch().grid(path[-1])
+        G = PathGrid(last, transfer(disc, mode, last), settings)
 
     one = disc.with_theta(1)
     steps = list(resume.steps) if resume is not None else []
@@ -267,29 +274,32 @@ def follow_secondary(branch: Branch, event: Secondary, d_range, *, rotate: bool 
                                complete, message, disc, settings, d_range, mode,
                                path=tuple(path))
 
-    def land(p):
+    def report(G, p):
         if not F_axi:
             F_axi.update((x.delta, force(one, x.q))
                          for x in axisymmetric_branch(one, sorted(targets)))
-        steps.append(reported_step(disc, p.result, True, settings, F_axi[p.p], G.analyses(p)))
+        return reported_step(G.disc, p.result, True, settings, F_axi[p.p], G.analyses(p))
+
+    def emit(step):
+        steps.append(step)
         tick(len(steps))
         if on_step is not None:
             on_step(partial(False))
-    crossings = Crossings(targets, G.at, land, label="d/h")
-    message = ""
     try:
-        for x, y in seeds:
-            crossings(x, y)
-        a, b = (Point(x.delta, x.q) for x in path[-2:])
-        found = arclength(G.correct, a, b, G.projection, step=settings.step,
-                          min_step=settings.min_step, max_steps=settings.max_steps, easy=EASY,
-                          events=[Stop(G.contact_ok), G.watch(events), crossings],
-                          done=lambda: crossings.done, aim=crossings.aim,
-                          on_point=lambda p: path.append(G.path_point(p)), label="d/h")
-        message = found.message
+        complete, message = follow_path(
+            G, path, targets, report, emit, events, settings,
+            lambda fine: transfer(disc, mode, fine), (d_s, q_s, disc) if seeded else None,
+            largest_n_theta=largest_n_theta(branch, disc))
     except (NewtonError, LiftOff) as exc:
-        message = str(exc)
-    return partial(crossings.done and not message, message)
+        complete, message = False, str(exc)
+    return partial(complete and not message, message)
+
+
+def largest_n_theta(branch: Branch, disc: Discretisation) -> int:
+    """The largest n_theta of the m/2 sector ``disc``: the parent's largest
+    in twice the points (the same resolution over twice the angle), at least
+    disc's own."""
+    return max(branch.m // disc.m * branch.settings.largest_n_theta, disc.n_theta)
 
 
 def _located(branch: Branch, event: Secondary, disc: Discretisation, rotate):

@@ -204,3 +204,40 @@ def test_a_resumed_secondary_branch_is_the_uninterrupted_one(six_fold, tmp_path)
         follow_secondary(six_fold, event, [16.8, 16.9], resume=part, rotate=not part.rotate)
     with pytest.raises(TypeError, match="SecondaryBranch"):
         follow_secondary(six_fold, event, [16.8, 16.9], resume=six_fold)
+
+
+def test_the_secondary_branch_adapts_its_angular_grid_up_to_twice_the_parents(six_fold,
+                                                                             tmp_path):
+    """With parent settings that allow n_theta up to 8, the 3-fold sector may
+    grow to 16 (the same resolution over twice the angle): its unresolved
+    coarse state (angular tail ~7e-2 on 12 points) is reported on a finer
+    grid, with a smaller tail; the steps keep their own grids through the
+    store, with_stability and a resume."""
+    from dataclasses import replace
+    from postbuckling.indicators import spectra
+    from postbuckling.switching import largest_n_theta
+    parent = replace(six_fold, settings=COARSE.with_(n_theta_max=8))
+    event = Secondary(16.7, BRACKET, 3, 3, "loses", False, True)
+    seen = []
+    sb = follow_secondary(parent, event, [16.8, 16.9], on_step=seen.append)
+    assert largest_n_theta(parent, sb.grid) == 16 and sb.grid.n_theta == 12
+    grids = [(s.n_in, s.n_out, s.n_theta) for s in sb.steps]
+    assert all(g[:2] == (48, 16) and 12 < g[2] <= 16 for g in grids), grids
+    fixed = follow_secondary(six_fold, event, [16.9])
+    assert sb.steps[-1].angular_tail < 0.5 * fixed.steps[-1].angular_tail
+    stored = store.read_states(_written(tmp_path / "sb.h5", sb))
+    for s in stored.steps:
+        disc = stored.grid(s)
+        assert disc.n_theta == s.n_theta and disc.size == s.q.size
+        assert spectra(disc, s.q).tails()[1] == pytest.approx(s.angular_tail, rel=1e-9)
+    own = with_stability(sb)
+    assert [x.d_over_h for x in own.bloch.steps] == [16.8, 16.9]
+    part = store.read_secondary(_written(tmp_path / "part.h5", seen[0]))
+    resumed = follow_secondary(parent, event, [16.8, 16.9], resume=part)
+    assert [(s.n_in, s.n_out, s.n_theta) for s in resumed.steps] == grids
+    assert resumed.steps[-1].F_tilde == pytest.approx(sb.steps[-1].F_tilde, rel=1e-9)
+
+
+def _written(path, sb):
+    store.write_secondary(path, sb)
+    return path

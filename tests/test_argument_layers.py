@@ -48,7 +48,13 @@ COMMANDS = {
     "axisymmetric": (pb_cli.main, ["axisymmetric"], ["--d-over-h", "8", "--a-over-lg", "33.5",
                                                      "--tau", "0"],
                      PROBLEM + ["--n-in", "--n-out", "--d-over-h", "--slip"]),
+    # {six}: a stored 6-fold branch whose block 3 loses stability (the fixture)
+    "double": (pb_cli.main, ["double"], ["--branch", "{six}", "--d-range", "16.9"],
+               ["--branch", "--d-range", "--n-theta", "--mirror", "--out", "--overwrite",
+                "--resume", "--stability", "--eigenvalues", "--backend", "--json"]),
 }
+#: options that take no value
+FLAGS = {"--overwrite", "--resume", "--stability", "--json"}
 #: a value each option accepts (drawn half of the time, so that combinations
 #: reach the computation as well as the refusals)
 GOOD = {"--nu": "0.47", "--x0": "0.32", "--a-over-lg": "33.5", "--tau": "0", "--E": "3e5",
@@ -57,10 +63,27 @@ GOOD = {"--nu": "0.47", "--x0": "0.32", "--a-over-lg": "33.5", "--tau": "0", "--
         "--dpi": "100", "--d-range": "12:20:3", "--m": "7", "--n-in": "40", "--n-out": "16",
         "--n-theta": "4", "--energy-tol": "1e-2", "--tail-tol": "0.1", "--d-over-h": "8",
         "--d": "4e-3", "--eigenvalues": "4", "--blocks": "0,2",
-        "--branch": "/tmp/never-a-branch.h5", "--out": "/tmp/never-pb-stability.json"}
+        "--branch": "/tmp/never-a-branch.h5", "--out": "/tmp/never-pb-stability.json",
+        "--backend": "scipy"}
 CHOICES = {"--material": ["mold_star_15", "ecoflex_00_20", "wood"], "--outer": ["sliding", "clamped"],
+           "--mirror": ["auto", "0", "pi/m", "left"],
            "--slip": ["partial", "complete", "none"], "--model": ["coupled", "paper"],
            "--backend": ["dense", "sparse", "scipy"], "--method": ["newton", "sweep"]}
+
+
+@pytest.fixture(scope="module")
+def six(tmp_path_factory):
+    """A 6-fold branch of the a/l_g = 20 sheet stored with its Bloch
+    stability, whose block 3 loses stability between its steps."""
+    from dataclasses import replace
+    from basestates import Problem
+    from postbuckling import Settings, follow, store
+    from postbuckling.secondary import along
+    b = follow(Problem(nu=0.47, x0=0.32, A=20.0, tau=0.0), 6, [16.4, 16.9],
+               Settings(n_in=48, n_out=16, n_theta=6, dealias=False).fixed())
+    path = tmp_path_factory.mktemp("layers") / "six.h5"
+    store.write(path, replace(b, bloch=along(b)))
+    return str(path)
 
 
 @pytest.fixture(autouse=True)
@@ -70,6 +93,8 @@ def _no_computation(monkeypatch):
     monkeypatch.setattr(modemap, "mode_curve", _stop)
     monkeypatch.setattr(pb_cli, "follow", _stop)
     monkeypatch.setattr(pb_cli, "axisymmetric_branch", _stop)
+    import postbuckling.switching as switching
+    monkeypatch.setattr(switching, "follow_secondary", _stop)
 
 
 @st.composite
@@ -83,6 +108,9 @@ def invocation(draw):
         if required[i] not in given_opts:
             argv += required[i:i + 2]
     for opt in chosen:
+        if opt in FLAGS:
+            argv.append(opt)
+            continue
         pool = CHOICES.get(opt) or (VALUES if draw(st.booleans()) else [GOOD[opt]])
         argv += [opt, draw(st.sampled_from(pool))]
     return name, main, argv
@@ -90,9 +118,10 @@ def invocation(draw):
 
 # the patches of _no_computation are the same for every example
 @settings(max_examples=150, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(invocation())
-def test_random_options_are_computed_or_refused_by_name(case):
+@given(case=invocation())
+def test_random_options_are_computed_or_refused_by_name(six, case):
     name, main, argv = case
+    argv = [a.format(six=six) for a in argv]
     buf, out = io.StringIO(), io.StringIO()
     try:
         with contextlib.redirect_stderr(buf), contextlib.redirect_stdout(out):

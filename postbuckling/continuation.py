@@ -42,8 +42,8 @@ from .sector import Analyses, HarmonicWatch, SectorWatch, sector_spectrum
 from .observables import amplitude, contact_extremes, energy, force
 from .settings import DEFAULTS, LIMITS, Settings
 
-__all__ = ["follow", "follow_path", "check_problem", "check_settings", "check_range", "check_slip",
-           "discretisation"]
+__all__ = ["follow", "follow_path", "check_problem", "check_settings", "check_range",
+           "check_slip", "discretisation"]
 
 #: easy corrector: grow the step after this many Newton iterations or fewer
 EASY = 4

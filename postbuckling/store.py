@@ -37,7 +37,8 @@ from .sector import Event
 from .switching import SecondaryBranch
 from .settings import Settings
 
-__all__ = ["create", "write", "read", "create_secondary", "write_secondary", "read_secondary", "read_states",
+__all__ = ["create", "write", "read", "create_secondary", "write_secondary", "read_secondary",
+           "read_states",
            "FORMAT", "SECONDARY_FORMAT", "SUFFIXES"]
 
 #: 2: "pitchfork"; 3: the error indicators per step; 4: "stable" per step, "events";

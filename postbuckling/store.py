@@ -38,8 +38,7 @@ from .switching import SecondaryBranch
 from .settings import Settings
 
 __all__ = ["create", "write", "read", "create_secondary", "write_secondary", "read_secondary",
-           "read_states",
-           "FORMAT", "SECONDARY_FORMAT", "SUFFIXES"]
+           "read_states", "FORMAT", "SECONDARY_FORMAT", "SUFFIXES"]
 
 #: 2: "pitchfork"; 3: the error indicators per step; 4: "stable" per step, "events";
 #: 5: each step's and path point's grid (q and R padded to the largest);

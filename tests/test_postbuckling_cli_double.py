@@ -105,6 +105,11 @@ def test_double_stores_its_states_resumes_and_hands_them_to_stability(files, cap
     assert store.read_secondary(h5).to_dict() == d
     code, again, err = run(argv + ["--out", str(h5), "--resume"], capsys)
     assert code == 1 and json.loads(again) == d
+    code, text, _ = run([a for a in argv if a != "--json"] + ["--out", str(h5), "--resume"],
+                        capsys)
+    assert code == 1 and "3-fold branch from the grid 48/16/12" in text
+    rows = [line.split() for line in text.splitlines() if line.split()[:1] == ["16.9"]]
+    assert len(rows) == 1 and rows[0][-1] == "48/16/12"        # each step's own grid
     code, _, err = run(["double", "--branch", str(files / "six.h5"), "--d-range", "16.85,16.9",
                         "--out", str(h5), "--resume", "--no-progress"], capsys)
     assert code == 2 and "resume: the stored branch" in err and "d-range" in err

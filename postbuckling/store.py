@@ -54,21 +54,28 @@ _OPTIONAL = ("d_w_over_h", "supercritical", "pitchfork", "amplitude_coefficient"
 
 
 def _fill(f, branch: Branch) -> None:
-    f.attrs["format"] = FORMAT
-    store.set_json(f.attrs, "problem", asdict(branch.problem))
-    store.set_json(f.attrs, "settings", branch.settings.to_dict())
-    store.set_json(f.attrs, "d_range", list(branch.d_range))
+    _fill_common(f, FORMAT, branch.problem, branch)
     f.attrs["m"] = branch.m
     for key in _OPTIONAL:
         value = getattr(branch, key)
         if value is not None:
             f.attrs[key] = float(value)
-    f.attrs["complete"] = branch.complete
-    f.attrs["message"] = branch.message
-    store.set_json(f.attrs, "events", [e.to_dict() for e in branch.events])
-    if branch.bloch is not None:
-        store.set_json(f.attrs, "bloch", branch.bloch.to_dict())
-    _fill_states(f, branch.steps, branch.path)
+
+
+def _fill_common(f, format: str, problem: Problem, b) -> None:
+    """What a branch file and a secondary-branch file both hold: the format,
+    problem, settings, d_range, complete, message, events, bloch and the
+    groups ``steps`` and ``path`` of ``b`` (a Branch or a SecondaryBranch)."""
+    f.attrs["format"] = format
+    store.set_json(f.attrs, "problem", asdict(problem))
+    store.set_json(f.attrs, "settings", b.settings.to_dict())
+    store.set_json(f.attrs, "d_range", list(b.d_range))
+    f.attrs["complete"] = bool(b.complete)
+    f.attrs["message"] = b.message
+    store.set_json(f.attrs, "events", [e.to_dict() for e in b.events])
+    if b.bloch is not None:
+        store.set_json(f.attrs, "bloch", b.bloch.to_dict())
+    _fill_states(f, b.steps, b.path)
 
 
 def _fill_states(f, steps, path) -> None:
@@ -157,24 +164,16 @@ def _bloch(f):
 
 
 def _fill_secondary(f, sb: SecondaryBranch) -> None:
-    f.attrs["format"] = SECONDARY_FORMAT
-    store.set_json(f.attrs, "problem", asdict(sb.grid.problem))
-    store.set_json(f.attrs, "settings", sb.settings.to_dict())
-    store.set_json(f.attrs, "d_range", list(sb.d_range))
+    _fill_common(f, SECONDARY_FORMAT, sb.grid.problem, sb)
     for key in ("m", "symmetry", "harmonic"):
         f.attrs[key] = int(getattr(sb, key))
-    for key in ("rotate", "supercritical", "complete"):
+    for key in ("rotate", "supercritical"):
         f.attrs[key] = bool(getattr(sb, key))
     f.attrs["d_over_h"] = float(sb.d_over_h)
     f.attrs["pitchfork"] = float(sb.pitchfork)
-    f.attrs["message"] = sb.message
     f.attrs["grid"] = np.array([sb.grid.n_in, sb.grid.n_out, sb.grid.n_theta])
     f.attrs["dealias"] = bool(sb.grid.dealias)
-    store.set_json(f.attrs, "events", [e.to_dict() for e in sb.events])
-    if sb.bloch is not None:
-        store.set_json(f.attrs, "bloch", sb.bloch.to_dict())
     f["mode"] = sb.mode
-    _fill_states(f, sb.steps, sb.path)
 
 
 def create_secondary(path, sb: SecondaryBranch) -> None:

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .linalg import Factors
+from .linalg import Bordered, Factors
 from .nonlinear import NewtonError, Tolerances, newton
 from .roots import bracketed_root
 
@@ -63,7 +63,8 @@ def tangent(jacobian, dp, equilibrate: bool = True) -> np.ndarray:
 
 
 def bordered(residual, jacobian, dp, tolerances: Tolerances = Tolerances(), *, scale=None,
-             settle: float = 0.0, broyden: int = 0, what: str = "", remedy: str = ""):
+             settle: float = 0.0, broyden: int = 0, jvp=None, what: str = "",
+             remedy: str = ""):
     """The bordered corrector of a problem G(x, p) = 0 (for :func:`arclength`
     and :func:`switch`): Newton on z = (x, p) for
 
@@ -75,15 +76,26 @@ def bordered(residual, jacobian, dp, tolerances: Tolerances = Tolerances(), *, s
     guess_p, row_x, row_p, target) -> Point`` whose ``result`` is the
     NewtonResult on z; ``settle``, ``broyden``: as in :func:`pathfollow.newton`.  A row
     that fixes p alone (row_x = 0) is the natural corrector: Newton on x at
-    p = target / row_p exactly (the point's p is that value, bit for bit)."""
-    def correct(guess_x, guess_p, row_x, row_p, target):
+    p = target / row_p exactly (the point's p is that value, bit for bit).
+
+    ``jvp(x, p, v)``: G_x v, for :func:`pathfollow.newton`'s inexact Newton
+    steps (GMRES preconditioned by LU factors); ``correct(...,
+    factors=F)`` then starts from F, the factors of a G_x near the guess,
+    bordered by the row (:class:`pathfollow.linalg.Bordered`) when p is free:
+    no Jacobian is assembled while GMRES converges on them."""
+    def correct(guess_x, guess_p, row_x, row_p, target, factors=None):
         n = len(guess_x)
         row_x = np.asarray(row_x, dtype=float)
+        if factors is not None and jvp is None:
+            raise ValueError("bordered: factors to start on need jvp (the Jacobian's "
+                             "product) to be given")
         if row_p and not np.any(row_x):
             p = float(target / row_p)
             res = newton(lambda x: residual(x, p), lambda x: jacobian(x, p), guess_x,
-                         tolerances, scale=scale, settle=settle, broyden=broyden, what=what,
-                         remedy=remedy)
+                         tolerances, scale=scale, settle=settle, broyden=broyden,
+                         factors=factors,
+                         jvp=None if jvp is None else (lambda x, v: jvp(x, p, v)),
+                         what=what, remedy=remedy)
             return Point(p, res.x, res)
 
         def F(z):
@@ -97,8 +109,16 @@ def bordered(residual, jacobian, dp, tolerances: Tolerances = Tolerances(), *, s
             inner = scale(z[:n]) if scale is not None else max(1.0, float(np.abs(z[:n]).max()))
             return np.append(np.broadcast_to(inner, (n,)), max(1.0, abs(z[n])))
 
+        def Kv(z, v):
+            return np.append(jvp(z[:n], z[n], v[:n]) + np.asarray(dp(z[:n], z[n])) * v[n],
+                             row_x @ v[:n] + row_p * v[n])
+
+        start = None
+        if factors is not None:
+            start = Bordered.of(factors, dp(guess_x, guess_p), row_x, row_p)
         res = newton(F, K, np.append(guess_x, guess_p), tolerances, scale=size,
-                     settle=settle, broyden=broyden, what=what, remedy=remedy)
+                     settle=settle, broyden=broyden, factors=start,
+                     jvp=None if jvp is None else Kv, what=what, remedy=remedy)
         return Point(float(res.x[n]), res.x[:n], res)
     return correct
 

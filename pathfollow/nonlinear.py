@@ -24,7 +24,12 @@ step's secant (factors wrong along one direction, e.g. a near-null mode
 whose Jacobian carries rounding of its size, then contract), ``damping``
 halves a step whose residual does not decrease, ``admissible`` refuses
 iterates outside the problem's domain (a trial step is shortened, a
-converged one is a failure).
+converged one is a failure), ``jvp`` (the Jacobian's product with a
+vector) makes every step on kept factors an inexact Newton step: GMRES on
+the current Jacobian, preconditioned by those factors
+(:func:`pathfollow.linalg.preconditioned_solve`), so that one LU serves a
+whole solve, or several, and a fresh Jacobian is taken only where GMRES
+fails to converge on the factors at hand.
 """
 from __future__ import annotations
 
@@ -32,7 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .linalg import Broyden, Factors, SingularMatrix
+from .linalg import Broyden, Factors, SingularMatrix, preconditioned_solve
 
 __all__ = ["Tolerances", "NewtonResult", "NewtonError", "newton"]
 
@@ -116,7 +121,8 @@ def _default_scale(x):
 def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, scale=None,
            chord: bool = False, settle: float = 0.0, damping: bool = False,
            admissible=None, factors: Factors | None = None, broyden: int = 0,
-           equilibrate: bool = True, what: str = "", remedy: str = "") -> NewtonResult:
+           equilibrate: bool = True, jvp=None, krylov_rtol: float = 1e-5,
+           what: str = "", remedy: str = "") -> NewtonResult:
     """Solve ``residual(x) = 0`` by Newton's method from ``x0``.
 
     Parameters
@@ -161,6 +167,15 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
         Jacobian), the chord steps then contract instead of stalling.
     equilibrate : bool
         Row and column equilibration before the LU (:class:`Factors`).
+    jvp : callable(x, v) -> ndarray, optional
+        J(x) v.  Then a step on factors other than the fresh ones of J(x)
+        solves J(x) dx = -F(x) by GMRES preconditioned by them, to
+        ``krylov_rtol`` in the scaled unknowns (a Newton step, not a chord
+        step), and the factors are kept for the next step; where GMRES does
+        not converge (30 iterations), J is assembled and factored afresh
+        (that attempt is not a step).  Broyden updates are not made.
+    krylov_rtol : float
+        GMRES's tolerance (``jvp``).
     what, remedy : str
         The problem and the remedy, for the message of a failure.
 
@@ -202,7 +217,17 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
             # the residual level that rounding alone produces
             rfloor = 1e2 * np.finfo(float).eps * float(np.abs(J).sum(axis=1).max()) \
                 * float(np.max(s))
-        dx = factors.solve(-F)
+        krylov = jvp is not None and not fresh
+        if krylov:
+            dx = preconditioned_solve(lambda v: jvp(x, v), factors, -F, s, krylov_rtol)
+            if dx is None:                  # the factors are too far from J(x): refresh
+                factors = None
+                it -= 1
+                spent -= 1
+                continue
+        else:
+            dx = factors.solve(-F)
+        newtonian = fresh or krylov         # a Newton step, not a chord step
         if not np.all(np.isfinite(dx)):
             reason = "a non-finite update"
             break
@@ -216,22 +241,22 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
                     nt = float(np.abs(Ft).max())
                 except ValueError:
                     nt = np.inf
-            if not damping or not fresh or nt < max(norm, rfloor) or step < 1e-3:
+            if not damping or not newtonian or nt < max(norm, rfloor) or step < 1e-3:
                 break
             step *= 0.5
-        if chord and not fresh and not (nt < max(0.1 * norm, rfloor)):
+        if chord and not newtonian and not (nt < max(0.1 * norm, rfloor)):
             factors = None                  # the chord step did not contract: refresh J
             continue
         if not np.isfinite(nt):
             reason = "an iterate outside the domain" if admissible is not None or damping \
                 else "a non-finite residual"
             break
-        if not chord or step < 1.0 or nt > 0.1 * norm:
+        if jvp is None and (not chord or step < 1.0 or nt > 0.1 * norm):
             factors_next = None             # a fresh Jacobian next
         else:
-            factors_next = factors
+            factors_next = factors          # (jvp: the preconditioner of the next step)
         new_size = float(np.max(np.abs(step * dx) / s))
-        settled_step = settle and not fresh and not chord
+        settled_step = settle and not newtonian and not chord
         # the first step after a Broyden update corrects the step before it
         # (by up to its size): it must only be shorter; the next one shrinks
         probation = settled_step and updated
@@ -252,7 +277,7 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
         if settle and step == 1.0 and size <= settle:
             factors_next = factors          # settled: a chord step is as good
         updated = False
-        if factors_next is not None and len(factors_next.updates) < broyden \
+        if jvp is None and factors_next is not None and len(factors_next.updates) < broyden \
                 and size > tolerances.floor:  # (below it the secant is rounding)
             before = factors_next
             factors_next = factors_next.updated(taken, change, taken / s ** 2)

@@ -37,7 +37,7 @@ from .contact import violations
 from .fvk import Discretisation, jacobian
 from .indicators import Indicators, indicators, length_for, spectra
 from .refine import transfer
-from .newton import LiftOff, NewtonError, corrector, solve
+from .newton import LiftOff, NewtonError, corrector, krylov, solve
 from .sector import Analyses, HarmonicWatch, SectorWatch, sector_spectrum
 from .observables import amplitude, contact_extremes, energy, force
 from .settings import DEFAULTS, LIMITS, Settings
@@ -138,12 +138,15 @@ def check_range(d_range) -> tuple:
     return tuple(float(x) for x in d)
 
 
-def reported_step(disc, sol, wrinkled, settings, F_axi, analysed=None) -> Step:
+def reported_step(disc, sol, wrinkled, settings, F_axi, analysed=None, near=None) -> Step:
     """The reported Step of a converged Solution of ``disc`` (for an
     axisymmetric state: of the one-point discretisation, spread to disc's),
     with its indicators and the sector pencil's lowest eigenvalue
     (postbuckling.sector).  ``analysed``: (J, SectorSpectrum) at the state
-    when at hand (postbuckling.sector.Analyses), else computed."""
+    when at hand (postbuckling.sector.Analyses), else computed; ``near``:
+    LU factors near J (``Analyses.factors``: the energy identity's
+    preconditioner on a grid of KRYLOV_SIZE unknowns or more, in place of
+    J's own LU)."""
     delta = sol.delta
     own = disc if wrinkled else disc.with_theta(1)
     F = force(own, sol.q)
@@ -152,7 +155,10 @@ def reported_step(disc, sol, wrinkled, settings, F_axi, analysed=None) -> Step:
         J = jacobian(disc, q, delta)            # at the state: the pencil, and the tangent
         analysed = (J, sector_spectrum(disc, q, delta, J))
     J, sector = analysed
-    ind = indicators(own, sol.q, delta, F, Factors.of(J) if wrinkled else None)
+    if wrinkled and near is not None and krylov(disc):
+        ind = indicators(own, sol.q, delta, F, J, near)
+    else:
+        ind = indicators(own, sol.q, delta, F, Factors.of(J) if wrinkled else None)
     a, p2p = amplitude(disc, q, settings.circle) if wrinkled else (0.0, 0.0)
     v = violations(disc, q, delta)
     R = disc.unpack(q).R
@@ -335,7 +341,8 @@ def follow(problem: Problem, m: int, d_range, settings: Settings | None = None, 
     onset = _onset(disc, path, d_w, settings) if supercritical else (None, None)
 
     def report(G, p):
-        return reported_step(G.disc, p.result, True, settings, F_axi[p.p], G.analyses(p))
+        return reported_step(G.disc, p.result, True, settings, F_axi[p.p], G.analyses(p),
+                             G.analyses.factors())
     done_all, message = follow_path(G, path, targets, report, emit, events, settings,
                                     lambda fine: _primary(bif, fine),
                                     (d_w, bif.q, disc) if fresh else None)
@@ -521,6 +528,9 @@ class PathGrid:
     amplitude row eps = W's projection on it, the projection of the
     arclength, the corrector (a LiftOff of a trial step is a failed step,
     remembered for the message), the fixed-lift solve, the contact check.
+    On a grid of ``postbuckling.newton.KRYLOV_SIZE`` unknowns or more the
+    corrector and the solve start on the factors of the newest state the
+    sector watch analysed (GMRES preconditioned by them).
     (postbuckling.switching follows a secondary branch with it too.)"""
 
     def __init__(self, disc, V, settings):
@@ -537,13 +547,14 @@ class PathGrid:
 
     def correct(self, q, delta, row_q, row_delta, target):
         try:
-            return self.raw(q, delta, row_q, row_delta, target)
+            return self.raw(q, delta, row_q, row_delta, target, factors=self.analyses.factors())
         except LiftOff as exc:            # a converged state beyond the edge: the step is
             self.lift_off.append(str(exc))  # too long, or the sheet lifts off (said at the end)
             raise NewtonError(str(exc)) from None
 
     def at(self, guess, d):
-        sol = solve(self.disc, guess, d, self.settings.tol, self.settings.max_iter)
+        factors = self.analyses.factors() if krylov(self.disc) else None
+        sol = solve(self.disc, guess, d, self.settings.tol, self.settings.max_iter, factors)
         return Point(sol.delta, sol.q, sol)
 
     def contact_ok(self, p):

@@ -32,10 +32,11 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from basestates import chebyshev
-from pathfollow import Factors, tangent
+from pathfollow import Factors, preconditioned_solve, tangent
 
 from .fvk import Discretisation, jacobian
-from .newton import LiftOff, NewtonError, delta_column, in_annulus, solve
+from .newton import (LiftOff, NewtonError, delta_column, in_annulus, jvp, krylov, solve,
+                     unknown_sizes)
 from .observables import energy
 from .sliding import dissipation
 
@@ -96,7 +97,7 @@ REL = 1e-3
 
 
 def energy_balance(disc: Discretisation, q, delta: float, rel: float = REL,
-                   J=None) -> EnergyBalance:
+                   J=None, near=None) -> EnergyBalance:
     """dE/d delta and D at a state, between the equilibria q_-+ at delta -+ h
     (h = rel delta), extrapolated from h and h / 3 (Richardson):
 
@@ -121,10 +122,25 @@ def energy_balance(disc: Discretisation, q, delta: float, rel: float = REL,
     tenfold, then the slope is the tangent's,
     [E(q + h t, delta + h) - E(q - h t, delta - h)] / (2 h).  ``J``: the
     Jacobian at (q, delta) or its :class:`pathfollow.Factors`, when the
-    caller has it already."""
-    J = jacobian(disc, q, delta) if J is None else J
-    factors = J if isinstance(J, Factors) else Factors.of(J)
-    t = tangent(factors, delta_column(disc))
+    caller has it already.  ``near``: on a grid of
+    ``postbuckling.newton.KRYLOV_SIZE`` unknowns or more, the factors of a
+    matrix near G_q (e.g. G_q - SHIFT M at q): the tangent is then GMRES on
+    G_q itself preconditioned by them, and q_-+ Newton's on them (J is not
+    factored unless GMRES fails, or the slope falls back on the tangent,
+    which is then solved on J's own factors)."""
+    def exact_tangent():
+        own = jacobian(disc, q, delta) if J is None else J
+        own = own if isinstance(own, Factors) else Factors.of(own)
+        return own, tangent(own, delta_column(disc))
+
+    t = None
+    if near is not None and krylov(disc):
+        factors = near
+        t = preconditioned_solve(lambda v: jvp(disc, q, delta, v), near, -delta_column(disc),
+                                 unknown_sizes(disc, q))
+    approximate = t is not None             # GMRES's tangent: a guess for q_-+ only
+    if t is None:
+        factors, t = exact_tangent()
 
     def central(h):
         """(S(h), D(h)) between the equilibria at delta -+ h."""
@@ -141,15 +157,19 @@ def energy_balance(disc: Discretisation, q, delta: float, rel: float = REL,
         except (NewtonError, LiftOff):
             continue
         return EnergyBalance(float(slope), float(D))
+    if approximate:                       # the slope is the tangent's: solve it exactly
+        t = exact_tangent()[1]
     h = 0.1 * rel * delta                 # the tangent's difference, on the shorter step
     slope = (energy(disc, q + h * t, delta + h) - energy(disc, q - h * t, delta - h)) / (2 * h)
     return EnergyBalance(float(slope), float(dissipation(disc, q, t)))
 
 
-def indicators(disc: Discretisation, q, delta: float, F: float, J=None) -> Indicators:
+def indicators(disc: Discretisation, q, delta: float, F: float, J=None,
+               near=None) -> Indicators:
     """The :class:`Indicators` of the converged state q at ``delta`` (force F;
-    ``J``: the Jacobian at (q, delta) if at hand, see :func:`energy_balance`)."""
-    gap = energy_balance(disc, q, delta, J=J).gap(F)
+    ``J``: the Jacobian at (q, delta) if at hand, ``near``: factors near it,
+    see :func:`energy_balance`)."""
+    gap = energy_balance(disc, q, delta, J=J, near=near).gap(F)
     return Indicators(gap, *spectra(disc, q).tails())
 
 

@@ -4,8 +4,12 @@ FvK equations, at fixed delta or with delta free and one bordering row.
 Plain Newton at fixed delta (:func:`solve`), or with delta an unknown and one
 extra linear row (:func:`solve_bordered`: pseudo-arclength, or an amplitude
 constraint at branch switching), through ``pathfollow.newton`` and
-``pathfollow.bordered``: a fresh Jacobian every iteration, LU after row and
-column equilibration, convergence by pathfollow's one rule on the update,
+``pathfollow.bordered``: LU after row and column equilibration, kept while
+it serves (``settle``, ``BROYDEN``; on grids of :data:`KRYLOV_SIZE`
+unknowns and more, every step on kept factors is GMRES on the current
+Jacobian preconditioned by them, the Jacobian applied as the complex-step
+derivative of the residual, :func:`jvp`), convergence by pathfollow's one
+rule on the update,
 block by block relative to each block's size (the residual of collocated
 fourth derivatives is rounding-dominated and is only reported).  A
 converged state whose detachment line lies outside the annulus x0 < R < A
@@ -25,7 +29,7 @@ from pathfollow import tangent as pathfollow_tangent
 from .fvk import Discretisation, jacobian, residual
 
 __all__ = ["NewtonError", "LiftOff", "tangent", "Solution", "solve", "solve_bordered",
-           "in_annulus", "STAGNATION"]
+           "in_annulus", "jvp", "krylov", "unknown_sizes", "STAGNATION", "KRYLOV_SIZE"]
 
 #: updates below this (relative) that no longer shrink threefold are rounding
 #: noise (the fourth derivatives' rounding grows as n^8)
@@ -49,7 +53,7 @@ def _tolerances(tol, max_iter) -> Tolerances:
     return Tolerances(tol=tol, floor=max(STAGNATION, tol), max_iter=max_iter)
 
 
-def _scale(disc, q):
+def unknown_sizes(disc, q):
     """Per-unknown scale: each field block's max modulus (at least 1)."""
     out = np.empty(disc.size)
     start = 0
@@ -67,7 +71,8 @@ def delta_column(disc) -> np.ndarray:
 
 
 def _last_jacobian(result):
-    """Newton's last Jacobian if it was taken at the iterate before x."""
+    """Newton's last Jacobian if it was taken at the iterate before x (None
+    when it is older, or none was assembled: started on given factors)."""
     return result.jacobian if result.jacobian_age <= 1 else None
 
 
@@ -103,31 +108,65 @@ SETTLE = 1e-3
 BROYDEN = 4
 
 
+#: from this many unknowns on, a step on kept LU factors is GMRES on the
+#: current Jacobian preconditioned by them (pathfollow.newton's ``jvp``):
+#: there the dense assembly and LU (17 s and 35 s at 12,560 unknowns, the
+#: m = 7 branch's grid at 29.5 h) dwarf a GMRES iteration (0.015 s for the
+#: product, 0.05 s for the solve), and factors half a lift old bring the
+#: preconditioned residual to 1e-10 in about 7 iterations.  Below it, plain
+#: LU steps (the default grids: the README's numbers are theirs)
+KRYLOV_SIZE = 4000
+#: the complex step of :func:`jvp` (any size below the rounding of a real
+#: perturbation: the derivative is exact to rounding, no cancellation)
+JVP_STEP = 1e-30
+
+
+def jvp(disc: Discretisation, q, delta: float, v) -> np.ndarray:
+    """J v = dG/dq v at (q, delta): the complex-step derivative
+    Im G(q + i h v) / h, exact to rounding for the analytic residual (the
+    same arithmetic as :func:`postbuckling.fvk.jacobian`'s R columns)."""
+    v = np.asarray(v, dtype=float)
+    return residual(disc, np.asarray(q, dtype=float) + 1j * JVP_STEP * v, delta).imag / JVP_STEP
+
+
+def krylov(disc: Discretisation) -> bool:
+    """Whether Newton on this grid takes GMRES steps on kept factors
+    (:data:`KRYLOV_SIZE`)."""
+    return disc.size >= KRYLOV_SIZE
+
+
 def solve(disc: Discretisation, q0, delta: float, tol: float = 1e-10,
           max_iter: int = 12, factors=None) -> Solution:
     """Newton at fixed delta from q0 (``factors``: the LU factors of a
-    Jacobian near q0 to start on, ``pathfollow.newton``'s)."""
+    Jacobian near q0 to start on, ``pathfollow.newton``'s; on a grid of
+    :data:`KRYLOV_SIZE` unknowns or more they precondition GMRES)."""
     r = newton(lambda q: residual(disc, q, delta), lambda q: jacobian(disc, q, delta), q0,
-               _tolerances(tol, max_iter), scale=lambda q: _scale(disc, q), settle=SETTLE,
-               broyden=BROYDEN, factors=factors, what=f"near d/h = {delta:.6g}",
-               remedy=_REMEDY)
+               _tolerances(tol, max_iter), scale=lambda q: unknown_sizes(disc, q), settle=SETTLE,
+               broyden=BROYDEN, factors=factors,
+               jvp=(lambda q, v: jvp(disc, q, delta, v)) if krylov(disc) else None,
+               what=f"near d/h = {delta:.6g}", remedy=_REMEDY)
     return _accepted(disc, r.x, delta, r.iterations, r.residual, _last_jacobian(r))
 
 
 def corrector(disc: Discretisation, tol: float = 1e-10, max_iter: int = 12):
     """The bordered corrector of ``pathfollow`` for this discretisation:
-    ``correct(q, delta, row_q, row_delta, target) -> pathfollow.Point`` whose
-    ``result`` is the :class:`Solution`."""
+    ``correct(q, delta, row_q, row_delta, target, factors=None) ->
+    pathfollow.Point`` whose ``result`` is the :class:`Solution`;
+    ``factors``: those of a Jacobian dG/dq near q, to start on (used on a
+    grid of :data:`KRYLOV_SIZE` unknowns or more, ignored below it)."""
     raw = bordered(lambda q, d: residual(disc, q, d), lambda q, d: jacobian(disc, q, d),
                    lambda q, d: delta_column(disc), _tolerances(tol, max_iter),
-                   scale=lambda q: _scale(disc, q), settle=SETTLE, broyden=BROYDEN,
+                   scale=lambda q: unknown_sizes(disc, q), settle=SETTLE, broyden=BROYDEN,
+                   jvp=(lambda q, d, v: jvp(disc, q, d, v)) if krylov(disc) else None,
                    what="(continuation step)", remedy=_REMEDY)
 
-    def correct(q, delta, row_q, row_delta, target) -> Point:
-        p = raw(q, delta, row_q, row_delta, target)
+    def correct(q, delta, row_q, row_delta, target, factors=None) -> Point:
+        p = raw(q, delta, row_q, row_delta, target,
+                factors=factors if krylov(disc) else None)
         n = disc.size
         sol = _accepted(disc, p.x, p.p, p.result.iterations, p.result.residual,
-                        None if p.result.jacobian_age > 1 else p.result.jacobian[:n, :n])
+                        _last_jacobian(p.result)[:n, :n] if _last_jacobian(p.result) is not None
+                        else None)
         return Point(sol.delta, sol.q, sol)
     return correct
 

@@ -31,7 +31,7 @@ from pathfollow import Factors
 from .fvk import Fields, projection
 from .mapped import Patch
 
-__all__ = ["SHIFT", "carried", "mass", "nearest"]
+__all__ = ["SHIFT", "carried", "mass", "nearest", "shifted_factors"]
 
 #: the shift of the transformation, just below zero: at a singular J (a
 #: bifurcation, an event being located, block 0's rotation) an LU at
@@ -65,6 +65,16 @@ def mass(disc, basis, f: Fields) -> sp.csr_matrix:
     return sp.vstack([M, sp.csr_matrix((disc.size - rows, disc.size))], format="csr")
 
 
+def shifted_factors(J, M, shift: float) -> Factors:
+    """The equilibrated LU factors of J - shift M (M dense or sparse), built
+    once in the order LAPACK factors in place."""
+    Ms = sp.csr_matrix(M)
+    A = np.array(J, dtype=np.result_type(J.dtype, Ms.dtype, float), order="F")
+    C = Ms.tocoo()                                       # no duplicate entries: a plain update
+    A[C.row, C.col] -= shift * C.data
+    return Factors.of(A, overwrite=True)
+
+
 def nearest(J, M, k: int, shift: float, factors: Factors | None = None,
             tol: float = 1e-13) -> tuple:
     """(values, vectors): the k eigenvalues of J y = lambda M y (M dense or
@@ -76,12 +86,8 @@ def nearest(J, M, k: int, shift: float, factors: Factors | None = None,
     when the caller has it (then J is not used: None will do)."""
     n = M.shape[0]
     Ms = sp.csr_matrix(M)
-    if factors is None:           # J - shift M built once, in the order LAPACK factors in place
-        A = np.array(J, dtype=np.result_type(J.dtype, Ms.dtype, float), order="F")
-        C = Ms.tocoo()                                   # no duplicate entries: a plain update
-        A[C.row, C.col] -= shift * C.data
-        factors = Factors.of(A, overwrite=True)
-        del A
+    if factors is None:
+        factors = shifted_factors(J, Ms, shift)
     dtype = np.result_type(factors.lu[0].dtype, complex)
     op = spla.LinearOperator((n, n), matvec=lambda v: factors.solve(Ms @ v), dtype=dtype)
     v0 = np.random.default_rng(0).standard_normal(n)      # ARPACK's start: reproducible

@@ -51,7 +51,7 @@ from .fvk import Discretisation, harmonic_rows, jacobian
 from .indicators import indicators, tails_only
 from .newton import delta_column, solve
 from .observables import force
-from .pencil import SHIFT, mass, nearest
+from .pencil import SHIFT, mass, nearest, shifted_factors
 
 __all__ = ["Event", "SectorSpectrum", "sector_spectrum", "Analyses", "log_det", "det_ratio",
            "lift_direction", "EVENT_KINDS", "SectorWatch", "HarmonicWatch"]
@@ -144,16 +144,18 @@ class SectorSpectrum:
         return sum(1 for v in self.values if v < 0 and abs(v - SHIFT) <= radius)
 
 
-def sector_spectrum(disc: Discretisation, q, delta: float, J=None) -> SectorSpectrum:
+def sector_spectrum(disc: Discretisation, q, delta: float, J=None,
+                    factors=None) -> SectorSpectrum:
     """The :class:`SectorSpectrum` of the state q at ``delta``: the
     EIGENVALUES eigenvalues of J y = lambda M y nearest the shift
     :data:`postbuckling.pencil.SHIFT` (-0.05, just below zero), by
     shift-invert (:func:`postbuckling.pencil.nearest`).  ``J``: the Jacobian
-    at (q, delta) when at hand."""
-    if J is None:
+    at (q, delta) when at hand; ``factors``: those of J - SHIFT M at
+    (q, delta) when at hand (then J is not used)."""
+    if J is None and factors is None:
         J = jacobian(disc, q, delta)
     M = mass(disc, disc.basis, disc.unpack(q))
-    values, vectors = nearest(J, M, EIGENVALUES, SHIFT)
+    values, vectors = nearest(J, M, EIGENVALUES, SHIFT, factors)
     order = np.argsort(values.real)
     modes, harmonics = [], []
     for i in order:
@@ -179,6 +181,7 @@ class Analyses:
     def __init__(self, disc: Discretisation, keep: int = 2):
         self.disc, self.keep = disc, keep
         self._done = []                     # [(key, (J, spectrum)), ...], newest last
+        self._factors = None
 
     def _kept(self, point):
         key = (float(point.p), np.asarray(point.x).tobytes())
@@ -189,9 +192,20 @@ class Analyses:
         if value is not None:
             return value
         J = jacobian(self.disc, point.x, point.p)
-        value = (J, sector_spectrum(self.disc, point.x, point.p, J))
+        M = mass(self.disc, self.disc.basis, self.disc.unpack(point.x))
+        factors = shifted_factors(J, M, SHIFT)
+        value = (J, sector_spectrum(self.disc, point.x, point.p, factors=factors))
         self._done = (self._done + [(key, value)])[-self.keep:]
+        self._factors = factors
         return value
+
+    def factors(self):
+        """The LU factors of J - SHIFT M at the newest state analysed (None
+        before the first): on a grid of ``postbuckling.newton.KRYLOV_SIZE``
+        unknowns or more they precondition the next correction's GMRES,
+        so that a continuation step assembles no Jacobian of its own while
+        they serve."""
+        return self._factors
 
     def jacobian(self, point) -> np.ndarray:
         """J at the point: the kept one, else assembled (no spectrum)."""

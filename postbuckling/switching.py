@@ -278,7 +278,8 @@ def follow_secondary(branch: Branch, event: Secondary, d_range, *, rotate: bool 
         if not F_axi:
             F_axi.update((x.delta, force(one, x.q))
                          for x in axisymmetric_branch(one, sorted(targets)))
-        return reported_step(G.disc, p.result, True, settings, F_axi[p.p], G.analyses(p))
+        return reported_step(G.disc, p.result, True, settings, F_axi[p.p], G.analyses(p),
+                             G.analyses.factors())
 
     def emit(step):
         steps.append(step)

@@ -1047,3 +1047,99 @@ def test_a_nan_residual_is_a_newton_error_not_a_result():
     with pytest.raises(pf.NewtonError, match="non-finite"):
         pf.newton(lambda x: np.array([np.nan if x[0] < 2.2 else x[0] - 2.0]),
                   lambda x: np.array([[1.0]]), [2.5], pf.Tolerances(max_iter=5))
+
+
+def _chain(n=40, c=0.3):
+    """F(x) = A x + c x^3 - b (componentwise cube) with a diagonally dominant
+    A: a smooth system whose Jacobian A + 3 c diag(x^2) moves with x."""
+    rng = np.random.default_rng(7)
+    A = 4 * np.eye(n) + rng.standard_normal((n, n)) / np.sqrt(n)
+    b = rng.standard_normal(n)
+    F = lambda x: A @ x + c * x ** 3 - b
+    jac, calls = _counting(F, lambda x: A + 3 * c * np.diag(x ** 2))
+    jvp = lambda x, v: A @ v + 3 * c * x ** 2 * v
+    return F, jac, calls, jvp, A
+
+
+def test_the_bordered_factors_solve_the_bordered_matrix_by_block_elimination():
+    """Bordered.of(factors of A, b, c, d) solves [[A, b], [c^T, d]] z = r as
+    the dense solve does, and a vanishing Schur complement is refused."""
+    rng = np.random.default_rng(3)
+    A = rng.standard_normal((6, 6)) + 6 * np.eye(6)
+    b, c, r = rng.standard_normal(6), rng.standard_normal(6), rng.standard_normal(7)
+    K = np.block([[A, b[:, None]], [c[None, :], np.array([[0.7]])]])
+    z = pf.Bordered.of(pf.Factors.of(A), b, c, 0.7).solve(r)
+    assert np.allclose(K @ z, r, rtol=0, atol=1e-13)
+    with pytest.raises(pf.SingularMatrix, match="Schur"):
+        pf.Bordered.of(pf.Factors.of(A), b, c, float(c @ np.linalg.solve(A, b)))
+
+
+def test_gmres_on_nearby_factors_solves_the_system_and_refuses_far_ones():
+    """preconditioned_solve: with the factors of a matrix 5 % off, the
+    solution of A x = b to the tolerance (in the scaled unknowns); with the
+    factors of an unrelated matrix, None within its iterations."""
+    rng = np.random.default_rng(5)
+    n = 60
+    A = 5 * np.eye(n) + rng.standard_normal((n, n)) / np.sqrt(n)
+    b = rng.standard_normal(n)
+    near = pf.Factors.of(A + 0.05 * rng.standard_normal((n, n)) / np.sqrt(n))
+    x = pf.preconditioned_solve(lambda v: A @ v, near, b, rtol=1e-10)
+    assert np.abs(x - np.linalg.solve(A, b)).max() < 1e-9 * np.abs(x).max()
+    far = pf.Factors.of(np.diag(rng.uniform(0.01, 100.0, n)) + rng.standard_normal((n, n)))
+    assert pf.preconditioned_solve(lambda v: A @ v, far, b, rtol=1e-10, maxiter=5) is None
+
+
+def test_jvp_steps_on_old_factors_reach_the_same_root_with_no_jacobian():
+    """newton(jvp=...): from the factors of the Jacobian at the start of
+    another problem's solve (x = 0), every step is GMRES on the current
+    Jacobian preconditioned by them: the root of plain Newton to 1e-12,
+    quadratic-like convergence, and no Jacobian assembled."""
+    F, J, calls, jvp, A = _chain()
+    tol = pf.Tolerances(tol=1e-12, floor=1e-8, max_iter=20)
+    plain = pf.newton(F, J, np.zeros(40), tol)
+    calls.clear()
+    old = pf.Factors.of(A)
+    res = pf.newton(F, J, np.zeros(40), tol, factors=old, jvp=jvp)
+    assert np.abs(res.x - plain.x).max() < 1e-12 * np.abs(plain.x).max()
+    assert calls == [] and res.iterations <= plain.iterations + 1
+    calls.clear()
+    chord = pf.newton(F, J, np.zeros(40), tol, factors=old, settle=1.0)
+    assert chord.iterations > res.iterations       # chord steps contract only linearly
+
+
+def test_jvp_steps_take_a_fresh_jacobian_where_gmres_fails_on_the_factors():
+    """Factors of a matrix unrelated to the Jacobian (GMRES does not
+    converge on them): one fresh Jacobian, then the same root."""
+    n = 300                                    # more unknowns than GMRES's two cycles
+    F, J, calls, jvp, A = _chain(n)
+    tol = pf.Tolerances(tol=1e-12, floor=1e-8, max_iter=20)
+    plain = pf.newton(F, J, np.zeros(n), tol)
+    calls.clear()
+    rng = np.random.default_rng(11)
+    bad = pf.Factors.of(np.diag(rng.uniform(0.01, 100.0, n)) + rng.standard_normal((n, n)))
+    res = pf.newton(F, J, np.zeros(n), tol, factors=bad, jvp=jvp)
+    assert np.abs(res.x - plain.x).max() < 1e-12 * np.abs(plain.x).max()
+    assert len(calls) == 1
+
+
+def test_the_bordered_corrector_on_given_factors_lands_on_the_same_point():
+    """bordered(jvp=...)(..., factors=F): the pseudo-arclength point of the
+    plain corrector, with no Jacobian assembled; factors without jvp are
+    refused by name."""
+    F, J, calls, jvp, A = _chain()
+    n = 40
+    e = np.ones(n)
+    G = lambda x, p: F(x) - p * e
+    Gx = lambda x, p: J(x)
+    Gp = lambda x, p: -e
+    tol = pf.Tolerances(tol=1e-12, floor=1e-8, max_iter=20)
+    row = np.full(n, 0.1)
+    plain = pf.bordered(G, Gx, Gp, tol)(np.zeros(n), 0.0, row, 1.0, 0.5)
+    calls.clear()
+    fast = pf.bordered(G, Gx, Gp, tol, jvp=lambda x, p, v: jvp(x, v))(
+        np.zeros(n), 0.0, row, 1.0, 0.5, factors=pf.Factors.of(A))
+    assert calls == []
+    assert fast.p == pytest.approx(plain.p, rel=1e-12, abs=1e-13)
+    assert np.abs(fast.x - plain.x).max() < 1e-12 * np.abs(plain.x).max()
+    with pytest.raises(ValueError, match="jvp"):
+        pf.bordered(G, Gx, Gp, tol)(np.zeros(n), 0.0, row, 1.0, 0.5, factors=pf.Factors.of(A))

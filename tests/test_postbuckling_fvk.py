@@ -238,8 +238,8 @@ def _floor(disc, q, delta, evaluate, steps=6):
     below its tolerance): the update at which Newton stops shrinking."""
     import scipy.linalg as sl
 
-    from postbuckling.newton import _scale
-    lu, s, x, out = sl.lu_factor(jacobian(disc, q, delta)), _scale(disc, q), q.copy(), []
+    from postbuckling.newton import unknown_sizes
+    lu, s, x, out = sl.lu_factor(jacobian(disc, q, delta)), unknown_sizes(disc, q), q.copy(), []
     for _ in range(steps):
         dx = sl.lu_solve(lu, evaluate(x))
         x = x - dx

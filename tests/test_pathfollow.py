@@ -1143,3 +1143,19 @@ def test_the_bordered_corrector_on_given_factors_lands_on_the_same_point():
     assert np.abs(fast.x - plain.x).max() < 1e-12 * np.abs(plain.x).max()
     with pytest.raises(ValueError, match="jvp"):
         pf.bordered(G, Gx, Gp, tol)(np.zeros(n), 0.0, row, 1.0, 0.5, factors=pf.Factors.of(A))
+
+
+def test_gmres_in_scaled_unknowns_solves_a_system_whose_unknowns_span_twelve_decades():
+    """preconditioned_solve(scale=s) with unknowns of sizes 1e-6 .. 1e6 (the
+    2-D solver's W against its Airy unknowns): each unknown to 1e-6 of its
+    own size, from factors 5 % off; a zero right-hand side gives zero."""
+    rng = np.random.default_rng(5)
+    n = 60
+    B = 5 * np.eye(n) + rng.standard_normal((n, n)) / np.sqrt(n)
+    sizes = 10.0 ** np.linspace(-6, 6, n)
+    A = B / sizes[None, :]
+    x_true = sizes * rng.standard_normal(n)
+    near = pf.Factors.of((B + 0.05 * rng.standard_normal((n, n)) / np.sqrt(n)) / sizes[None, :])
+    x = pf.preconditioned_solve(lambda v: A @ v, near, A @ x_true, scale=sizes, rtol=1e-6)
+    assert np.abs((x - x_true) / sizes).max() < 1e-6
+    assert not np.any(pf.preconditioned_solve(lambda v: A @ v, near, np.zeros(n), scale=sizes))

@@ -172,7 +172,7 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
         solves J(x) dx = -F(x) by GMRES preconditioned by them, to
         ``krylov_rtol`` in the scaled unknowns (a Newton step, not a chord
         step), and the factors are kept for the next step; where GMRES does
-        not converge (30 iterations), J is assembled and factored afresh
+        not converge (two cycles of 30 iterations), J is assembled and factored afresh
         (that attempt is not a step).  Broyden updates are not made.
     krylov_rtol : float
         GMRES's tolerance (``jvp``).

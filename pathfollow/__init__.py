@@ -17,8 +17,9 @@ from .continuation import (Crossings, Found, Path, Point, Projection, SignChange
                            arclength, bordered, lagrange_weights, natural, natural_path,
                            secant, switch, tangent)
 
-__all__ = ["Factors", "Broyden", "Bordered", "SingularMatrix", "preconditioned_solve", "NewtonError", "NewtonResult", "Tolerances", "newton",
-           "Root", "bracketed_root", "narrow", "safeguard", "quadratic_enough",
-           "safeguarded_newton", "ScalarRoot", "NoRoot", "Point", "natural", "natural_path", "Projection", "Path",
-           "arclength", "bordered", "secant", "switch", "tangent", "Crossings", "Stop", "SignChange", "Found",
-           "lagrange_weights"]
+__all__ = ["Factors", "Broyden", "Bordered", "SingularMatrix", "preconditioned_solve",
+           "NewtonError", "NewtonResult", "Tolerances", "newton", "Root", "bracketed_root",
+           "narrow", "safeguard", "quadratic_enough", "safeguarded_newton", "ScalarRoot",
+           "NoRoot", "Point", "natural", "natural_path", "Projection", "Path", "arclength",
+           "bordered", "secant", "switch", "tangent", "Crossings", "Stop", "SignChange",
+           "Found", "lagrange_weights"]

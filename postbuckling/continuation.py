@@ -27,7 +27,7 @@ import basestates
 from basestates import Problem, chebyshev
 from harness.blas import single_threaded
 from harness.options import Refused
-from pathfollow import (Crossings, Factors, Found, Point, Projection, SignChange, Stop, arclength,
+from pathfollow import (Crossings, Found, Point, Projection, SignChange, Stop, arclength,
                         switch)
 
 from .axisymmetric import GROWTH, axisymmetric_branch, axisymmetric_path, spread
@@ -155,10 +155,7 @@ def reported_step(disc, sol, wrinkled, settings, F_axi, analysed=None, near=None
         J = jacobian(disc, q, delta)            # at the state: the pencil, and the tangent
         analysed = (J, sector_spectrum(disc, q, delta, J))
     J, sector = analysed
-    if wrinkled and near is not None and krylov(disc):
-        ind = indicators(own, sol.q, delta, F, J, near)
-    else:
-        ind = indicators(own, sol.q, delta, F, Factors.of(J) if wrinkled else None)
+    ind = indicators(own, sol.q, delta, F, J if wrinkled else None, near if wrinkled else None)
     a, p2p = amplitude(disc, q, settings.circle) if wrinkled else (0.0, 0.0)
     v = violations(disc, q, delta)
     R = disc.unpack(q).R

@@ -145,16 +145,17 @@ class SectorSpectrum:
 
 
 def sector_spectrum(disc: Discretisation, q, delta: float, J=None,
-                    factors=None) -> SectorSpectrum:
+                    factors=None, M=None) -> SectorSpectrum:
     """The :class:`SectorSpectrum` of the state q at ``delta``: the
     EIGENVALUES eigenvalues of J y = lambda M y nearest the shift
     :data:`postbuckling.pencil.SHIFT` (-0.05, just below zero), by
     shift-invert (:func:`postbuckling.pencil.nearest`).  ``J``: the Jacobian
     at (q, delta) when at hand; ``factors``: those of J - SHIFT M at
-    (q, delta) when at hand (then J is not used)."""
+    (q, delta) when at hand (then J is not used); ``M``: the pencil's mass
+    at q when at hand."""
     if J is None and factors is None:
         J = jacobian(disc, q, delta)
-    M = mass(disc, disc.basis, disc.unpack(q))
+    M = mass(disc, disc.basis, disc.unpack(q)) if M is None else M
     values, vectors = nearest(J, M, EIGENVALUES, SHIFT, factors)
     order = np.argsort(values.real)
     modes, harmonics = [], []
@@ -194,7 +195,7 @@ class Analyses:
         J = jacobian(self.disc, point.x, point.p)
         M = mass(self.disc, self.disc.basis, self.disc.unpack(point.x))
         factors = shifted_factors(J, M, SHIFT)
-        value = (J, sector_spectrum(self.disc, point.x, point.p, factors=factors))
+        value = (J, sector_spectrum(self.disc, point.x, point.p, factors=factors, M=M))
         self._done = (self._done + [(key, value)])[-self.keep:]
         self._factors = factors
         return value

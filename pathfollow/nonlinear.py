@@ -231,7 +231,7 @@ def newton(residual, jacobian, x0, tolerances: Tolerances = Tolerances(), *, sca
         if not np.all(np.isfinite(dx)):
             reason = "a non-finite update"
             break
-        step, trial, Ft, nt = 1.0, x + dx, None, np.inf
+        step, Ft = 1.0, None
         while True:
             trial = x + step * dx
             nt = np.inf

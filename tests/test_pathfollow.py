@@ -1120,6 +1120,12 @@ def test_jvp_steps_take_a_fresh_jacobian_where_gmres_fails_on_the_factors():
     res = pf.newton(F, J, np.zeros(n), tol, factors=bad, jvp=jvp)
     assert np.abs(res.x - plain.x).max() < 1e-12 * np.abs(plain.x).max()
     assert len(calls) == 1
+    # the failed attempt is not a step: the same count as plain Newton, and
+    # a budget of exactly that many iterations still suffices
+    assert res.iterations == plain.iterations
+    tight = pf.Tolerances(tol=1e-12, floor=1e-8, max_iter=plain.iterations)
+    again = pf.newton(F, J, np.zeros(n), tight, factors=bad, jvp=jvp)
+    assert again.converged and np.abs(again.x - plain.x).max() < 1e-12 * np.abs(plain.x).max()
 
 
 def test_the_bordered_corrector_on_given_factors_lands_on_the_same_point():

@@ -1,4 +1,4 @@
-"""Benchmark: the fold of the discrete m-fold branch near d/h = 29.97 on the
+"""Benchmark: the m-fold branch's turn in the lift near d/h = 29.96 on the
 issue's example (issue 17, its 30 h step), followed with the lift free.
 
 The last state of a stored branch (``follow --out``; the example: ``follow
@@ -13,17 +13,17 @@ step).  At every step it prints and stores:
 * the energy identity along the step, (E_k - E_{k-1}) / (F~_mean (delta_k -
   delta_{k-1})) - 1, which a path of equilibria of E meets to the grid's
   truncation (F~ = dE/d delta; docs/postbuckling.md section 5);
-* the eigenvalue of the stability pencil J y = lambda M y nearest zero
-  (``pencil.nearest``) and its mode: the field that carries it in scaled
-  unknowns (W, Phi_in, Phi_out, R) and the harmonic of that field.
+* of the four eigenvalues of the stability pencil J y = lambda M y nearest
+  the shift -0.05 (``pencil.nearest``), the one nearest zero, and its mode:
+  the field that carries most of it in scaled unknowns (W, Phi_in,
+  Phi_out, R), the harmonic of that field, and each field's share.
 
-The path stops two steps after delta turns back (a fold in delta), or after
+The path stops two steps after delta turns (a fold in delta), or after
 ``--steps`` steps.  Nothing is asserted: the measurement is in
-docs/postbuckling.md section 5 ("The 30 h step: a fold of the discrete
-problem").
+docs/postbuckling.md section 5 ("The 30 h step").
 
-Run: ``.venv/bin/python benchmarks/bench_spurious_fold.py --branch
-.runs/ex.h5``; writes ``benchmarks/results/bench_spurious_fold.json``
+Run: ``.venv/bin/python benchmarks/bench_airy_fold.py --branch
+.runs/ex.h5``; writes ``benchmarks/results/bench_airy_fold.json``
 (441 s on one core at (80, 30, 40), another job on the other).
 """
 from __future__ import annotations
@@ -42,7 +42,7 @@ from postbuckling.observables import energy, force
 from postbuckling.pencil import SHIFT, mass, nearest
 from postbuckling.refine import transfer
 
-NAME = "bench_spurious_fold"
+NAME = "bench_airy_fold"
 FIELDS = ("W", "phi_in", "phi_out", "R")
 
 
@@ -78,7 +78,8 @@ def main():
     p.add_argument("--grid", default="80,30,40", help="n_in,n_out,n_theta (default 80,30,40)")
     p.add_argument("--start", type=float, default=29.94, help="first lift, d/h (default 29.94)")
     p.add_argument("--step", type=float, default=0.002,
-                   help="the first arclength step's change of d/h (default 0.002)")
+                   help="the first arclength step's change of d/h (default 0.002; "
+                        "negative: back from --start + 0.02 h)")
     p.add_argument("--steps", type=int, default=24, help="most arclength steps (default 24)")
     args = p.parse_args()
     b = store.read_states(args.branch)
@@ -101,12 +102,14 @@ def main():
     sizes = unknown_sizes(disc, qb)
     rows = [{"d_over_h": d, "F_tilde": force(disc, x), "energy": energy(disc, x, d)}
             for d, x in ((da, qa), (db, qb))]
-    turned, length = None, None
+    turned, length, direction = None, None, 0.0
     for k in range(args.steps):
         tq, td = (qb - qa) / sizes, db - da
         norm = float(np.sqrt(tq @ tq + td ** 2))
         tq, td = tq / norm, td / norm
-        length = args.step / abs(td) if length is None else length
+        # the first step's sign picks the direction; later steps follow the
+        # secant of the last two points, which then points that way
+        length = args.step / abs(td) if length is None else abs(length)
         guess_q, guess_d = qb + length * tq * sizes, db + length * td
         row = tq / sizes
         sol = solve_bordered(disc, guess_q, guess_d, row, td, float(row @ guess_q + td * guess_d))
@@ -120,8 +123,9 @@ def main():
         print(f"step {k:2d}: d/h = {db:.7f}  F~ = {F:.6f}  identity along the step "
               f"{identity:+.2e}  pencil nearest zero {mode['lowest']:+.4f} "
               f"({mode['field']}, harmonic {mode['harmonic']})", flush=True)
-        if turned is None and db < da:
-            turned = {"after_step": k, "d_over_h_max": da}
+        direction = direction if k else np.sign(db - da)
+        if turned is None and np.sign(db - da) != direction:
+            turned = {"after_step": k, "d_over_h_turn": da}
         if turned is not None and k >= turned["after_step"] + 2:
             break
     seconds = time.perf_counter() - t0

@@ -1165,3 +1165,24 @@ def test_gmres_in_scaled_unknowns_solves_a_system_whose_unknowns_span_twelve_dec
     x = pf.preconditioned_solve(lambda v: A @ v, near, A @ x_true, scale=sizes, rtol=1e-6)
     assert np.abs((x - x_true) / sizes).max() < 1e-6
     assert not np.any(pf.preconditioned_solve(lambda v: A @ v, near, np.zeros(n), scale=sizes))
+
+
+def test_an_update_that_no_longer_shrinks_below_the_floor_is_the_rounding_floor():
+    """A residual whose 'rounding' is a two-cycle of fixed size: F(x) = (x -
+    r) - eps sign(r - x) with J = 1.  Newton's updates settle at 2 eps each,
+    neither shrinking nor growing: below the floor that is rounding, so the
+    solve is converged there ('rounding floor', within 2 eps of the root);
+    the same updates above the floor are a failure (NewtonError)."""
+    r = 0.3
+
+    def F(x, eps):
+        e = x[0] - r
+        return np.array([e + (eps if e > 0 else -eps)])
+
+    J = lambda x: np.array([[1.0]])
+    tol = pf.Tolerances(tol=1e-15, floor=1e-8, max_iter=10)
+    res = pf.newton(lambda x: F(x, 1e-10), J, [-0.7], tol)
+    assert res.converged and res.reason == "rounding floor"
+    assert abs(res.x[0] - r) <= 2e-10 and 1e-10 < res.update <= 2e-10 * 1.0001
+    with pytest.raises(pf.NewtonError):
+        pf.newton(lambda x: F(x, 1e-7), J, [-0.7], tol)

@@ -163,10 +163,9 @@ def corrector(disc: Discretisation, tol: float = 1e-10, max_iter: int = 12):
     def correct(q, delta, row_q, row_delta, target, factors=None) -> Point:
         p = raw(q, delta, row_q, row_delta, target,
                 factors=factors if krylov(disc) else None)
-        n = disc.size
+        n, J = disc.size, _last_jacobian(p.result)
         sol = _accepted(disc, p.x, p.p, p.result.iterations, p.result.residual,
-                        _last_jacobian(p.result)[:n, :n] if _last_jacobian(p.result) is not None
-                        else None)
+                        None if J is None else J[:n, :n])
         return Point(sol.delta, sol.q, sol)
     return correct
 

@@ -261,12 +261,35 @@ def natural(solve, start: Point, targets, *, max_ratio: float, tangent=None,
 
 @dataclass(frozen=True)
 class Projection:
-    """The coordinates c(x, p) = C x + c p in which arclength is measured."""
+    """The coordinates in which arclength is measured,
+
+        c(x, p) = (C x + c p,  w * x),
+
+    the rows C, c of chosen observables (e.g. the parameter and an
+    amplitude) and, when ``weight`` w is given, the state itself scaled
+    unknown by unknown (BifurcationKit's theta-weighted norm, with C and c
+    the parameter's part).  Without w a fold whose null vector C does not
+    see is a point where the arclength constraint is tangent to the path
+    (the bordered Jacobian singular there); with w the path turns through
+    it."""
     C: np.ndarray
     c: np.ndarray
+    weight: np.ndarray | None = None
 
     def __call__(self, x, p) -> np.ndarray:
-        return self.C @ x + self.c * p
+        x = np.asarray(x, dtype=float)
+        head = self.C @ x + self.c * p
+        return head if self.weight is None else np.concatenate([head, self.weight * x])
+
+    def rows(self, t) -> tuple:
+        """The corrector's constraint rows (row_x, row_p) of t . c(x, p)
+        for a direction t in these coordinates."""
+        t = np.asarray(t, dtype=float)
+        k = len(self.c)
+        row_x = t[:k] @ self.C
+        if self.weight is not None:
+            row_x = row_x + self.weight * t[k:]
+        return row_x, float(t[:k] @ self.c)
 
 
 @dataclass(frozen=True)
@@ -479,7 +502,8 @@ def arclength(correct, a: Point, b: Point, projection: Projection, *, step: floa
         t = chord / length
         target_c = cb + ds * t
         guess, guess_p = _predict(points, projection, ds)
-        row_x, row_p, target = t @ projection.C, float(t @ projection.c), float(t @ target_c)
+        row_x, row_p = projection.rows(t)
+        target = float(t @ target_c)
         length_of_step = ds
         land = aim(b.p, guess_p) if aim is not None else None
         if land is not None:                # shorten the step to land on it

@@ -37,7 +37,7 @@ from .contact import violations
 from .fvk import Discretisation, jacobian
 from .indicators import Indicators, indicators, length_for, spectra
 from .refine import transfer
-from .newton import LiftOff, NewtonError, corrector, krylov, solve
+from .newton import LiftOff, NewtonError, corrector, krylov, solve, unknown_sizes
 from .sector import Analyses, HarmonicWatch, SectorWatch, sector_spectrum
 from .observables import amplitude, contact_extremes, energy, force
 from .settings import DEFAULTS, LIMITS, Settings
@@ -377,7 +377,10 @@ def follow_path(G, path: list, targets, report, emit, events: list, settings, mo
     (``_grown``; between targets the coefficient tails alone, ``_outgrown``)
     and the pass starts again there; when they cannot be moved (Newton
     fails), the grid is kept fixed from then on and unresolved steps are
-    emitted as they are.
+    emitted as they are.  A lift whose energy identity alone failed, and
+    failed again on the finer grid without falling by IDENTITY_FALL
+    (:func:`identity_stuck`), is emitted unresolved: more resolution does
+    not mend it.
 
     Returns
     -------
@@ -392,6 +395,7 @@ def follow_path(G, path: list, targets, report, emit, events: list, settings, mo
         start = q0 if G.disc == disc0 else transfer(disc0, q0, G.disc)
         seeds = [(Point(d0, start), a), (a, b)]
     reported = set()
+    identities = {}                         # lift -> its identity, where it alone failed
     while True:
         finer = []                          # the grid this pass hands over to
 
@@ -399,9 +403,12 @@ def follow_path(G, path: list, targets, report, emit, events: list, settings, mo
             if finer:                       # the pass ends: redone on the finer grid
                 return
             step = report(G, p)
-            grown = None if step.converged or fixed else _grown(
-                G.disc, step.q, Indicators(step.energy_gap, step.radial_tail,
-                                           step.angular_tail), settings, None, largest_n_theta)
+            ind = Indicators(step.energy_gap, step.radial_tail, step.angular_tail)
+            stuck = identity_stuck(ind, identities.get(p.p), settings)
+            if identity_alone(ind, settings):
+                identities[p.p] = ind.energy_gap
+            grown = None if step.converged or fixed or stuck else _grown(
+                G.disc, step.q, ind, settings, None, largest_n_theta)
             if grown is not None:
                 finer.append(grown)
                 return
@@ -432,9 +439,10 @@ def follow_path(G, path: list, targets, report, emit, events: list, settings, mo
                 return None
 
             a, b = (Point(x.delta, x.q) for x in path[-2:])
-            found = arclength(G.correct, a, b, G.projection, step=settings.step,
+            metric = G.projection(b.x)
+            found = arclength(G.correct, a, b, metric, step=settings.step,
                               min_step=settings.min_step, max_steps=settings.max_steps,
-                              easy=EASY, events=[Stop(G.contact_ok), G.watch(events),
+                              easy=EASY, events=[Stop(G.contact_ok), G.watch(events, metric),
                                                  outgrown, crossings, hand_over],
                               done=lambda: crossings.done, aim=crossings.aim,
                               on_point=lambda p, G=G: path.append(G.path_point(p)),
@@ -455,6 +463,30 @@ def follow_path(G, path: list, targets, report, emit, events: list, settings, mo
     if not found.complete and "min_step" in message and G.lift_off:
         message = G.lift_off[-1]
     return crossings.done, message
+
+
+#: an energy identity that fails with its tails met, and on a finer grid is
+#: above this fraction of what it was, is not a resolution error (measured at
+#: the example's 30 h: 1.25e-3 on (80, 30, 40), 1.39e-3 on (128, 57, 40),
+#: 1.24e-3 on (128, 57, 48), next to a fold of the branch; docs/postbuckling.md
+#: section 5, "The 30 h step"), where a state short of resolution gains far
+#: more from a growth of the grid (the axisymmetric state at 12 h: 2e-3 at
+#: n_in = 40, 5e-6 at 64, a factor of about 17 for each 5/4 of n_in;
+#: tests/test_postbuckling_continuation.py)
+IDENTITY_FALL = 0.5
+
+
+def identity_alone(ind: Indicators, settings) -> bool:
+    """The energy identity is the only indicator above its tolerance."""
+    return [name for name, *_ in ind.failed(settings)] == ["energy_gap"]
+
+
+def identity_stuck(ind: Indicators, before: float | None, settings) -> bool:
+    """The identity alone fails at a lift where, on the coarser grid before
+    this one, it alone failed with the gap ``before``, and it did not fall
+    below IDENTITY_FALL of it: the grid is not what limits it."""
+    return (before is not None and identity_alone(ind, settings)
+            and ind.energy_gap > IDENTITY_FALL * before)
 
 
 #: adaptive resolution aims the predicted tail at this fraction of tail_tol
@@ -536,8 +568,6 @@ class PathGrid:
         n_w = disc.sizes[0]
         self.row = np.zeros(disc.size)    # eps: W's projection on the mode (in h)
         self.row[:n_w] = self.V[:n_w] / (self.V[:n_w] @ self.V[:n_w])
-        self.projection = Projection(np.vstack([np.zeros(disc.size), self.row]),
-                                     np.array([1.0, 0.0]))
         self.raw = corrector(disc, settings.tol, settings.max_iter)
         self.lift_off = []
         self.analyses = Analyses(disc)    # J and the sector spectrum, once per state
@@ -558,8 +588,22 @@ class PathGrid:
         v = violations(self.disc, p.x, p.p)
         return "" if v.ok else f"contact conditions fail near d/h = {p.p:.4g}: {v.describe()}"
 
-    def watch(self, events):
-        return SectorWatch(self.disc, self.correct, self.projection, self.row, events,
+    def projection(self, q) -> Projection:
+        """The arclength's coordinates: (delta, eps) and the state scaled
+        field by field by its size at q, weighted by
+        Settings.state_weight (pathfollow.Projection):
+
+            c(q, delta) = (delta, eps(q), theta q / |q_field|).
+
+        The state's part lets the path turn at a fold whose critical mode
+        eps does not see (an axisymmetric mode of the Airy function:
+        docs/postbuckling.md section 5, "The 30 h step")."""
+        weight = self.settings.state_weight / unknown_sizes(self.disc, q)
+        return Projection(np.vstack([np.zeros(self.disc.size), self.row]),
+                          np.array([1.0, 0.0]), weight if self.settings.state_weight else None)
+
+    def watch(self, events, projection):
+        return SectorWatch(self.disc, self.correct, projection, self.row, events,
                            self.settings, self.analyses)
 
     def path_point(self, p) -> PathPoint:

@@ -272,8 +272,7 @@ class SectorWatch:
     def _between(self, a, b, w):
         ca, cb, t = self._chord(a, b)
         return self.correct(a.x + w * (b.x - a.x), a.p + w * (b.p - a.p),
-                            t @ self.projection.C, float(t @ self.projection.c),
-                            float(t @ (ca + w * (cb - ca))))
+                            *self.projection.rows(t), float(t @ (ca + w * (cb - ca))))
 
     def __call__(self, a, b):
         sa, sb = self._spectrum(a), self._spectrum(b)
@@ -290,7 +289,7 @@ class SectorWatch:
         if hit is None:
             return None
         _, _, t = self._chord(a, b)
-        row_q, row_p = t @ self.projection.C, float(t @ self.projection.c)
+        row_q, row_p = self.projection.rows(t)
         g = delta_column(self.disc)
         fold = (np.sign(lift_direction(self._J(a), g, row_q, row_p))
                 != np.sign(lift_direction(self._J(b), g, row_q, row_p)))

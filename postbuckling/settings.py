@@ -30,6 +30,7 @@ LIMITS = {
     "step": (1e-3, 10.0),     # arclength step, in the scaled norm (about d/h)
     "min_step": (1e-6, 1.0),
     "max_steps": (1, 10000),
+    "state_weight": (0.0, 10.0),  # the scaled state's weight in the arclength (0: none)
     "circle": (0.2, 0.999),   # amplitude circle, as a fraction of the mean R
     "energy_tol": (1e-10, 1.0),   # |F~ - dE/d delta| / F~ of a converged step
     "tail_tol": (1e-12, 1.0),     # coefficient tails of a converged step
@@ -55,6 +56,8 @@ HELP = {
     "step": "largest arclength step",
     "min_step": "smallest arclength step",
     "max_steps": "arclength steps",
+    "state_weight": ("weight of the state (scaled by each field's size) in the arclength, "
+                     "beside the lift and the amplitude (0: those two alone)"),
     "circle": "amplitude circle as a fraction of the mean detachment radius",
     "energy_tol": "tolerance of the energy identity |F - dE/d delta| / F",
     "tail_tol": "tolerance of the radial and angular coefficient tails",
@@ -81,6 +84,10 @@ class Settings(ValidatedSettings):
     step : float     largest arclength step (scaled unknowns, about one d/h)
     min_step : float the step below which the path is given up (not converged)
     max_steps : int  arclength steps before the path is given up
+    state_weight : float  the arclength's metric: (delta, eps) and theta times
+                     the state, each field scaled by its size (pathfollow.Projection);
+                     theta = 0: (delta, eps) alone, which cannot turn at a fold
+                     whose mode eps does not see
     circle : float   the amplitude circle r = circle * mean R (fraction of R)
     energy_tol : float  a step is converged when |F~ - dE/d delta| / F~ <= energy_tol
     tail_tol : float    ... and its radial and angular coefficient tails are <= tail_tol
@@ -108,6 +115,7 @@ class Settings(ValidatedSettings):
     step: float = 1.0
     min_step: float = 1e-3
     max_steps: int = 400
+    state_weight: float = 0.25
     circle: float = 0.9
     energy_tol: float = 1e-4
     tail_tol: float = 1e-4

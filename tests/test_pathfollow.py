@@ -454,6 +454,56 @@ def _ended(path):
     assert path.steps == len(path.points) - 2
 
 
+#: a fold the observables do not see: u = p rises with the path, and the lift
+#: p = 1 - v^2 turns at v = 0, where the null vector (0, 1) moves v alone
+HIDDEN = dict(residual=lambda x, p: np.array([x[0] - p, x[1] ** 2 + p - 1]),
+              jacobian=lambda x, p: np.array([[1.0, 0.0], [0.0, 2 * x[1]]]),
+              dp=lambda x, p: np.array([-1.0, 1.0]))
+
+
+def _hidden_start():
+    return tuple(pf.Point(p, np.array([p, -math.sqrt(1 - p)])) for p in (0.0, 0.05))
+
+
+def test_projection_rows_are_the_gradient_of_t_dot_c():
+    """t . c(x, p) is linear in (x, p): its gradient is (row_x, row_p), with
+    and without the state's weight."""
+    rng = np.random.default_rng(3)
+    C, c, w = rng.normal(size=(2, 5)), rng.normal(size=2), rng.uniform(0.1, 2, size=5)
+    for proj, k in ((pf.Projection(C, c), 2), (pf.Projection(C, c, w), 7)):
+        t, x, p = rng.normal(size=k), rng.normal(size=5), 0.7
+        row_x, row_p = proj.rows(t)
+        assert t @ proj(x, p) == pytest.approx(row_x @ x + row_p * p, rel=1e-13)
+    assert len(pf.Projection(C, c, w)(np.ones(5), 1.0)) == 7
+    np.testing.assert_allclose(pf.Projection(C, c, w)(np.ones(5), 0.0)[2:], w)
+
+
+def test_arclength_turns_at_a_fold_only_the_state_sees():
+    """Measured in (p, u) alone the path cannot pass p = 1: both are
+    stationary there, the constraint is tangent to the path and the step
+    falls below min_step.  With the state in the metric it turns, p falls
+    again on the far side (v > 0), and a test on dp/ds locates the turn."""
+    correct = pf.bordered(**HIDDEN, tolerances=pf.Tolerances(tol=1e-13, floor=1e-8))
+    C, c = np.array([[0.0, 0.0], [1.0, 0.0]]), np.array([1.0, 0.0])
+    blind = pf.arclength(correct, *_hidden_start(), pf.Projection(C, c), step=0.05,
+                         min_step=1e-6, max_steps=400, done=lambda: False)
+    _ended(blind)
+    assert "min_step" in blind.message
+    assert max(pt.p for pt in blind.points) == pytest.approx(1.0, abs=1e-3)
+    assert all(pt.x[1] < 1e-3 for pt in blind.points)        # never past the turn
+    proj = pf.Projection(C, c, np.array([0.5, 0.5]))
+    far = []
+    path = pf.arclength(correct, *_hidden_start(), proj, step=0.05, min_step=1e-6,
+                        max_steps=400, done=lambda: bool(far),
+                        on_point=lambda pt: far.append(pt) if pt.x[1] > 0.7 else None)
+    assert path.complete
+    ps = [pt.p for pt in path.points]
+    top = int(np.argmax(ps))
+    assert 0 < top < len(ps) - 1 and ps[top] == pytest.approx(1.0, abs=1e-2)
+    assert np.all(np.diff(ps[:top + 1]) > 0) and np.all(np.diff(ps[top:]) < 0)
+    assert far[0].p < 0.51 and far[0].x[0] == pytest.approx(far[0].p, abs=1e-12)
+
+
 def test_stop_event_ends_the_path_with_its_reason():
     correct = pf.bordered(**CIRCLE)
     proj = pf.Projection(np.array([[0.0], [1.0]]), np.array([1.0, 0.0]))

@@ -101,6 +101,44 @@ def test_the_energy_identity_grows_n_in_when_n_theta_may_not():
                                                                 (50, 30, 5)]
 
 
+def test_an_identity_that_does_not_fall_with_the_grid_stops_its_growth(monkeypatch):
+    """A wrinkled lift whose energy identity alone fails, and fails as much
+    on the finer grid (mocked: 5e-3 on every grid, tails met), grows the grid
+    once (n_in x 5/4) and is then reported unresolved, with the remedy that
+    says a fold, not the grid, limits it; n_in does not run on to n_in_max."""
+    from dataclasses import replace
+    import postbuckling.continuation as pc
+    real = pc.reported_step
+
+    def stuck(disc, sol, wrinkled, settings, *args, **kwargs):
+        step = real(disc, sol, wrinkled, settings, *args, **kwargs)
+        return replace(step, energy_gap=5e-3, radial_tail=1e-9, angular_tail=1e-9,
+                       converged=False) if wrinkled else step
+    monkeypatch.setattr(pc, "reported_step", stuck)
+    b = follow(FIG2, 7, [14.0, 16.5],
+               Settings(n_in=40, n_theta=5, n_theta_max=5, n_in_max=96, energy_tol=3e-3,
+                        tail_tol=1e-2))
+    assert b.complete and not b.converged
+    assert [(s.n_in, s.n_theta) for s in b.steps] == [(40, 5), (50, 5)]
+    (d, failed), = b.unresolved()
+    assert d == 16.5 and [f[0] for f in failed] == ["energy_gap"]
+    assert "no resolution error" in failed[0][3] and "fold" in failed[0][3]
+
+
+def test_the_identity_remedy_names_a_fold_only_when_the_tails_are_met():
+    from postbuckling.indicators import Indicators
+    s = Settings()
+    alone = Indicators(1e-3, 1e-9, 1e-9).failed(s)
+    assert len(alone) == 1 and "fold" in alone[0][3]
+    with_tail = Indicators(1e-3, 1e-9, 1e-3).failed(s)
+    assert [f[0] for f in with_tail] == ["energy_gap", "angular_tail"]
+    assert with_tail[0][3] == "raise --n-theta and --n-in"
+    from postbuckling.continuation import identity_stuck
+    assert identity_stuck(Indicators(1e-3, 1e-9, 1e-9), 1.5e-3, s)
+    assert not identity_stuck(Indicators(1e-3, 1e-9, 1e-9), 2.5e-3, s)      # it fell
+    assert not identity_stuck(Indicators(1e-3, 1e-9, 1e-9), None, s)        # first try
+    assert not identity_stuck(Indicators(1e-3, 1e-9, 1e-3), 1.5e-3, s)      # a tail too
+
 #: the manufactured state's decays: the tails these give at (64, 24, 6)
 FAST, SLOW = 10 ** -0.75, 10 ** -0.25       # angular: the last harmonic 1e-3, 1e-1 of the first
 RADIAL = 10 ** (-3 / 63)                    # radial: the last row of W 1e-3 of the first

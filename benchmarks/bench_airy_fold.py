@@ -1,5 +1,7 @@
-"""Benchmark: the m-fold branch's turn in the lift near d/h = 29.96 on the
-issue's example (issue 17, its 30 h step), followed with the lift free.
+"""Benchmark: the m-fold branch near d/h = 29.96 on the issue's example
+(issue 17, its 30 h step), followed with the lift free on a chosen grid:
+on 40 angular points it turns back in the lift there, on 48 it does not
+(the turn is the angular grid's; benchmarks/README.md).
 
 The last state of a stored branch (``follow --out``; the example: ``follow
 --m 7 --nu 0.47 --x0 0.32 --a-over-lg 33.5 --tau 0 --d-range 12:30:37``) is

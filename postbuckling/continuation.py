@@ -378,9 +378,8 @@ def follow_path(G, path: list, targets, report, emit, events: list, settings, mo
     and the pass starts again there; when they cannot be moved (Newton
     fails), the grid is kept fixed from then on and unresolved steps are
     emitted as they are.  A lift whose energy identity alone failed, and
-    failed again on the finer grid without falling by IDENTITY_FALL
-    (:func:`identity_stuck`), is emitted unresolved: more resolution does
-    not mend it.
+    failed again after a radial growth without falling below IDENTITY_FALL
+    of itself, grows its angular grid next (:func:`angular_next`).
 
     Returns
     -------
@@ -395,7 +394,7 @@ def follow_path(G, path: list, targets, report, emit, events: list, settings, mo
         start = q0 if G.disc == disc0 else transfer(disc0, q0, G.disc)
         seeds = [(Point(d0, start), a), (a, b)]
     reported = set()
-    identities = {}                         # lift -> its identity, where it alone failed
+    identities = {}                         # lift -> (identity, grid) where it alone failed
     while True:
         finer = []                          # the grid this pass hands over to
 
@@ -404,11 +403,11 @@ def follow_path(G, path: list, targets, report, emit, events: list, settings, mo
                 return
             step = report(G, p)
             ind = Indicators(step.energy_gap, step.radial_tail, step.angular_tail)
-            stuck = identity_stuck(ind, identities.get(p.p), settings)
+            angular = angular_next(ind, identities.get(p.p), G.disc, settings)
             if identity_alone(ind, settings):
-                identities[p.p] = ind.energy_gap
-            grown = None if step.converged or fixed or stuck else _grown(
-                G.disc, step.q, ind, settings, None, largest_n_theta)
+                identities[p.p] = (ind.energy_gap, G.disc)
+            grown = None if step.converged or fixed else _grown(
+                G.disc, step.q, ind, settings, None, largest_n_theta, angular)
             if grown is not None:
                 finer.append(grown)
                 return
@@ -465,14 +464,14 @@ def follow_path(G, path: list, targets, report, emit, events: list, settings, mo
     return crossings.done, message
 
 
-#: an energy identity that fails with its tails met, and on a finer grid is
-#: above this fraction of what it was, is not a resolution error (measured at
-#: the example's 30 h: 1.25e-3 on (80, 30, 40), 1.39e-3 on (128, 57, 40),
-#: 1.24e-3 on (128, 57, 48), next to a fold of the branch; docs/postbuckling.md
-#: section 5, "The 30 h step"), where a state short of resolution gains far
-#: more from a growth of the grid (the axisymmetric state at 12 h: 2e-3 at
-#: n_in = 40, 5e-6 at 64, a factor of about 17 for each 5/4 of n_in;
-#: tests/test_postbuckling_continuation.py)
+#: an energy identity that fails with its tails met, and after a radial
+#: growth of the grid stays above this fraction of what it was, is limited
+#: by the angular grid: the next growth is angular.  Measured at the
+#: example's 30 h (docs/postbuckling.md section 5, "The 30 h step"): 1.25e-3
+#: on (80, 30, 40), 1.39e-3 on (128, 57, 40), and 2.6e-5, 1.9e-5 on (96, 36,
+#: 56), (96, 36, 64); a radial growth that is what the identity needs divides
+#: it by about 17 (the axisymmetric state at 12 h: 2e-3 at n_in = 40, 5e-6 at
+#: 64; tests/test_postbuckling_continuation.py)
 IDENTITY_FALL = 0.5
 
 
@@ -481,12 +480,16 @@ def identity_alone(ind: Indicators, settings) -> bool:
     return [name for name, *_ in ind.failed(settings)] == ["energy_gap"]
 
 
-def identity_stuck(ind: Indicators, before: float | None, settings) -> bool:
-    """The identity alone fails at a lift where, on the coarser grid before
-    this one, it alone failed with the gap ``before``, and it did not fall
-    below IDENTITY_FALL of it: the grid is not what limits it."""
-    return (before is not None and identity_alone(ind, settings)
-            and ind.energy_gap > IDENTITY_FALL * before)
+def angular_next(ind: Indicators, before, disc, settings) -> bool:
+    """Whether the identity that alone fails on ``disc`` asks for angular
+    points: ``before`` = (identity, grid) of the same lift on the grid this
+    pass grew from (None: first measured), that growth radial (n_in grew,
+    n_theta did not), and the identity not below IDENTITY_FALL of it."""
+    if before is None or not identity_alone(ind, settings):
+        return False
+    gap, coarse = before
+    return (disc.n_in > coarse.n_in and disc.n_theta == coarse.n_theta
+            and ind.energy_gap > IDENTITY_FALL * gap)
 
 
 #: adaptive resolution aims the predicted tail at this fraction of tail_tol
@@ -496,7 +499,8 @@ AIM = 0.1
 MOST_HARMONICS, MOST_RADIAL = 6, 1.5
 
 
-def _grown(disc, q, ind: Indicators, settings, sp=None, largest_n_theta=None):
+def _grown(disc, q, ind: Indicators, settings, sp=None, largest_n_theta=None,
+           angular: bool = False):
     """The finer grid for an unresolved wrinkled state q with indicators
     ``ind`` (None when it may not grow; ``sp``: its :func:`spectra`, if at
     hand), within Settings.largest_n_theta, largest_n_in:
@@ -507,10 +511,10 @@ def _grown(disc, q, ind: Indicators, settings, sp=None, largest_n_theta=None):
     * the radial tail: n_in (and n_out) to where the Chebyshev decay puts
       the last rows at AIM tail_tol, at least x 5/4 and at most x
       MOST_RADIAL;
-    * an energy identity whose tails are met (measured: past 1.2 d_w the
-      identity is limited by n_in once the angular tail is): n_in and n_out
-      x 5/4 (the decay does not say how far);
-    * n_theta + 2 when n_in is at its largest.
+    * an energy identity whose tails are met: n_in and n_out x 5/4 (the
+      decay does not say how far); with ``angular`` (the last radial growth
+      did not lower it: :func:`angular_next`), or when n_in is at its
+      largest, n_theta + max(2, n_theta / 4).
 
     ``largest_n_theta``: the largest n_theta instead of the settings' (the sector
     of a divisor of m holds the same resolution in more points)."""
@@ -527,11 +531,11 @@ def _grown(disc, q, ind: Indicators, settings, sp=None, largest_n_theta=None):
     if "angular_tail" in failed and n_theta < t_max:
         want = length_for(sp.angular, aim) or 0
         n_theta = min(max(want, n_theta + 2), n_theta + MOST_HARMONICS, t_max)
-    elif failed - {"angular_tail"} and n_in < i_max:
+    elif failed - {"angular_tail"} and n_in < i_max and not (angular and n_theta < t_max):
         n_in = radial(n_in, sp.lifted, i_max)
         n_out = radial(n_out, sp.flat, LIMITS["n_out"][1])
     elif failed and n_theta < t_max:
-        n_theta = min(n_theta + 2, t_max)
+        n_theta = min(n_theta + max(2, n_theta // 4), t_max)
     else:
         return None
     return Discretisation(disc.problem, disc.m, n_in, n_out, n_theta, disc.dealias)

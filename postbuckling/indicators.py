@@ -44,13 +44,6 @@ __all__ = ["Indicators", "indicators", "tails_only", "EnergyBalance", "energy_ba
            "Spectra", "spectra", "length_for"]
 
 
-#: the energy identity's remedy when the tails are met
-IDENTITY_ALONE = ("; with the tails met, an identity that does not fall with them is no "
-                  "resolution error: the state lies near a fold of the branch, along whose "
-                  "critical mode the collocation's errors grow (docs/postbuckling.md section 5, "
-                  "'The 30 h step')")
-
-
 @dataclass(frozen=True)
 class Indicators:
     """The error indicators of one state (all relative, >= 0).
@@ -68,10 +61,8 @@ class Indicators:
         """The indicators above their tolerance in ``settings``, each with the
         remedy: [(name, value, tolerance, remedy)]."""
         out = []
-        tails = self.radial_tail <= settings.tail_tol and self.angular_tail <= settings.tail_tol
         for name, tol, remedy in (
-                ("energy_gap", settings.energy_tol, "raise --n-theta and --n-in" + (
-                    IDENTITY_ALONE if tails else "")),
+                ("energy_gap", settings.energy_tol, "raise --n-theta and --n-in"),
                 ("radial_tail", settings.tail_tol, "raise --n-in (and --n-out)"),
                 ("angular_tail", settings.tail_tol, "raise --n-theta")):
             value = getattr(self, name)

@@ -40,8 +40,9 @@ LIMITS = {
 #: the largest grid a branch adapts to when Settings.n_theta_max, n_in_max are
 #: None (each at least the start): meant for the m = 7 branch of the Fig. 2
 #: sheet to d/h = 30, 1.85 d_w, whose energy identity needs n_theta > 24 past
-#: d/h = 27, > 32 past 28.5 and 38 at 29 (docs/postbuckling.md section 5)
-CEILINGS = {"n_theta_max": 48, "n_in_max": 128}
+#: d/h = 27, > 32 past 28.5, 38 at 29 and more than 48 at 30 (2.6e-5 on (96,
+#: 36, 56) against 1.4e-3 on (128, 57, 40); docs/postbuckling.md section 5)
+CEILINGS = {"n_theta_max": 60, "n_in_max": 128}
 #: the counts (int or numpy integer); the others are finite numbers
 INTEGERS = frozenset(("n_in", "n_out", "n_theta", "max_iter", "max_steps", "n_theta_max",
                       "n_in_max"))

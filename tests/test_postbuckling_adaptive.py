@@ -101,43 +101,55 @@ def test_the_energy_identity_grows_n_in_when_n_theta_may_not():
                                                                 (50, 30, 5)]
 
 
-def test_an_identity_that_does_not_fall_with_the_grid_stops_its_growth(monkeypatch):
-    """A wrinkled lift whose energy identity alone fails, and fails as much
-    on the finer grid (mocked: 5e-3 on every grid, tails met), grows the grid
-    once (n_in x 5/4) and is then reported unresolved, with the remedy that
-    says a fold, not the grid, limits it; n_in does not run on to n_in_max."""
+def test_an_identity_that_a_radial_growth_does_not_lower_grows_the_angular_grid(monkeypatch):
+    """A wrinkled lift whose energy identity alone fails and is limited by
+    the angular grid (mocked: 5e-3 below 7 angular points, 1e-6 from 7 on,
+    tails met): the first growth is radial (n_in x 5/4), the identity does
+    not fall, so the next is angular, and the lift converges on (50, 7); a
+    growth that ignored the response would have run n_in on to n_in_max."""
     from dataclasses import replace
     import postbuckling.continuation as pc
     real = pc.reported_step
 
-    def stuck(disc, sol, wrinkled, settings, *args, **kwargs):
+    def angular_limited(disc, sol, wrinkled, settings, *args, **kwargs):
         step = real(disc, sol, wrinkled, settings, *args, **kwargs)
-        return replace(step, energy_gap=5e-3, radial_tail=1e-9, angular_tail=1e-9,
-                       converged=False) if wrinkled else step
-    monkeypatch.setattr(pc, "reported_step", stuck)
+        if not wrinkled:
+            return step
+        gap = 5e-3 if disc.n_theta < 7 else 1e-6
+        return replace(step, energy_gap=gap, radial_tail=1e-9, angular_tail=1e-9,
+                       converged=gap <= settings.energy_tol)
+    monkeypatch.setattr(pc, "reported_step", angular_limited)
     b = follow(FIG2, 7, [14.0, 16.5],
-               Settings(n_in=40, n_theta=5, n_theta_max=5, n_in_max=96, energy_tol=3e-3,
+               Settings(n_in=40, n_theta=5, n_theta_max=9, n_in_max=96, energy_tol=3e-3,
                         tail_tol=1e-2))
-    assert b.complete and not b.converged
-    assert [(s.n_in, s.n_theta) for s in b.steps] == [(40, 5), (50, 5)]
-    (d, failed), = b.unresolved()
-    assert d == 16.5 and [f[0] for f in failed] == ["energy_gap"]
-    assert "no resolution error" in failed[0][3] and "fold" in failed[0][3]
+    assert b.complete and b.converged
+    assert [(s.n_in, s.n_theta) for s in b.steps] == [(40, 5), (50, 7)]
 
 
-def test_the_identity_remedy_names_a_fold_only_when_the_tails_are_met():
+def test_which_way_the_identity_grows_the_grid():
+    from postbuckling.continuation import angular_next
+    from postbuckling.fvk import Discretisation
     from postbuckling.indicators import Indicators
     s = Settings()
-    alone = Indicators(1e-3, 1e-9, 1e-9).failed(s)
-    assert len(alone) == 1 and "fold" in alone[0][3]
-    with_tail = Indicators(1e-3, 1e-9, 1e-3).failed(s)
-    assert [f[0] for f in with_tail] == ["energy_gap", "angular_tail"]
-    assert with_tail[0][3] == "raise --n-theta and --n-in"
-    from postbuckling.continuation import identity_stuck
-    assert identity_stuck(Indicators(1e-3, 1e-9, 1e-9), 1.5e-3, s)
-    assert not identity_stuck(Indicators(1e-3, 1e-9, 1e-9), 2.5e-3, s)      # it fell
-    assert not identity_stuck(Indicators(1e-3, 1e-9, 1e-9), None, s)        # first try
-    assert not identity_stuck(Indicators(1e-3, 1e-9, 1e-3), 1.5e-3, s)      # a tail too
+    coarse, radial, angular = (Discretisation(FIG2, 7, n, 24, t) for n, t in
+                               ((64, 6), (80, 6), (64, 8)))
+    alone, tail = Indicators(1e-3, 1e-9, 1e-9), Indicators(1e-3, 1e-9, 1e-3)
+    assert angular_next(alone, (1.5e-3, coarse), radial, s)     # radial growth, no fall
+    assert not angular_next(alone, (2.5e-3, coarse), radial, s)  # it fell below half
+    assert not angular_next(alone, None, radial, s)             # first measured
+    assert not angular_next(tail, (1.5e-3, coarse), radial, s)  # a tail fails too
+    assert not angular_next(alone, (1.5e-3, coarse), angular, s)  # the growth was angular
+    # the angular growth for the identity: by a quarter (at least 2), to the ceiling
+    from postbuckling.continuation import _grown
+    from state_helpers import manufactured
+    wide = Discretisation(FIG2, 7, 64, 24, 40)
+    q = manufactured(wide, 1e-6, FAST)
+    for top, n_theta in ((60, 50), (46, 46)):
+        g = _grown(wide, q, alone, Settings(n_theta_max=top, n_in_max=96), angular=True)
+        assert (g.n_in, g.n_theta) == (64, n_theta)
+    g = _grown(wide, q, alone, Settings(n_theta_max=60, n_in_max=64))      # n_in at its top
+    assert (g.n_in, g.n_theta) == (64, 50)
+
 
 #: the manufactured state's decays: the tails these give at (64, 24, 6)
 FAST, SLOW = 10 ** -0.75, 10 ** -0.25       # angular: the last harmonic 1e-3, 1e-1 of the first
@@ -169,3 +181,6 @@ def test_which_way_the_grid_grows(gap, radial, angular, decays, grid):
     if gap > 1e-4 and angular <= 1e-4:          # n_in at its maximum: n_theta instead
         g = _grown(disc, q, ind, Settings(n_theta_max=16, n_in_max=64))
         assert (g.n_in, g.n_theta) == (64, 8)
+    if gap > 1e-4 and angular <= 1e-4 and radial <= 1e-4:   # radial growth did not help
+        g = _grown(disc, q, ind, Settings(n_theta_max=16, n_in_max=96), angular=True)
+        assert (g.n_in, g.n_out, g.n_theta) == (64, 24, 8)

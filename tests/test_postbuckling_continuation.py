@@ -204,14 +204,7 @@ def test_a_coarse_branch_is_not_called_converged_at_the_default_tolerances(branc
         assert ("angular_tail" in names) == s.wrinkled
         assert not s.converged
     remedies = {r for f in bad.values() for *_, r in f}
-    # the identity alone (the axisymmetric steps: their tails are met) adds
-    # what an identity that the grid does not mend means
-    from postbuckling.indicators import IDENTITY_ALONE
-    plain = "raise --n-theta and --n-in"
-    assert remedies == {plain, plain + IDENTITY_ALONE, "raise --n-theta"}
-    for s in strict.steps:
-        gap = [r for name, *_, r in bad[s.d_over_h] if name == "energy_gap"]
-        assert gap == [plain if s.wrinkled else plain + IDENTITY_ALONE]
+    assert remedies == {"raise --n-theta and --n-in", "raise --n-theta"}
 
 
 def test_energy_identity_falls_with_the_radial_resolution():

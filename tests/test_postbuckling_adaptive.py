@@ -139,6 +139,7 @@ def test_which_way_the_identity_grows_the_grid():
     assert not angular_next(alone, None, radial, s)             # first measured
     assert not angular_next(tail, (1.5e-3, coarse), radial, s)  # a tail fails too
     assert not angular_next(alone, (1.5e-3, coarse), angular, s)  # the growth was angular
+    assert not angular_next(alone, (1.5e-3, coarse), coarse, s)   # no growth at all
     # the angular growth for the identity: by a quarter (at least 2), to the ceiling
     from postbuckling.continuation import _grown
     from state_helpers import manufactured

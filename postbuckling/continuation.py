@@ -482,9 +482,10 @@ def identity_alone(ind: Indicators, settings) -> bool:
 
 def angular_next(ind: Indicators, before, disc, settings) -> bool:
     """Whether the identity that alone fails on ``disc`` asks for angular
-    points: ``before`` = (identity, grid) of the same lift on the grid this
-    pass grew from (None: first measured), that growth radial (n_in grew,
-    n_theta did not), and the identity not below IDENTITY_FALL of it."""
+    points: ``before`` = (identity, grid) of the same lift where it last
+    failed alone, on a coarser grid (None: not yet), the growth since then
+    radial (n_in grew, n_theta did not), and the identity not below
+    IDENTITY_FALL of it."""
     if before is None or not identity_alone(ind, settings):
         return False
     gap, coarse = before

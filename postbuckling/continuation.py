@@ -573,6 +573,7 @@ class PathGrid:
         n_w = disc.sizes[0]
         self.row = np.zeros(disc.size)    # eps: W's projection on the mode (in h)
         self.row[:n_w] = self.V[:n_w] / (self.V[:n_w] @ self.V[:n_w])
+        self.observables = np.vstack([np.zeros(disc.size), self.row])   # delta, eps
         self.raw = corrector(disc, settings.tol, settings.max_iter)
         self.lift_off = []
         self.analyses = Analyses(disc)    # J and the sector spectrum, once per state
@@ -601,11 +602,11 @@ class PathGrid:
             c(q, delta) = (delta, eps(q), theta q / |q_field|).
 
         The state's part lets the path turn at a fold whose critical mode
-        eps does not see (an axisymmetric mode of the Airy function:
-        docs/postbuckling.md section 5, "The 30 h step")."""
-        weight = self.settings.state_weight / unknown_sizes(self.disc, q)
-        return Projection(np.vstack([np.zeros(self.disc.size), self.row]),
-                          np.array([1.0, 0.0]), weight if self.settings.state_weight else None)
+        eps does not see (tests/test_pathfollow.py, a fold hidden from the
+        observables; docs/postbuckling.md section 4, item 4)."""
+        theta = self.settings.state_weight
+        return Projection(self.observables, np.array([1.0, 0.0]),
+                          theta / unknown_sizes(self.disc, q) if theta else None)
 
     def watch(self, events, projection):
         return SectorWatch(self.disc, self.correct, projection, self.row, events,
